@@ -1,0 +1,35 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Invariants of the models: inertial angular momentum, energy, rotating-frame (Jacobi) energy.
+
+Every model provides ``angular_momentum_B(y)`` and ``kinetic_energy(y)``; the state starts with
+``q_NB``. Units N m s and J.
+"""
+
+import math
+
+from attitude_sim.kinematics import quaternion as quat
+
+
+def angular_momentum_N(model, y):
+    """Total angular momentum in ECI, ``H_N = R(q_NB) H_B``, N m s."""
+    return quat.rotate(y[0:4], model.angular_momentum_B(y))
+
+
+def jacobi_energy(model, orbit, t, y):
+    """
+    Rotating-frame energy ``E = T + V + n a2.H`` of a gyrostat in a circular orbit, J.
+
+    ``V = 3/2 n^2 a3.J a3`` (the potential of (6.146)); constant when the wheels are idle and
+    no other torque acts (the frame rotates at ``-n a2``, (6.138)).
+    """
+    a1, a2_N, a3 = orbit.lvlh_axes(t)
+    h_N = angular_momentum_N(model, y)
+    return (model.kinetic_energy(y) + model.potential_energy(t, y)
+            + orbit.rate * sum(a * b for a, b in zip(a2_N, h_N)))
+
+
+def norm3(v):
+    """Euclidean norm of a 3-vector."""
+    return math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])

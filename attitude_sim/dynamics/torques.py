@@ -1,0 +1,53 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+External and internal torques: gravity gradient (6.146) and the wheel motor limits.
+
+Torques in N m, body axes; momenta in N m s.
+"""
+
+import math
+
+
+def gravity_gradient(n, a3_B, J_B):
+    """
+    Gravity-gradient torque ``M = 3 n^2 a3 x (J a3)`` (Wie 6.146), body axes, N m.
+
+    ``n`` orbital rate (rad/s); ``a3_B`` the unit nadir vector (LVLH a3 = -r/|r|) in body
+    components; ``J_B`` the whole-spacecraft inertia (3x3 rows, kg m^2).
+    """
+    ax, ay, az = a3_B
+    jx = J_B[0][0] * ax + J_B[0][1] * ay + J_B[0][2] * az
+    jy = J_B[1][0] * ax + J_B[1][1] * ay + J_B[1][2] * az
+    jz = J_B[2][0] * ax + J_B[2][1] * ay + J_B[2][2] * az
+    k = 3.0 * n * n
+    return (k * (ay * jz - az * jy), k * (az * jx - ax * jz), k * (ax * jy - ay * jx))
+
+
+def limit_wheel_torque(u_cmd, h, max_torque, max_momentum, dt):
+    """
+    Return the applied wheel motor torque for a command, under the limits of SPEC section 1.
+
+    ``|u| <= max_torque``; a wheel at ``|h| >= max_momentum`` accepts no torque that would
+    increase ``|h|``, and a torque that would carry ``|h|`` past the limit within the step
+    ``dt`` (s) is reduced to reach it exactly. Returns ``(u_applied, saturated)`` where
+    ``saturated`` is True if the momentum limit cut the command. A limit <= 0 means none.
+    """
+    u = u_cmd
+    if max_torque > 0.0:
+        u = max(-max_torque, min(max_torque, u))
+    saturated = False
+    if max_momentum > 0.0 and u != 0.0:
+        if u > 0.0:
+            room = max_momentum - h
+            if u * dt > room:
+                u = max(0.0, room / dt)
+                saturated = True
+        else:
+            room = -max_momentum - h
+            if u * dt < room:
+                u = min(0.0, room / dt)
+                saturated = True
+    if not math.isfinite(u):
+        raise ValueError(f'wheel torque {u_cmd!r} is not finite')
+    return u, saturated

@@ -1,0 +1,43 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""ament_python package definition of attitude_sim."""
+
+from glob import glob
+import os
+
+from setuptools import find_packages, setup
+
+package_name = 'attitude_sim'
+
+
+def _version():
+    with open(os.path.join(os.path.dirname(__file__), package_name, '__init__.py')) as f:
+        for line in f:
+            if line.startswith('__version__'):
+                return line.split('=')[1].strip().strip("'")
+    raise RuntimeError('no __version__')
+
+
+setup(
+    name=package_name,
+    version=_version(),
+    packages=find_packages(exclude=['test']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+        ('share/' + package_name + '/config', glob('config/*.yaml')),
+        ('share/' + package_name + '/config/scenarios', glob('config/scenarios/*.yaml')),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    maintainer='attitude_sim maintainers',
+    maintainer_email='attitude-sim@example.com',
+    description='Spacecraft attitude simulator after Wie Chapter 6, with MCAP recording.',
+    license='Apache-2.0',
+    tests_require=['pytest'],
+    entry_points={
+        'console_scripts': [
+            'attitude_sim_demo = attitude_sim.demo:main',
+        ],
+    },
+)
