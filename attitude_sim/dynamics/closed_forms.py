@@ -210,10 +210,21 @@ def characteristic_6_108(J_principal, Omega):
 
 
 def linear_stable(J_principal, Omega, tol=1e-9):
-    """Table 6.1: True if no root of (6.108) has a positive real part (Lyapunov, linear)."""
+    """
+    Table 6.1: linear (Lyapunov) stability from the roots of (6.108).
+
+    Unstable if a root has a positive real part or a root on the imaginary axis is repeated
+    (so ``s^3 = 0`` at the origin is unstable, as the table says).
+    """
     roots = np.roots(characteristic_6_108(J_principal, Omega))
-    scale = max(1e-300, float(np.max(np.abs(roots))))
-    return bool(np.all(roots.real <= tol * scale))
+    scale = max(1.0, float(np.max(np.abs(roots))))
+    if np.any(roots.real > tol * scale):
+        return False
+    for i in range(len(roots)):
+        for j in range(i + 1, len(roots)):
+            if abs(roots[i] - roots[j]) <= tol * scale:
+                return False
+    return True
 
 
 def nondimensional_scale(J_principal, M, axis):

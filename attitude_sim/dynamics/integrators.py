@@ -83,3 +83,19 @@ def dop853_step(f, t, y, dt, args=(), rtol=1e-12, atol=1e-12):
     """Advance one interval ``dt`` with DOP853 (adaptive inside), renormalising at the end."""
     sol = dop853(f, t, y, t + dt, args=args, rtol=rtol, atol=atol)
     return _renormalize(sol.y[:, -1].tolist())
+
+
+def rk4_trajectory(f, t0, y0, dt, steps, every=1, args=()):
+    """Run ``steps`` RK4 steps and return ``(t, Y)`` numpy arrays sampled every ``every`` steps.
+
+    The initial state is the first sample.
+    """
+    ts = [t0]
+    ys = [list(y0)]
+    y = list(y0)
+    for k in range(steps):
+        y = rk4_step(f, t0 + k * dt, y, dt, args)
+        if (k + 1) % every == 0:
+            ts.append(t0 + (k + 1) * dt)
+            ys.append(y)
+    return np.array(ts), np.array(ys)

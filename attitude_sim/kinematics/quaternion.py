@@ -156,3 +156,22 @@ def derivative_in_rotating_frame(q_AB, omega_BN_B, omega_AN_A):
     a = multiply(q_AB, (omega_BN_B[0], omega_BN_B[1], omega_BN_B[2], 0.0))
     b = multiply((omega_AN_A[0], omega_AN_A[1], omega_AN_A[2], 0.0), q_AB)
     return tuple(0.5 * (ai - bi) for ai, bi in zip(a, b))
+
+
+def from_rotation_vector(v):
+    """Quaternion of the rotation vector ``v`` (axis times angle, rad): the exponential map."""
+    a = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+    if a < 1e-12:
+        return normalize((0.5 * v[0], 0.5 * v[1], 0.5 * v[2], 1.0))
+    s = math.sin(0.5 * a) / a
+    return (v[0] * s, v[1] * s, v[2] * s, math.cos(0.5 * a))
+
+
+def to_rotation_vector(q):
+    """Rotation vector (rad) of a unit quaternion, angle in [0, pi]: the logarithm map."""
+    x, y, z, w = canonical(q)
+    s = math.sqrt(x * x + y * y + z * z)
+    if s < 1e-12:
+        return (2.0 * x, 2.0 * y, 2.0 * z)
+    a = 2.0 * math.atan2(s, w) / s
+    return (x * a, y * a, z * a)
