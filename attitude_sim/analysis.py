@@ -1,6 +1,7 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
-"""Measuring simulated time series: frequencies, growth rates, amplitudes (numpy/scipy only).
+"""
+Measuring simulated time series: frequencies, growth rates, amplitudes (numpy/scipy only).
 
 Used by the tests and by the offline checker to compare a simulation with the book's roots.
 """

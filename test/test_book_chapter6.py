@@ -2,8 +2,6 @@
 # SPDX-License-Identifier: Apache-2.0
 """Wie Chapter 6 book cases: the nonlinear simulation against each closed form."""
 
-import math
-
 from attitude_sim import analysis
 from attitude_sim.dynamics import closed_forms as cf
 from attitude_sim.dynamics import integrators, invariants, models
@@ -33,7 +31,7 @@ def rigid(J_diag, **kw):
     return models.Gyrostat(np.diag(J_diag), **kw)
 
 
-# --- 6.5 axisymmetric torque-free ------------------------------------------------------------
+# --- 6.5 axisymmetric torque-free ---
 
 @pytest.mark.parametrize('J3', [150.0, 50.0], ids=['oblate', 'prolate'])
 def test_6_5_axisymmetric_transverse_rate_rotates_at_lambda(J3):
@@ -71,7 +69,7 @@ def test_6_5_nutation_angle_constant_and_precession_rate(J3):
     assert rate == pytest.approx(cf.precession_rate(J, J3, n, expected), rel=1e-8)
 
 
-# --- 6.6 asymmetric torque-free ---------------------------------------------------------------
+# --- 6.6 asymmetric torque-free ---
 
 @pytest.mark.parametrize('w0', [(0.2, 0.05, 0.1), (0.02, 0.05, 0.4), (-0.1, 0.3, -0.05)],
                          ids=['major-axis polhode', 'minor-axis polhode', 'near separatrix'])
@@ -100,7 +98,7 @@ def test_6_6_polhode_projection_shapes():
     assert J1 * (J1 - J2) > 0 and -J3 * (J2 - J3) < 0         # (6.83) hyperbola
 
 
-# --- 6.7 stability of spin about principal axes -------------------------------------------------
+# --- 6.7 stability of spin about principal axes ---
 
 @pytest.mark.parametrize('axis', [0, 2], ids=['major', 'minor'])
 def test_6_7_stable_spin_oscillation_frequency(axis):
@@ -124,9 +122,8 @@ def test_6_7_intermediate_axis_growth_rate():
     """(6.89) real root for the intermediate axis: measured growth within 0.5%."""
     n = 0.5
     m = rigid(J_6_3)
-    t, Y = integrators.rk4_trajectory(m.rhs, 0.0, m.initial_state(quat.IDENTITY,
-                                                                   (1e-9, n, 1e-9)),
-                                      0.05, 6000, every=2)
+    y0 = m.initial_state(quat.IDENTITY, (1e-9, n, 1e-9))
+    t, Y = integrators.rk4_trajectory(m.rhs, 0.0, y0, 0.05, 6000, every=2)
     kind, sigma = cf.spin_stability_root(J_6_3[1], J_6_3[0], J_6_3[2], n)
     assert kind == 'growth'
     amp = np.abs(Y[:, 4])
@@ -139,11 +136,12 @@ def test_6_7_intermediate_axis_growth_rate():
     assert np.max(np.abs(Y[:, 4])) > 0.1 * n  # and it really tumbles
 
 
-# --- Problem 6.8 fuel slug -----------------------------------------------------------------------
+# --- Problem 6.8 fuel slug ---
 
 @pytest.mark.parametrize('w10,sign', [(0.1224, -1.0), (0.125, 1.0)], ids=['6.8e', '6.8f'])
 def test_problem_6_8_fuel_slug_final_spin(w10, sign):
-    """(e) (0.1224, 0, 2.99) ends at (-1.5, 0, 0); (f) (0.125, 0, 2.99) at (+1.5, 0, 0).
+    """
+    (e) (0.1224, 0, 2.99) ends at (-1.5, 0, 0); (f) (0.125, 0, 2.99) at (+1.5, 0, 0).
 
     Final w1 = +-H/J1 (all momentum on the major axis) to 1e-4; H constant to 1e-8 relative
     (RK4 at dt 0.02 s drifts 3e-9 over 4000 s; DOP853 at rtol 1e-11 agrees on the polarity).
@@ -161,7 +159,7 @@ def test_problem_6_8_fuel_slug_final_spin(w10, sign):
     assert abs(h1 - h0) / h0 < 1e-8
 
 
-# --- 6.8 / Problem 6.9 spinning rocket --------------------------------------------------------------
+# --- 6.8 / Problem 6.9 spinning rocket ---
 
 @pytest.mark.parametrize('w20', [0.0, 0.025], ids=['6.9a', '6.9b'])
 def test_problem_6_9_rocket_ap_an_wp_wn(w20):
@@ -178,7 +176,7 @@ def test_problem_6_9_rocket_ap_an_wp_wn(w20):
         assert measured == pytest.approx(expected, rel=1e-2)
 
 
-# --- 6.9 constant body-fixed torques ----------------------------------------------------------------
+# --- 6.9 constant body-fixed torques ---
 
 J_321 = (3.0, 2.0, 1.0)
 
@@ -302,7 +300,7 @@ def test_6_9_equilibria_with_all_three_torques():
     assert cf.constant_torque_equilibria(J_6_3, (2.0, -3.0, 1.5)) == []
 
 
-# --- 6.10 gravity gradient ----------------------------------------------------------------------
+# --- 6.10 gravity gradient ---
 
 def _lvlh_eigs(J_diag, wheels=(), extra=(), tau=None):
     m = models.Gyrostat(np.diag(J_diag), wheels, orbit=ORBIT, gravity_gradient=True)
@@ -359,7 +357,7 @@ def test_6_10_roll_yaw_frequencies_formula():
     np.testing.assert_allclose(sorted(set(np.round(np.abs(r.imag), 15))), f, rtol=1e-12)
 
 
-# --- 6.11 gyrostat --------------------------------------------------------------------------------
+# --- 6.11 gyrostat ---
 
 @pytest.mark.parametrize('H0', [0.0, 20.0, -20.0])
 def test_6_11_gyrostat_bias_momentum_modes(H0):

@@ -23,7 +23,7 @@ def three_wheels(js=0.05):
             models.Wheel((0.0, 0.6, 0.8), js, name='skew')]
 
 
-# --- inertia -------------------------------------------------------------------------------
+# --- inertia ---
 
 def test_principal_axes_example_6_3():
     """Section 6.3 example: moments 1000, 2700, 3500 and the book's C of (6.35)."""
@@ -73,10 +73,10 @@ def test_parallel_axis_theorem_6_26():
                                about(o), rtol=1e-12)
 
 
-# --- orbit ----------------------------------------------------------------------------------
+# --- orbit ---
 
 def test_orbit_rate_and_geometry():
-    """n = sqrt(mu/r^3); |r| = r; v = n r along a1; LVLH right-handed with a3 = -r/|r|."""
+    """Rate n = sqrt(mu/r^3); |r| = r; v = n r along a1; LVLH right-handed with a3 = -r/|r|."""
     r = R_EARTH + 500e3
     assert LEO.rate == pytest.approx(math.sqrt(MU_EARTH / r ** 3), rel=1e-15)
     for t in (0.0, 1234.5, 5000.0):
@@ -114,7 +114,7 @@ def test_orbit_rate_override():
     assert CircularOrbit.from_altitude(500e3, rate=0.002).rate == 0.002
 
 
-# --- torques --------------------------------------------------------------------------------
+# --- torques ---
 
 def test_gravity_gradient_against_independent_formula():
     """(6.146) 3n^2 a3 x J a3 equals 3 mu / r^3 rhat x (J rhat) computed independently in ECI."""
@@ -152,7 +152,7 @@ def test_wheel_limits(u_cmd, h, expected, sat):
     assert u == pytest.approx(expected, abs=1e-12) and s == sat
 
 
-# --- integrator order and conservation ------------------------------------------------------
+# --- integrator order and conservation ---
 
 def _gyrostat_case():
     model = models.Gyrostat(J_LEO, three_wheels(), orbit=LEO, gravity_gradient=False)
@@ -266,7 +266,7 @@ def test_wheel_inertia_must_leave_body_positive_definite():
         models.Gyrostat(np.diag([1.0, 1.0, 1.0]), [models.Wheel((1.0, 0, 0), 1.5)])
 
 
-# --- fuel slug and dual spinner models ------------------------------------------------------
+# --- fuel slug and dual spinner models ---
 
 def test_fuel_slug_matches_book_component_equations():
     """Our vector form equals the six scalar equations of Problem 6.8 (principal axes)."""
@@ -318,7 +318,8 @@ def test_dual_spinner_damper_equation_6_192():
 
 
 def test_dual_spinner_power_balance_and_momentum():
-    """E(t) - E(0) = -integral c zdot^2 dt (energy consistent with the rhs); H_N constant.
+    """
+    E(t) - E(0) = -integral c zdot^2 dt (energy consistent with the rhs); H_N constant.
 
     The dissipation integral is accumulated with the trapezoid rule at the RK4 step 1 ms, whose
     error (dt^2/12 of the second derivative of the power, ~1e-7 relative here) sets the 1e-5.

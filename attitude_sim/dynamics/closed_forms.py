@@ -13,7 +13,7 @@ import numpy as np
 from scipy import special
 
 
-# --- 6.5 axisymmetric torque-free body -----------------------------------------------------
+# --- 6.5 axisymmetric torque-free body ---
 
 def relative_spin_rate(J, J3, n):
     """``lambda = (J - J3) n / J`` (6.53 definition), rad/s; J transverse, J3 axial, n = w3."""
@@ -40,7 +40,7 @@ def precession_rate(J, J3, n, theta):
     return J3 * n / (J * math.cos(theta))
 
 
-# --- 6.6 asymmetric torque-free body ---------------------------------------------------------
+# --- 6.6 asymmetric torque-free body ---
 
 def momentum_energy(J_principal, omega):
     """``(H^2, 2T)`` of (6.75), (6.76) for principal moments and body rates."""
@@ -123,7 +123,7 @@ def torque_free_asymmetric(J_principal, omega0, t):
     return out
 
 
-# --- 6.7 stability of spin about a principal axis --------------------------------------------
+# --- 6.7 stability of spin about a principal axis ---
 
 def spin_stability_root(J_spin, J_a, J_b, n):
     """
@@ -139,7 +139,7 @@ def spin_stability_root(J_spin, J_a, J_b, n):
     return 'growth', math.sqrt(s2)
 
 
-# --- 6.8 spinning axisymmetric body with constant transverse torque --------------------------
+# --- 6.8 spinning axisymmetric body with constant transverse torque ---
 
 def rocket_linear_solution(J, J3, n, mu, w2_0=0.0):
     """
@@ -162,7 +162,7 @@ def rocket_linear_angles(t, J, J3, n, mu, w2_0=0.0):
     return th1, th2
 
 
-# --- 6.9 asymmetric body with constant body-fixed torques ------------------------------------
+# --- 6.9 asymmetric body with constant body-fixed torques ---
 
 def k_coefficients(J_principal):
     """``k1 = (J2 - J3)/J1, k2 = (J1 - J3)/J2, k3 = (J1 - J2)/J3`` (6.107), J1 > J2 > J3."""
@@ -295,7 +295,7 @@ def major_axis_torque_bounded(x0):
     return e < e_star
 
 
-# --- 6.10 rigid body in a circular orbit ------------------------------------------------------
+# --- 6.10 rigid body in a circular orbit ---
 
 def gg_k(J_principal):
     """``k1 = (J2 - J3)/J1``, ``k3 = (J2 - J1)/J3`` (6.165)."""
@@ -351,7 +351,7 @@ def gg_region(k1, k3):
     return 'lagrange' if k3 > 0.0 else 'debra_delp'
 
 
-# --- 6.11 gyrostat in a circular orbit --------------------------------------------------------
+# --- 6.11 gyrostat in a circular orbit ---
 
 def gyrostat_roll_yaw_roots(J_principal, n, H0, J_rate=None):
     """

@@ -86,7 +86,8 @@ def dop853_step(f, t, y, dt, args=(), rtol=1e-12, atol=1e-12):
 
 
 def rk4_trajectory(f, t0, y0, dt, steps, every=1, args=()):
-    """Run ``steps`` RK4 steps and return ``(t, Y)`` numpy arrays sampled every ``every`` steps.
+    """
+    Run ``steps`` RK4 steps and return ``(t, Y)`` numpy arrays sampled every ``every`` steps.
 
     The initial state is the first sample.
     """
