@@ -37,6 +37,8 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
+            'attitude_sim_node = attitude_sim.node.sim_node:main',
+            'attitude_sim_example_controller = attitude_sim.node.example_controller:main',
             'attitude_sim_demo = attitude_sim.demo:main',
         ],
     },

@@ -1,0 +1,360 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The parameter contract (SPEC section 3) and its validation into a typed, frozen configuration.
+
+ROS-free: the node declares the parameters from :data:`PARAMETERS` and hands the values to
+:func:`build_config`; the offline checker rebuilds the same configuration from the parameters
+stored in a recording. Every rule violated raises :class:`ConfigError` naming the parameter.
+"""
+
+from dataclasses import dataclass
+import math
+
+from attitude_sim.dynamics import inertia as inertia_mod
+from attitude_sim.orbit.circular import CircularOrbit
+
+
+class ConfigError(ValueError):
+    """An invalid parameter: ``str()`` is one line naming the parameter and the rule."""
+
+    def __init__(self, name, rule):
+        super().__init__(f"parameter '{name}': {rule}")
+        self.name = name
+        self.rule = rule
+
+
+@dataclass(frozen=True)
+class ParamSpec:
+    """
+    One parameter: name, type ('double', 'bool', 'string', 'double[]', 'string[]'), default.
+
+    ``default`` None means required (for arrays: empty if not given). ``low``/``high`` are the
+    descriptor's floating-point range, ``read_only`` marks physical properties.
+    """
+
+    name: str
+    type: str  # noqa: A003 (the SPEC word)
+    default: object
+    description: str
+    low: float = None
+    high: float = None
+    read_only: bool = True
+
+
+_P = ParamSpec
+PARAMETERS = (
+    _P('scenario', 'string', 'custom', "name of the case; recorded; selects the checker's book "
+       'checks'),
+    _P('inertia', 'double[]', None, 'row-major 3x3 inertia of the whole spacecraft (wheels '
+       'included) about its centre of mass in body axes, kg m^2; symmetric, positive definite, '
+       'triangle inequalities'),
+    _P('orbit.altitude', 'double', 500000.0, 'circular orbit altitude above R_earth, m',
+       low=-6378137.0 + 1.0, high=1e12),
+    _P('orbit.rate', 'double', 0.0, 'orbital rate n, rad/s; if > 0 it overrides the altitude',
+       low=0.0, high=10.0),
+    _P('orbit.inclination', 'double', 0.0, 'orbit inclination, rad', low=-math.pi, high=math.pi),
+    _P('orbit.raan', 'double', 0.0, 'right ascension of the ascending node, rad',
+       low=-2 * math.pi, high=2 * math.pi),
+    _P('orbit.arg_latitude', 'double', 0.0, 'argument of latitude at t = 0, rad',
+       low=-2 * math.pi, high=2 * math.pi),
+    _P('gravity_gradient', 'bool', True, 'gravity-gradient torque (Wie 6.146) on/off'),
+    _P('initial.frame', 'string', 'lvlh', "frame of initial.quaternion: 'lvlh' or 'eci'"),
+    _P('initial.quaternion', 'double[]', [0.0, 0.0, 0.0, 1.0],
+       'x, y, z, w of the body in initial.frame (normalised on load)'),
+    _P('initial.rate_frame', 'string', 'lvlh', "'eci': initial.body_rate is omega^{B/N}; "
+       "'lvlh': it is omega^{B/A}"),
+    _P('initial.body_rate', 'double[]', [0.0, 0.0, 0.0], 'initial body rate, rad/s, body axes'),
+    _P('wheels.names', 'string[]', [], 'one name per wheel (empty: a plain rigid body)'),
+    _P('wheels.axes', 'double[]', [], 'spin axes in body axes, 3 per wheel, normalised on load'),
+    _P('wheels.spin_inertia', 'double[]', [], 'wheel spin inertias, kg m^2'),
+    _P('wheels.initial_momentum', 'double[]', [], 'initial wheel momenta h_i, N m s '
+       '(default 0)'),
+    _P('wheels.max_torque', 'double[]', [], 'motor torque limits, N m (default: none)'),
+    _P('wheels.max_momentum', 'double[]', [], 'momentum limits, N m s (default: none)'),
+    _P('body_torque', 'double[]', [0.0, 0.0, 0.0], 'constant external torque, body axes, N m'),
+    _P('fuel_slug.enabled', 'bool', False, 'Problem 6.8 dissipative fuel slug model'),
+    _P('fuel_slug.inertia', 'double', 0.0, 'slug inertia J, kg m^2', low=0.0, high=1e12),
+    _P('fuel_slug.damping', 'double', 0.0, 'slug viscous damping mu, N m s', low=0.0, high=1e12),
+    _P('fuel_slug.initial_rate', 'double[]', [0.0, 0.0, 0.0],
+       'slug rate relative to the body sigma, rad/s'),
+    _P('dual_spin.enabled', 'bool', False, 'Section 6.12 dual spinner with platform damper; '
+       'inertia must then be diagonal (J1, J2, J3)'),
+    _P('dual_spin.rotor_inertia', 'double', 0.0, 'rotor axial inertia J, kg m^2', low=0.0,
+       high=1e12),
+    _P('dual_spin.rotor_rate', 'double', 0.0, 'initial rotor rate relative to the platform, '
+       'rad/s', low=-1e6, high=1e6),
+    _P('dual_spin.rotor_torque', 'double', 0.0, 'constant rotor spin torque T (6.188), N m',
+       low=-1e9, high=1e9),
+    _P('dual_spin.damper_mass', 'double', 0.0, 'damper point mass m, kg', low=0.0, high=1e9),
+    _P('dual_spin.total_mass', 'double', 0.0, 'total spacecraft mass M, kg', low=0.0, high=1e12),
+    _P('dual_spin.damper_arm', 'double', 0.0, 'damper distance l along b1, m', low=-1e3,
+       high=1e3),
+    _P('dual_spin.damper_stiffness', 'double', 0.0, 'damper spring k, N/m', low=0.0, high=1e12),
+    _P('dual_spin.damper_damping', 'double', 0.0, 'damper dashpot c, N s/m', low=0.0, high=1e12),
+    _P('dual_spin.initial_z', 'double', 0.0, 'initial damper displacement z, m', low=-1e3,
+       high=1e3),
+    _P('dual_spin.initial_zdot', 'double', 0.0, 'initial damper rate, m/s', low=-1e3, high=1e3),
+    _P('integrator.method', 'string', 'rk4', "'rk4' (fixed step) or 'dop853' (scipy, adaptive, "
+       'between publish steps)'),
+    _P('integrator.dt', 'double', 0.1, 'RK4 step, s; must divide 1/publish_rate', low=1e-6,
+       high=3600.0),
+    _P('publish_rate', 'double', 10.0, 'publish rate, Hz of simulated time', low=1e-6,
+       high=1e6),
+    _P('rate_factor', 'double', 1.0, '1.0 real time, k > 1 k-times faster, 0.0 as fast as '
+       'possible', low=0.0, high=1e9, read_only=False),
+    _P('lockstep', 'bool', False, 'advance one publish period per received wheel_torque_cmd '
+       '(or ~/step call)'),
+    _P('start_paused', 'bool', False, 'wait for ~/pause false or ~/step before advancing'),
+    _P('stop_after', 'double', 0.0, 'simulated seconds after which the node finishes and exits '
+       '0; 0 = never', low=0.0, high=1e12),
+    _P('publish_clock', 'bool', False, 'publish /clock from simulated time'),
+    _P('command_timeout', 'double', 0.0, 'simulated seconds after which a command not renewed '
+       'falls to zero; 0 = hold', low=0.0, high=1e12),
+    _P('record.path', 'string', '', 'directory of the rosbag2/MCAP recording; empty = none'),
+)
+SPECS = {p.name: p for p in PARAMETERS}
+
+
+@dataclass(frozen=True)
+class WheelConfig:
+    """One wheel: unit axis (body), spin inertia kg m^2, initial momentum, limits (0 = none)."""
+
+    name: str
+    axis: tuple
+    spin_inertia: float
+    initial_momentum: float
+    max_torque: float
+    max_momentum: float
+
+
+@dataclass(frozen=True)
+class FuelSlugConfig:
+    """Problem 6.8 slug: inertia J (kg m^2), damping mu (N m s), initial sigma (rad/s)."""
+
+    inertia: float
+    damping: float
+    initial_rate: tuple
+
+
+@dataclass(frozen=True)
+class DualSpinConfig:
+    """Section 6.12 rotor and damper properties and initial state (SI units)."""
+
+    rotor_inertia: float
+    rotor_rate: float
+    rotor_torque: float
+    damper_mass: float
+    total_mass: float
+    damper_arm: float
+    damper_stiffness: float
+    damper_damping: float
+    initial_z: float
+    initial_zdot: float
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    """The validated configuration handed to the simulation engine."""
+
+    scenario: str
+    inertia: tuple
+    orbit: CircularOrbit
+    gravity_gradient: bool
+    initial_frame: str
+    initial_quaternion: tuple
+    initial_rate_frame: str
+    initial_body_rate: tuple
+    wheels: tuple
+    body_torque: tuple
+    fuel_slug: object
+    dual_spin: object
+    method: str
+    dt: float
+    publish_rate: float
+    rate_factor: float
+    lockstep: bool
+    start_paused: bool
+    stop_after: float
+    publish_clock: bool
+    command_timeout: float
+    record_path: str
+
+    @property
+    def steps_per_publish(self):
+        """Integrator steps in one publish period."""
+        return int(round(1.0 / (self.publish_rate * self.dt)))
+
+    @property
+    def model_kind(self):
+        """'gyrostat', 'fuel_slug' or 'dual_spin'."""
+        if self.fuel_slug is not None:
+            return 'fuel_slug'
+        if self.dual_spin is not None:
+            return 'dual_spin'
+        return 'gyrostat'
+
+
+def defaults():
+    """Return every parameter's default (None for required ones)."""
+    return {p.name: p.default for p in PARAMETERS}
+
+
+def _finite(name, values):
+    for v in values:
+        if not math.isfinite(v):
+            raise ConfigError(name, f'must be finite (got {v})')
+
+
+def _array(v, name, length=None):
+    vals = [float(x) for x in (v or [])]
+    _finite(name, vals)
+    if length is not None and len(vals) != length:
+        raise ConfigError(name, f'must have {length} elements (got {len(vals)})')
+    return tuple(vals)
+
+
+def _per_wheel(v, name, n, default):
+    vals = _array(v, name)
+    if not vals:
+        return (default,) * n
+    if len(vals) != n:
+        raise ConfigError(name, f'must have one value per wheel in wheels.names ({n}), '
+                                f'got {len(vals)}')
+    return vals
+
+
+def build_config(values):
+    """
+    Validate parameter values (a dict name -> value) into a :class:`SimConfig`.
+
+    Missing names take their defaults; a required parameter missing raises ConfigError.
+    """
+    v = defaults()
+    unknown = set(values) - set(v)
+    if unknown:
+        name = sorted(unknown)[0]
+        raise ConfigError(name, 'unknown parameter')
+    v.update({k: x for k, x in values.items() if x is not None})
+    for p in PARAMETERS:
+        x = v[p.name]
+        if x is None:
+            raise ConfigError(p.name, 'is required: ' + p.description)
+        if p.type == 'double':
+            if isinstance(x, bool) or not isinstance(x, (int, float)):
+                raise ConfigError(p.name, f'must be a double (got {x!r})')
+            x = float(x)
+            _finite(p.name, [x])
+            if p.low is not None and not p.low <= x <= p.high:
+                raise ConfigError(p.name, f'must be in [{p.low:g}, {p.high:g}] (got {x:g})')
+            v[p.name] = x
+        elif p.type == 'bool' and not isinstance(x, bool):
+            raise ConfigError(p.name, f'must be a bool (got {x!r})')
+        elif p.type == 'string' and not isinstance(x, str):
+            raise ConfigError(p.name, f'must be a string (got {x!r})')
+
+    try:
+        j = inertia_mod.validate(_array(v['inertia'], 'inertia', 9))
+    except inertia_mod.InertiaError as e:
+        raise ConfigError('inertia', str(e)) from None
+    inertia = tuple(float(x) for x in j.reshape(9))
+
+    if v['orbit.rate'] <= 0.0 and v['orbit.altitude'] < 0.0:
+        raise ConfigError('orbit.altitude', 'must be >= 0 m (below the surface is no orbit)')
+    orbit = CircularOrbit.from_altitude(v['orbit.altitude'], v['orbit.rate'],
+                                        v['orbit.inclination'], v['orbit.raan'],
+                                        v['orbit.arg_latitude'])
+
+    frame = v['initial.frame']
+    if frame not in ('lvlh', 'eci'):
+        raise ConfigError('initial.frame', f"must be 'lvlh' or 'eci' (got {frame!r})")
+    rate_frame = v['initial.rate_frame']
+    if rate_frame not in ('lvlh', 'eci'):
+        raise ConfigError('initial.rate_frame', f"must be 'lvlh' or 'eci' (got {rate_frame!r})")
+    q = _array(v['initial.quaternion'], 'initial.quaternion', 4)
+    nq = math.sqrt(sum(a * a for a in q))
+    if not nq > 1e-9:
+        raise ConfigError('initial.quaternion', 'must have a non-zero norm')
+    q = tuple(a / nq for a in q)
+    rate = _array(v['initial.body_rate'], 'initial.body_rate', 3)
+    body_torque = _array(v['body_torque'], 'body_torque', 3)
+
+    names = tuple(str(s) for s in (v['wheels.names'] or []))
+    if len(set(names)) != len(names):
+        raise ConfigError('wheels.names', 'names must be unique')
+    nw = len(names)
+    axes = _array(v['wheels.axes'], 'wheels.axes')
+    if len(axes) != 3 * nw:
+        raise ConfigError('wheels.axes', f'must have 3 values per wheel in wheels.names '
+                                         f'({3 * nw}), got {len(axes)}')
+    js = _array(v['wheels.spin_inertia'], 'wheels.spin_inertia')
+    if len(js) != nw:
+        raise ConfigError('wheels.spin_inertia', f'must have one value per wheel in '
+                                                 f'wheels.names ({nw}), got {len(js)}')
+    h0 = _per_wheel(v['wheels.initial_momentum'], 'wheels.initial_momentum', nw, 0.0)
+    umax = _per_wheel(v['wheels.max_torque'], 'wheels.max_torque', nw, 0.0)
+    hmax = _per_wheel(v['wheels.max_momentum'], 'wheels.max_momentum', nw, 0.0)
+    wheels = []
+    for i, name in enumerate(names):
+        a = axes[3 * i: 3 * i + 3]
+        na = math.sqrt(sum(x * x for x in a))
+        if not na > 1e-12:
+            raise ConfigError('wheels.axes', f'axis of wheel {name!r} has zero length')
+        if not js[i] > 0.0:
+            raise ConfigError('wheels.spin_inertia', f'must be > 0 (wheel {name!r})')
+        if umax[i] < 0.0:
+            raise ConfigError('wheels.max_torque', f'must be >= 0 (wheel {name!r}; 0 = none)')
+        if hmax[i] < 0.0:
+            raise ConfigError('wheels.max_momentum', f'must be >= 0 (wheel {name!r}; 0 = none)')
+        if hmax[i] > 0.0 and abs(h0[i]) > hmax[i]:
+            raise ConfigError('wheels.initial_momentum',
+                              f'|h| of wheel {name!r} exceeds wheels.max_momentum')
+        wheels.append(WheelConfig(name, tuple(x / na for x in a), js[i], h0[i], umax[i],
+                                  hmax[i]))
+
+    slug = None
+    if v['fuel_slug.enabled']:
+        if nw:
+            raise ConfigError('fuel_slug.enabled', 'the fuel slug model has no wheels')
+        if not v['fuel_slug.inertia'] > 0.0:
+            raise ConfigError('fuel_slug.inertia', 'must be > 0 when fuel_slug.enabled')
+        slug = FuelSlugConfig(v['fuel_slug.inertia'], v['fuel_slug.damping'],
+                              _array(v['fuel_slug.initial_rate'], 'fuel_slug.initial_rate', 3))
+    dual = None
+    if v['dual_spin.enabled']:
+        if nw or slug is not None:
+            raise ConfigError('dual_spin.enabled', 'the dual spinner has no wheels or slug')
+        if any(abs(inertia[k]) > 0.0 for k in (1, 2, 3, 5, 6, 7)):
+            raise ConfigError('inertia', 'must be diagonal (principal axes) for dual_spin')
+        for key in ('rotor_inertia', 'damper_mass'):
+            if not v['dual_spin.' + key] > 0.0:
+                raise ConfigError('dual_spin.' + key, 'must be > 0 when dual_spin.enabled')
+        if not v['dual_spin.total_mass'] > v['dual_spin.damper_mass']:
+            raise ConfigError('dual_spin.total_mass', 'must exceed dual_spin.damper_mass')
+        dual = DualSpinConfig(*(v['dual_spin.' + k] for k in (
+            'rotor_inertia', 'rotor_rate', 'rotor_torque', 'damper_mass', 'total_mass',
+            'damper_arm', 'damper_stiffness', 'damper_damping', 'initial_z', 'initial_zdot')))
+
+    method = v['integrator.method']
+    if method not in ('rk4', 'dop853'):
+        raise ConfigError('integrator.method', f"must be 'rk4' or 'dop853' (got {method!r})")
+    dt = v['integrator.dt']
+    if not dt > 0.0:
+        raise ConfigError('integrator.dt', 'must be > 0')
+    period = 1.0 / v['publish_rate']
+    k = round(period / dt)
+    if k < 1 or abs(k * dt - period) > 1e-9 * period:
+        raise ConfigError('integrator.dt', f'must divide the publish period 1/publish_rate = '
+                                           f'{period:g} s (got {dt:g} s)')
+    if (slug is not None or dual is not None) and v['gravity_gradient']:
+        raise ConfigError('gravity_gradient', 'is not modelled for the fuel slug or the dual '
+                                              'spinner: set it false')
+    return SimConfig(
+        scenario=v['scenario'], inertia=inertia, orbit=orbit,
+        gravity_gradient=v['gravity_gradient'], initial_frame=frame, initial_quaternion=q,
+        initial_rate_frame=rate_frame, initial_body_rate=rate, wheels=tuple(wheels),
+        body_torque=body_torque, fuel_slug=slug, dual_spin=dual, method=method, dt=dt,
+        publish_rate=v['publish_rate'], rate_factor=v['rate_factor'], lockstep=v['lockstep'],
+        start_paused=v['start_paused'], stop_after=v['stop_after'],
+        publish_clock=v['publish_clock'], command_timeout=v['command_timeout'],
+        record_path=v['record.path'])

@@ -1,0 +1,241 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The simulation engine: model, state, simulated time and command semantics, without ROS.
+
+Simulated time advances only in integrator steps (``t = k dt``, never by the wall clock). The
+node converts messages to the calls below and :class:`Sample` back to messages.
+"""
+
+from dataclasses import dataclass
+import math
+
+from attitude_sim.dynamics import integrators, invariants, models, torques
+from attitude_sim.kinematics import euler
+from attitude_sim.kinematics import quaternion as quat
+
+
+@dataclass(frozen=True)
+class Sample:
+    """Everything published at one instant (SI units; quaternions canonical, w >= 0)."""
+
+    t: float
+    q_NB: tuple
+    q_AB: tuple
+    rpy: tuple
+    omega_BN_B: tuple
+    h: tuple
+    wheel_angle: tuple
+    wheel_speed: tuple
+    u_applied: tuple
+    H_N: tuple
+    invariant_name: str
+    invariant_drift: float
+    saturated: tuple
+
+
+class CommandRejected(ValueError):
+    """A command that cannot be applied; the state is unchanged."""
+
+
+def _check_finite(values, n, what):
+    vals = list(values)
+    if len(vals) != n:
+        raise CommandRejected(f'{what} has {len(vals)} elements, expected {n}')
+    for x in vals:
+        if not math.isfinite(x):
+            raise CommandRejected(f'{what} contains a non-finite value ({x})')
+    return tuple(float(x) for x in vals)
+
+
+class Simulator:
+    """One spacecraft: model, state, time, held commands (zero-order hold), limits."""
+
+    def __init__(self, config):
+        self.config = config
+        self.orbit = config.orbit
+        kind = config.model_kind
+        if kind == 'fuel_slug':
+            s = config.fuel_slug
+            self.model = models.FuelSlug(_matrix(config.inertia), s.inertia, s.damping)
+        elif kind == 'dual_spin':
+            d = config.dual_spin
+            j = config.inertia
+            self.model = models.DualSpinner(j[0], j[4], j[8], d.rotor_inertia, d.damper_mass,
+                                            d.total_mass, d.damper_arm, d.damper_stiffness,
+                                            d.damper_damping)
+        else:
+            wheels = [models.Wheel(w.axis, w.spin_inertia, w.max_torque, w.max_momentum, w.name)
+                      for w in config.wheels]
+            self.model = models.Gyrostat(_matrix(config.inertia), wheels, orbit=config.orbit,
+                                         gravity_gradient=config.gravity_gradient)
+        self.kind = kind
+        self.n_wheels = len(config.wheels)
+        self.wheel_names = tuple(w.name for w in config.wheels)
+        self.steps = 0
+        self.resets = 0
+        self.u_cmd = (0.0,) * self.n_wheels
+        self.u_cmd_time = None
+        self.tau_cmd = (0.0, 0.0, 0.0)
+        self.tau_cmd_time = None
+        self.u_applied = (0.0,) * self.n_wheels
+        self.saturated = (False,) * self.n_wheels
+        self._externally_driven = any(config.body_torque)
+        self._wheels_driven = False
+        self.y = self.initial_state(0.0)
+        self._inv0 = self._invariant_value()
+
+    @property
+    def t(self):
+        """Return the simulated time, s (integer steps times dt: no accumulated round-off)."""
+        return self.steps * self.config.dt
+
+    # --- state ---------------------------------------------------------------------------
+
+    def initial_state(self, t):
+        """State from the initial.* parameters, with LVLH evaluated at time t."""
+        c = self.config
+        q = c.initial_quaternion
+        q_NA = self.orbit.q_NA(t)
+        q_NB = quat.multiply(q_NA, q) if c.initial_frame == 'lvlh' else quat.normalize(q)
+        w = c.initial_body_rate
+        if c.initial_rate_frame == 'lvlh':
+            q_AB = quat.multiply(quat.conjugate(q_NA), q_NB)
+            w_AN_B = quat.rotate_inverse(q_AB, self.orbit.omega_AN_A())
+            w = tuple(a + b for a, b in zip(w, w_AN_B))
+        if self.kind == 'fuel_slug':
+            return self.model.initial_state(q_NB, w, c.fuel_slug.initial_rate)
+        if self.kind == 'dual_spin':
+            d = c.dual_spin
+            return self.model.initial_state(q_NB, w, d.rotor_rate, d.initial_z, d.initial_zdot)
+        return self.model.initial_state(q_NB, w, [wh.initial_momentum for wh in c.wheels])
+
+    def reset(self):
+        """
+        Back to the initial state (attitude relative to LVLH at the current time).
+
+        Simulated time keeps running (a ROS clock must not jump back); commands are cleared.
+        """
+        self.y = self.initial_state(self.t)
+        self.u_cmd = (0.0,) * self.n_wheels
+        self.u_cmd_time = None
+        self.tau_cmd = (0.0, 0.0, 0.0)
+        self.tau_cmd_time = None
+        self.resets += 1
+        self._externally_driven = any(self.config.body_torque)
+        self._wheels_driven = False
+        self._inv0 = self._invariant_value()
+
+    # --- commands ------------------------------------------------------------------------
+
+    def set_wheel_command(self, values):
+        """Hold a new motor-torque command (N m per wheel); CommandRejected if invalid."""
+        self.u_cmd = _check_finite(values, self.n_wheels, 'wheel_torque_cmd')
+        self.u_cmd_time = self.t
+
+    def set_body_torque_command(self, values):
+        """Hold a new external torque (N m, body axes); CommandRejected if invalid."""
+        self.tau_cmd = _check_finite(values, 3, 'body_torque_cmd')
+        self.tau_cmd_time = self.t
+
+    def _held(self, cmd, stamp, zero):
+        timeout = self.config.command_timeout
+        if stamp is None or (timeout > 0.0 and self.t - stamp >= timeout - 1e-9):
+            return zero
+        return cmd
+
+    # --- stepping ------------------------------------------------------------------------
+
+    def _inputs(self, dt):
+        c = self.config
+        tau = self._held(self.tau_cmd, self.tau_cmd_time, (0.0, 0.0, 0.0))
+        tau_B = tuple(a + b for a, b in zip(c.body_torque, tau))
+        if any(tau_B):
+            self._externally_driven = True
+        if self.kind == 'gyrostat':
+            u_cmd = self._held(self.u_cmd, self.u_cmd_time, (0.0,) * self.n_wheels)
+            applied, sat = [], []
+            for i, w in enumerate(c.wheels):
+                u, s = torques.limit_wheel_torque(u_cmd[i], self.y[7 + i], w.max_torque,
+                                                  w.max_momentum, dt)
+                applied.append(u)
+                sat.append(s)
+            self.u_applied = tuple(applied)
+            self.saturated = tuple(sat)
+            if any(applied):
+                self._wheels_driven = True
+            return (self.u_applied, tau_B)
+        if self.kind == 'dual_spin':
+            return (c.dual_spin.rotor_torque, tau_B)
+        return (tau_B,)
+
+    def step(self):
+        """Advance by one RK4 integrator step with the held inputs."""
+        dt = self.config.dt
+        args = self._inputs(dt)
+        self.y = integrators.rk4_step(self.model.rhs, self.t, self.y, dt, args)
+        self.steps += 1
+
+    def advance_period(self):
+        """Advance one publish period (``steps_per_publish`` RK4 steps, or one DOP853 leg)."""
+        k = self.config.steps_per_publish
+        if self.config.method == 'dop853':
+            period = k * self.config.dt
+            args = self._inputs(period)
+            self.y = integrators.dop853_step(self.model.rhs, self.t, self.y, period, args,
+                                             rtol=1e-11, atol=1e-12)
+            self.steps += k
+            return
+        for _ in range(k):
+            self.step()
+
+    # --- outputs -------------------------------------------------------------------------
+
+    def invariant_name(self):
+        """Name of the quantity the active model conserves in the present conditions."""
+        if self._externally_driven:
+            return 'none'
+        if self.kind == 'gyrostat' and self.model.gravity_gradient:
+            return 'none' if self._wheels_driven else 'jacobi_energy'
+        return 'angular_momentum'
+
+    def _invariant_value(self):
+        if self.kind == 'gyrostat' and self.model.gravity_gradient:
+            return invariants.jacobi_energy(self.model, self.orbit, self.t, self.y)
+        return invariants.angular_momentum_N(self.model, self.y)
+
+    def invariant_drift(self):
+        """Relative drift of the conserved quantity since start/reset (NaN if none holds)."""
+        name = self.invariant_name()
+        if name == 'none':
+            return float('nan')
+        v = self._invariant_value()
+        if name == 'angular_momentum':
+            d = math.sqrt(sum((a - b) ** 2 for a, b in zip(v, self._inv0)))
+            s = invariants.norm3(self._inv0)
+        else:
+            d = abs(v - self._inv0)
+            s = abs(self._inv0) if self._inv0 != 0.0 else 1.0
+        return d / s if s > 0.0 else d
+
+    def sample(self):
+        """Snapshot of the published quantities at the current time."""
+        y = self.y
+        q_NB = quat.canonical(y[:4])
+        q_AB = quat.canonical(quat.multiply(quat.conjugate(self.orbit.q_NA(self.t)), q_NB))
+        n = self.n_wheels
+        if self.kind == 'gyrostat':
+            h = tuple(y[7:7 + n])
+            ang = tuple(y[7 + n:7 + 2 * n])
+            spd = tuple(self.model.wheel_speeds(y))
+        else:
+            h = ang = spd = ()
+        return Sample(t=self.t, q_NB=q_NB, q_AB=q_AB, rpy=euler.roll_pitch_yaw(q_AB),
+                      omega_BN_B=tuple(y[4:7]), h=h, wheel_angle=ang, wheel_speed=spd,
+                      u_applied=self.u_applied, H_N=invariants.angular_momentum_N(self.model, y),
+                      invariant_name=self.invariant_name(),
+                      invariant_drift=self.invariant_drift(), saturated=self.saturated)
+
+
+def _matrix(flat):
+    return [list(flat[0:3]), list(flat[3:6]), list(flat[6:9])]

@@ -1,0 +1,317 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The ``attitude_sim`` node: the engine on ROS 2 topics, services, parameters and /clock.
+
+The node only converts: parameters -> :func:`attitude_sim.config.build_config`, messages ->
+:class:`attitude_sim.engine.Simulator` calls, samples -> messages. Pacing (real time, k-times,
+as fast as possible, lockstep, pause) lives in :meth:`AttitudeSimNode.update`, driven by
+:meth:`AttitudeSimNode.run`.
+"""
+
+import math
+import sys
+import time
+
+from attitude_sim import config as cfg
+from attitude_sim.engine import CommandRejected, Simulator
+from attitude_sim.node import messages as msgs
+from geometry_msgs.msg import Vector3Stamped
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
+from rcl_interfaces.msg import SetParametersResult
+import rclpy
+from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterValueException,
+                              ParameterUninitializedException)
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import qos_profile_sensor_data, QoSProfile
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import SetBool, Trigger
+
+_TYPES = {
+    'double': (ParameterType.PARAMETER_DOUBLE, None),
+    'bool': (ParameterType.PARAMETER_BOOL, None),
+    'string': (ParameterType.PARAMETER_STRING, None),
+    'double[]': (ParameterType.PARAMETER_DOUBLE_ARRAY, Parameter.Type.DOUBLE_ARRAY),
+    'string[]': (ParameterType.PARAMETER_STRING_ARRAY, Parameter.Type.STRING_ARRAY),
+}
+
+STATE_QOS = QoSProfile(depth=10)
+"""State topics: reliable, volatile, keep last 10."""
+COMMAND_QOS = QoSProfile(depth=10, reliability=qos_profile_sensor_data.reliability,
+                         durability=qos_profile_sensor_data.durability)
+"""Command subscriptions: best effort, so that both reliable and sensor-data publishers match."""
+
+
+def declare_parameters(node):
+    """
+    Declare every parameter of :data:`attitude_sim.config.PARAMETERS`; return name->value.
+
+    Type and range errors of overrides become :class:`attitude_sim.config.ConfigError`.
+    """
+    values = {}
+    for p in cfg.PARAMETERS:
+        ptype, uninit = _TYPES[p.type]
+        d = ParameterDescriptor(name=p.name, type=ptype, description=p.description,
+                                read_only=p.read_only)
+        if p.low is not None:
+            d.floating_point_range = [FloatingPointRange(from_value=p.low, to_value=p.high)]
+        default = p.default
+        if uninit is not None and not default:
+            default = uninit
+        elif default is None:
+            default = Parameter.Type.DOUBLE_ARRAY
+        try:
+            par = node.declare_parameter(p.name, default, d)
+            values[p.name] = par.value
+        except InvalidParameterTypeException as e:
+            raise cfg.ConfigError(p.name, f'must be of type {p.type} ({e.args[0]})') from None
+        except InvalidParameterValueException:
+            raise cfg.ConfigError(p.name, f'must be in [{p.low:g}, {p.high:g}]') from None
+        except ParameterUninitializedException:
+            values[p.name] = None
+        if values[p.name] is None and uninit is not None and p.default is not None:
+            values[p.name] = []
+    return {k: (list(v) if isinstance(v, (list, tuple)) or hasattr(v, 'tolist') else v)
+            for k, v in values.items()}
+
+
+class AttitudeSimNode(Node):
+    """Simulated spacecraft attitude on ROS 2 (SPEC sections 2-4)."""
+
+    def __init__(self, **kwargs):
+        super().__init__('attitude_sim', **kwargs)
+        self.param_values = declare_parameters(self)
+        self.config = cfg.build_config(self.param_values)
+        self.sim = Simulator(self.config)
+        self.rate_factor = self.config.rate_factor
+        self.period = self.config.steps_per_publish * self.config.dt
+        self.paused = self.config.start_paused
+        self.pending_steps = 0
+        self.rejected_commands = 0
+        self.received_commands = 0
+        self.overruns = 0
+        self.published = 0
+        self.finished = False
+        self.recorder = None
+        self._pubs = {name: self.create_publisher(t, name, STATE_QOS)
+                      for name, t in msgs.STATE_TOPICS.items()}
+        self._clock_pub = (self.create_publisher(Clock, '/clock', STATE_QOS)
+                           if self.config.publish_clock else None)
+        self._diag_pub = self.create_publisher(msgs.DiagnosticArray, '/diagnostics', STATE_QOS)
+        self.create_subscription(Float64MultiArray, 'wheel_torque_cmd', self._on_wheel_cmd,
+                                 COMMAND_QOS)
+        self.create_subscription(Vector3Stamped, 'body_torque_cmd', self._on_body_cmd,
+                                 COMMAND_QOS)
+        self.create_service(Trigger, '~/reset', self._on_reset)
+        self.create_service(SetBool, '~/pause', self._on_pause)
+        self.create_service(Trigger, '~/step', self._on_step)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self._diag_timer = self.create_timer(1.0, self.publish_diagnostics)
+        self._anchor()
+        self._rtf_window = (time.monotonic(), 0.0)
+        self.real_time_factor = float('nan')
+        self.publish_sample()
+
+    # --- callbacks -----------------------------------------------------------------------
+
+    def _reject(self, what, err):
+        self.rejected_commands += 1
+        self.get_logger().warning(f'rejected {what}: {err} ({self.rejected_commands} so far)',
+                                  throttle_duration_sec=1.0)
+
+    def _on_wheel_cmd(self, msg):
+        self.received_commands += 1
+        if self.recorder is not None:
+            self.recorder.record_command('wheel_torque_cmd', msg, self.sim.t)
+        try:
+            self.sim.set_wheel_command(msg.data)
+        except CommandRejected as e:
+            self._reject('wheel_torque_cmd', e)
+            return
+        if self.config.lockstep:
+            self.pending_steps += 1
+
+    def _on_body_cmd(self, msg):
+        self.received_commands += 1
+        if self.recorder is not None:
+            self.recorder.record_command('body_torque_cmd', msg, self.sim.t)
+        v = msg.vector
+        try:
+            self.sim.set_body_torque_command((v.x, v.y, v.z))
+        except CommandRejected as e:
+            self._reject('body_torque_cmd', e)
+
+    def _on_reset(self, request, response):
+        self.sim.reset()
+        self._anchor()
+        self.publish_sample()
+        response.success = True
+        response.message = f'reset to the initial state at t = {self.sim.t:.6f} s'
+        return response
+
+    def _on_pause(self, request, response):
+        self.paused = bool(request.data)
+        self._anchor()
+        response.success = True
+        response.message = 'paused' if self.paused else 'running'
+        return response
+
+    def _on_step(self, request, response):
+        if not (self.paused or self.config.lockstep):
+            response.success = False
+            response.message = 'not paused and not in lockstep: nothing to step'
+            return response
+        self.pending_steps += 1
+        response.success = True
+        response.message = f'stepping one publish period ({self.period:g} s)'
+        return response
+
+    def _on_set_parameters(self, params):
+        for p in params:
+            if p.name == 'rate_factor':
+                if not (isinstance(p.value, float) and math.isfinite(p.value) and p.value >= 0):
+                    return SetParametersResult(successful=False,
+                                               reason='rate_factor must be a double >= 0')
+        for p in params:
+            if p.name == 'rate_factor':
+                self.rate_factor = p.value
+                self._anchor()
+        return SetParametersResult(successful=True)
+
+    # --- time engine ---------------------------------------------------------------------
+
+    def _anchor(self):
+        """Re-anchor wall-clock pacing at the current simulated time (after pause/changes)."""
+        self._wall0 = time.monotonic()
+        self._sim0 = self.sim.t
+
+    def update(self):
+        """Advance as the pacing mode allows; return seconds to wait for events."""
+        if self.finished:
+            return 0.0
+        if self.paused or self.config.lockstep:
+            while self.pending_steps > 0 and not self.finished:
+                self.pending_steps -= 1
+                self._advance()
+            return 0.1
+        if self.rate_factor <= 0.0:
+            self._advance()
+            return 0.0
+        due = self._wall0 + (self.sim.t + self.period - self._sim0) / self.rate_factor
+        now = time.monotonic()
+        if now < due:
+            return due - now
+        if now - due > self.period / self.rate_factor:
+            self.overruns += 1
+        self._advance()
+        due_next = self._wall0 + (self.sim.t + self.period - self._sim0) / self.rate_factor
+        return max(0.0, due_next - time.monotonic())
+
+    def _advance(self):
+        self.sim.advance_period()
+        self.publish_sample()
+        stop = self.config.stop_after
+        if stop > 0.0 and self.sim.t >= stop - 1e-9 * max(1.0, stop):
+            self.finished = True
+
+    def publish_sample(self):
+        """Publish (and record) every state topic, and /clock, at the current time."""
+        s = self.sim.sample()
+        out = msgs.state_messages(s, self.sim.wheel_names)
+        for name, m in out.items():
+            self._pubs[name].publish(m)
+        if self._clock_pub is not None:
+            c = msgs.clock_message(s.t)
+            self._clock_pub.publish(c)
+            out['/clock'] = c
+        if self.recorder is not None:
+            self.recorder.record_state(out, s.t)
+        self.published += 1
+        return s
+
+    # --- diagnostics ---------------------------------------------------------------------
+
+    def publish_diagnostics(self):
+        """Publish the /diagnostics status: invariant drift, RTF, overruns, rejections."""
+        now = time.monotonic()
+        w0, s0 = self._rtf_window
+        if now > w0:
+            self.real_time_factor = (self.sim.t - s0) / (now - w0)
+        self._rtf_window = (now, self.sim.t)
+        drift = self.sim.invariant_drift()
+        sat = [n for n, s in zip(self.sim.wheel_names, self.sim.saturated) if s]
+        level, summary = msgs.OK, 'ok'
+        if self.overruns or sat or self.rejected_commands or drift > 1e-6:
+            level, summary = msgs.WARN, 'warning'
+        if drift > 1e-3:
+            level, summary = msgs.ERROR, 'invariant drift above 1e-3'
+        values = [('sim_time', f'{self.sim.t:.6f}'),
+                  ('real_time_factor', f'{self.real_time_factor:.3f}'),
+                  ('overruns', self.overruns),
+                  ('received_commands', self.received_commands),
+                  ('rejected_commands', self.rejected_commands),
+                  ('saturated_wheels', ','.join(sat)),
+                  ('invariant', self.sim.invariant_name()),
+                  ('invariant_relative_drift', f'{drift:.3e}'),
+                  ('resets', self.sim.resets),
+                  ('paused', self.paused)]
+        m = msgs.diagnostics_message(self.sim.t, self.get_fully_qualified_name(), level,
+                                     summary, values)
+        self._diag_pub.publish(m)
+        if self.recorder is not None:
+            self.recorder.record_state({'/diagnostics': m}, self.sim.t)
+
+    # --- running -------------------------------------------------------------------------
+
+    def run(self, executor):
+        """Spin until stop_after, shutdown or a signal; progress logged once a wall second."""
+        last_log = time.monotonic()
+        while rclpy.ok() and not self.finished:
+            wait = self.update()
+            executor.spin_once(timeout_sec=min(wait, 0.1))
+            now = time.monotonic()
+            if now - last_log >= 1.0:
+                last_log = now
+                self._log_progress()
+
+    def _log_progress(self):
+        stop = self.config.stop_after
+        pct = f' ({100.0 * self.sim.t / stop:.1f} %)' if stop > 0 else ''
+        self.get_logger().info(f'simulated {self.sim.t:.1f} s{pct}, real-time factor '
+                               f'{self.real_time_factor:.1f}')
+
+    def finish(self):
+        """Flush and close the recording (idempotent)."""
+        if self.recorder is not None:
+            self.recorder.close()
+            self.recorder = None
+
+
+def main(args=None):
+    """Console script ``attitude_sim_node``: exit 0 on stop_after, SIGINT or SIGTERM."""
+    rclpy.init(args=args)
+    try:
+        node = AttitudeSimNode()
+    except cfg.ConfigError as e:
+        print(f'attitude_sim: invalid parameters: {e}', file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        node.run(executor)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.finish()
+        executor.remove_node(node)
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

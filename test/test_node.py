@@ -1,0 +1,416 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""In-process node tests: parameters, topics, commands, services, lockstep (launch-free)."""
+
+import math
+
+from attitude_sim import config as cfg
+from attitude_sim.dynamics import invariants
+from attitude_sim.kinematics import quaternion as quat
+from attitude_sim.node.messages import STATE_TOPICS
+from attitude_sim.node.sim_node import AttitudeSimNode
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import Vector3Stamped
+import numpy as np
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from rclpy.qos import qos_profile_sensor_data, QoSProfile
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import SetBool, Trigger
+
+pytestmark = pytest.mark.ros
+
+BASE = {
+    'inertia': [120.0, 0.0, 0.0, 0.0, 100.0, 0.0, 0.0, 0.0, 80.0],
+    'wheels.names': ['wx', 'wy', 'wz'],
+    'wheels.axes': [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+    'wheels.spin_inertia': [0.05, 0.05, 0.05],
+    'wheels.max_torque': [0.2, 0.2, 0.2],
+    'wheels.max_momentum': [1.0, 1.0, 1.0],
+    'integrator.dt': 0.1,
+    'publish_rate': 10.0,
+    'rate_factor': 0.0,
+    'lockstep': True,
+    'publish_clock': True,
+}
+
+
+@pytest.fixture
+def ros():
+    """Init and shut down rclpy around each test (Jazzy API: no context manager)."""
+    rclpy.init()
+    yield
+    rclpy.shutdown()
+
+
+class Harness:
+    """A simulator node, a test node with subscriptions and publishers, one executor."""
+
+    def __init__(self, **overrides):
+        params = dict(BASE)
+        params.update(overrides)
+        self.node = AttitudeSimNode(parameter_overrides=[Parameter(k, value=v)
+                                                         for k, v in params.items()])
+        self.client = rclpy.create_node('test_client')
+        self.received = {name: [] for name in STATE_TOPICS}
+        self.received['/clock'] = []
+        self.received['/diagnostics'] = []
+        for name, t in STATE_TOPICS.items():
+            self.client.create_subscription(t, name, self.received[name].append,
+                                            QoSProfile(depth=1000))
+        self.client.create_subscription(Clock, '/clock', self.received['/clock'].append,
+                                        QoSProfile(depth=1000))
+        self.client.create_subscription(DiagnosticArray, '/diagnostics',
+                                        self.received['/diagnostics'].append,
+                                        QoSProfile(depth=100))
+        self.cmd = self.client.create_publisher(Float64MultiArray, 'wheel_torque_cmd',
+                                                QoSProfile(depth=100))
+        self.cmd_be = self.client.create_publisher(Float64MultiArray, 'wheel_torque_cmd',
+                                                   qos_profile_sensor_data)
+        self.body_cmd = self.client.create_publisher(Vector3Stamped, 'body_torque_cmd',
+                                                     QoSProfile(depth=10))
+        self.ex = SingleThreadedExecutor()
+        self.ex.add_node(self.node)
+        self.ex.add_node(self.client)
+        self.wait_for(lambda: self.cmd.get_subscription_count() > 0
+                      and self.cmd_be.get_subscription_count() > 0
+                      and all(p.get_subscription_count() > 0 for p in self.node._pubs.values()))
+
+    def spin(self, n=20):
+        """Process pending events (deliveries, callbacks) and let the node advance."""
+        for _ in range(n):
+            self.node.update()
+            self.ex.spin_once(timeout_sec=0.01)
+
+    def wait_for(self, cond, timeout=10.0):
+        """Spin until cond() or fail after timeout (wall) seconds."""
+        import time
+        t0 = time.monotonic()
+        while not cond():
+            self.node.update()
+            self.ex.spin_once(timeout_sec=0.01)
+            assert time.monotonic() - t0 < timeout, 'timed out waiting'
+
+    def command(self, values, publisher=None):
+        """Publish a wheel command and wait until the node has handled it."""
+        before = self.node.received_commands
+        (publisher or self.cmd).publish(Float64MultiArray(data=[float(v) for v in values]))
+        self.wait_for(lambda: self.node.received_commands > before
+                      and self.node.pending_steps == 0)
+
+    def wait_current(self, names):
+        """Wait until each topic's latest message carries the node's current stamp."""
+        def current(name):
+            if not self.received[name]:
+                return False
+            st = self.received[name][-1].header.stamp
+            return abs(st.sec + 1e-9 * st.nanosec - self.node.sim.t) < 1e-9
+        self.wait_for(lambda: all(current(n) for n in names))
+
+    def call(self, srv_type, name, request):
+        """Call a service of the node and return the response."""
+        cli = self.client.create_client(srv_type, name)
+        assert cli.wait_for_service(timeout_sec=5.0)
+        fut = cli.call_async(request)
+        self.wait_for(fut.done)
+        return fut.result()
+
+    def close(self):
+        """Destroy the nodes."""
+        self.ex.shutdown()
+        self.node.destroy_node()
+        self.client.destroy_node()
+
+
+@pytest.fixture
+def harness(ros):
+    """Yield a default lockstep harness."""
+    h = Harness()
+    yield h
+    h.close()
+
+
+def test_every_topic_type_stamp_and_frame(harness):
+    """Every SPEC topic arrives with sim-time stamps and its frame_id; /clock matches."""
+    h = harness
+    for _ in range(3):
+        h.command([0.0, 0.0, 0.0])
+    h.wait_current([n for n in STATE_TOPICS if n != 'wheel_momentum'])
+    h.wait_for(lambda: h.received['/clock'] and h.received['/clock'][-1].clock.sec == 0
+               and abs(h.received['/clock'][-1].clock.nanosec * 1e-9 - h.node.sim.t) < 1e-9)
+    frames = {'attitude': 'lvlh', 'attitude_inertial': 'eci', 'attitude_rpy': 'lvlh',
+              'body_rate': 'body', 'wheel_state': 'body', 'angular_momentum': 'eci',
+              'imu': 'body'}
+    for name, frame in frames.items():
+        msg = h.received[name][-1]
+        assert isinstance(msg, STATE_TOPICS[name])
+        assert msg.header.frame_id == frame
+        t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+        assert t == pytest.approx(h.node.sim.t, abs=1e-9)
+    stamps = [m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for m in h.received['attitude']]
+    # one publish period per lockstep command (the t = 0 sample predates the subscription)
+    assert stamps[-3:] == pytest.approx([0.1, 0.2, 0.3], abs=1e-9)
+    c = h.received['/clock'][-1].clock
+    assert c.sec + 1e-9 * c.nanosec == pytest.approx(h.node.sim.t, abs=1e-9)
+    js = h.received['wheel_state'][-1]
+    assert list(js.name) == ['wx', 'wy', 'wz']
+    assert len(h.received['wheel_momentum'][-1].data) == 3
+
+
+def test_published_quaternions_unit_and_w_nonnegative_and_consistent(harness):
+    """Quaternions: w >= 0, unit to 1e-12, attitude = q_NA^-1 attitude_inertial (SPEC 1)."""
+    h = harness
+    for _ in range(5):
+        h.command([0.05, -0.02, 0.01])
+    h.wait_current(['attitude', 'attitude_inertial'])
+    for m_a, m_i in zip(h.received['attitude'], h.received['attitude_inertial']):
+        qa = (m_a.quaternion.x, m_a.quaternion.y, m_a.quaternion.z, m_a.quaternion.w)
+        qi = (m_i.quaternion.x, m_i.quaternion.y, m_i.quaternion.z, m_i.quaternion.w)
+        for q in (qa, qi):
+            assert q[3] >= 0.0 and abs(quat.norm(q) - 1.0) < 1e-12
+        t = m_a.header.stamp.sec + 1e-9 * m_a.header.stamp.nanosec
+        q_NA = h.node.config.orbit.q_NA(t)
+        assert quat.angle_between(quat.multiply(q_NA, qa), qi) < 1e-7
+
+
+def test_wheel_momentum_ramps_at_commanded_torque(harness):
+    """Momentum h = u t for a held torque below the limits (exact: RK4 integrates a constant)."""
+    h = harness
+    for _ in range(10):
+        h.command([0.05, 0.0, -0.1])
+    h.wait_current(['wheel_state'])
+    h.wait_for(lambda: len(h.received['wheel_momentum']) >= 10
+               and h.received['wheel_momentum'][-1].data[0] > 0.0499)
+    data = h.received['wheel_momentum'][-1].data
+    assert data[0] == pytest.approx(0.05 * 1.0, abs=1e-12)
+    assert data[2] == pytest.approx(-0.1 * 1.0, abs=1e-12)
+    effort = h.received['wheel_state'][-1].effort
+    assert list(effort) == pytest.approx([0.05, 0.0, -0.1], abs=1e-15)
+
+
+def test_command_with_sensor_data_qos_is_accepted(harness):
+    """A best-effort (sensor-data QoS) publisher reaches the command subscription."""
+    h = harness
+    h.command([0.1, 0.0, 0.0], publisher=h.cmd_be)
+    assert h.node.sim.u_cmd == (0.1, 0.0, 0.0)
+
+
+def test_torque_and_momentum_saturation(harness):
+    """|u| <= 0.2 N m; at |h| = 1 N m s no further increase; the applied torque is published."""
+    h = harness
+    h.command([5.0, 0.0, 0.0])
+    assert h.node.sim.u_applied[0] == pytest.approx(0.2)
+    for _ in range(60):  # 0.2 N m for 6 s would give 1.2 N m s: stops at 1.0
+        h.command([5.0, 0.0, 0.0])
+    assert h.node.sim.y[7] == pytest.approx(1.0, abs=1e-12)
+    assert h.node.sim.u_applied[0] == 0.0
+    assert h.node.sim.saturated[0]
+    h.command([-5.0, 0.0, 0.0])  # decreasing |h| is allowed
+    assert h.node.sim.u_applied[0] == pytest.approx(-0.2)
+
+
+@pytest.mark.parametrize('bad', [
+    [0.1, 0.2],                    # wrong length
+    [0.1, 0.2, 0.3, 0.4],          # wrong length
+    [float('nan'), 0.0, 0.0],
+    [0.0, float('inf'), 0.0],
+    [0.0, 0.0, -float('inf')],
+])
+def test_bad_wheel_command_rejected_counted_state_kept(ros, bad):
+    """Bad commands never change the state or the held command; they are counted."""
+    h = Harness(lockstep=False, start_paused=True)
+    try:
+        h.command([0.05, 0.0, 0.0])
+        y_before, cmd_before = list(h.node.sim.y), h.node.sim.u_cmd
+        h.command(bad)
+        assert h.node.rejected_commands == 1
+        assert h.node.sim.y == y_before and h.node.sim.u_cmd == cmd_before
+        h.node.publish_diagnostics()
+        h.wait_for(lambda: h.received['/diagnostics'])
+        kv = {v.key: v.value for v in h.received['/diagnostics'][-1].status[0].values}
+        assert kv['rejected_commands'] == '1'
+    finally:
+        h.close()
+
+
+def test_body_torque_command_and_rejection(harness):
+    """body_torque_cmd adds an external torque (dw = J^-1 tau dt); NaN is rejected."""
+    h = harness
+    m = Vector3Stamped()
+    m.vector.x = 1.2
+    h.body_cmd.publish(m)
+    h.wait_for(lambda: h.node.sim.tau_cmd == (1.2, 0.0, 0.0))
+    w0 = h.node.sim.y[4]
+    h.command([0.0, 0.0, 0.0])
+    # 1.2 N m on J'11 = 120 - 0.05 for 0.1 s (gyroscopic terms ~1e-9 here)
+    assert h.node.sim.y[4] - w0 == pytest.approx(1.2 * 0.1 / 119.95, rel=1e-4)
+    m.vector.y = float('nan')
+    h.body_cmd.publish(m)
+    h.wait_for(lambda: h.node.rejected_commands == 1)
+    assert h.node.sim.tau_cmd == (1.2, 0.0, 0.0)
+
+
+def test_command_timeout_drops_to_zero(ros):
+    """command_timeout = 0.5 s: a command not renewed applies for 0.5 s, then zero."""
+    h = Harness(lockstep=False, start_paused=True, command_timeout=0.5)
+    try:
+        h.command([0.1, 0.0, 0.0])
+        for _ in range(10):
+            h.call(Trigger, 'attitude_sim/step', Trigger.Request())
+            h.spin(2)
+        # held for t in [0, 0.5] (5 steps of 0.1 s), then zero
+        assert h.node.sim.y[7] == pytest.approx(0.1 * 0.5, abs=1e-12)
+        assert h.node.sim.u_applied == (0.0, 0.0, 0.0)
+    finally:
+        h.close()
+
+
+def test_pause_step_reset_services(ros):
+    """~/pause holds time, ~/step advances exactly one period, ~/reset restores the state."""
+    h = Harness(lockstep=False, rate_factor=0.0)
+    try:
+        r = h.call(SetBool, 'attitude_sim/pause', SetBool.Request(data=True))
+        assert r.success
+        steps = h.node.sim.steps
+        h.spin(20)
+        assert h.node.sim.steps == steps
+        h.command([0.1, 0.0, 0.0])
+        r = h.call(Trigger, 'attitude_sim/step', Trigger.Request())
+        assert r.success
+        h.spin(5)
+        assert h.node.sim.steps == steps + 1
+        assert h.node.sim.y[7] != 0.0
+        r = h.call(Trigger, 'attitude_sim/reset', Trigger.Request())
+        assert r.success
+        assert h.node.sim.y[7] == 0.0 and h.node.sim.u_cmd == (0.0, 0.0, 0.0)
+        assert h.node.sim.steps == steps + 1  # simulated time does not jump back
+        h.call(SetBool, 'attitude_sim/pause', SetBool.Request(data=False))
+        h.spin(20)
+        assert h.node.sim.steps > steps + 1
+        r = h.call(Trigger, 'attitude_sim/step', Trigger.Request())
+        assert not r.success  # stepping while running is refused, not ignored
+    finally:
+        h.close()
+
+
+def test_start_paused_waits(ros):
+    """start_paused: no advance until ~/pause false or ~/step."""
+    h = Harness(lockstep=False, start_paused=True)
+    try:
+        h.spin(30)
+        assert h.node.sim.steps == 0
+    finally:
+        h.close()
+
+
+def _lockstep_run(commands):
+    h = Harness()
+    try:
+        for c in commands:
+            h.command(c)
+        return list(h.node.sim.y)
+    finally:
+        h.close()
+
+
+def test_lockstep_is_deterministic_bit_identical(ros):
+    """Two lockstep runs fed the same command sequence give bit-identical states."""
+    rng = np.random.default_rng(3)
+    commands = [list(rng.uniform(-0.1, 0.1, 3)) for _ in range(25)]
+    a = _lockstep_run(commands)
+    b = _lockstep_run(commands)
+    assert a == b
+    assert a[7] != 0.0
+
+
+def test_stop_after_finishes(ros):
+    """stop_after: the node marks itself finished exactly at the requested simulated time."""
+    h = Harness(lockstep=False, stop_after=2.0)
+    try:
+        h.wait_for(lambda: h.node.finished)
+        assert h.node.sim.t == pytest.approx(2.0)
+        n = h.node.sim.steps
+        h.spin(10)
+        assert h.node.sim.steps == n
+    finally:
+        h.close()
+
+
+def test_jacobi_invariant_in_diagnostics(ros):
+    """Idle wheels with gravity gradient: diagnostics report the Jacobi energy drift < 1e-9."""
+    h = Harness(lockstep=False, stop_after=600.0,
+                **{'initial.quaternion': [0.01, 0.02, -0.01, 1.0]})
+    try:
+        h.wait_for(lambda: h.node.finished, timeout=60)
+        assert h.node.sim.invariant_name() == 'jacobi_energy'
+        assert h.node.sim.invariant_drift() < 1e-9
+        h.node.publish_diagnostics()
+        h.wait_for(lambda: h.received['/diagnostics'])
+        st = h.received['/diagnostics'][-1].status[0]
+        kv = {v.key: v.value for v in st.values}
+        assert kv['invariant'] == 'jacobi_energy'
+        assert float(kv['invariant_relative_drift']) < 1e-9
+    finally:
+        h.close()
+
+
+def test_rate_factor_is_the_only_writable_parameter(ros):
+    """Physical parameters are read-only; rate_factor can change and is validated."""
+    h = Harness(lockstep=False, start_paused=True)
+    try:
+        res = h.node.set_parameters([Parameter('orbit.altitude', value=600000.0)])
+        assert not res[0].successful
+        res = h.node.set_parameters([Parameter('rate_factor', value=-1.0)])
+        assert not res[0].successful
+        res = h.node.set_parameters([Parameter('rate_factor', value=5.0)])
+        assert res[0].successful and h.node.rate_factor == 5.0
+    finally:
+        h.close()
+
+
+@pytest.mark.parametrize('override,param', [
+    ({'inertia': [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 3.0]}, 'inertia'),
+    ({'inertia': [1.0, 0.2, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]}, 'inertia'),
+    ({'inertia': [1.0, 2.0, 0.0, 2.0, 1.0, 0.0, 0.0, 0.0, 1.0]}, 'inertia'),
+    ({'inertia': [1.0, 0.0, 0.0]}, 'inertia'),
+    ({'wheels.axes': [1.0, 0.0, 0.0]}, 'wheels.axes'),
+    ({'wheels.spin_inertia': [0.05, 0.05]}, 'wheels.spin_inertia'),
+    ({'wheels.max_torque': [0.1]}, 'wheels.max_torque'),
+    ({'integrator.dt': 0.03}, 'integrator.dt'),
+    ({'integrator.dt': 0.0}, 'integrator.dt'),
+    ({'initial.frame': 'ecef'}, 'initial.frame'),
+    ({'initial.rate_frame': 'body'}, 'initial.rate_frame'),
+    ({'initial.quaternion': [0.0, 0.0, 0.0, 0.0]}, 'initial.quaternion'),
+    ({'integrator.method': 'euler'}, 'integrator.method'),
+    ({'orbit.altitude': 5}, 'orbit.altitude'),
+    ({'publish_rate': -1.0}, 'publish_rate'),
+])
+def test_invalid_parameters_refuse_to_start(ros, override, param):
+    """Each invalid parameter class raises ConfigError naming the parameter."""
+    params = dict(BASE)
+    params.update(override)
+    with pytest.raises(cfg.ConfigError) as e:
+        AttitudeSimNode(parameter_overrides=[Parameter(k, value=v) for k, v in params.items()])
+    assert e.value.name == param
+    assert f"'{param}'" in str(e.value) and '\n' not in str(e.value)
+
+
+def test_missing_inertia_is_an_error_not_a_default(ros):
+    """No silent physical default: a node without inertia refuses to start."""
+    with pytest.raises(cfg.ConfigError, match='inertia'):
+        AttitudeSimNode(parameter_overrides=[Parameter('rate_factor', value=0.0)])
+
+
+def test_lvlh_initial_rate_holds_lvlh(ros):
+    """initial.rate_frame lvlh with zero rate: omega^{B/N} = -n a2 and H along the normal."""
+    h = Harness(gravity_gradient=False)
+    try:
+        n = h.node.config.orbit.rate
+        assert h.node.sim.y[4:7] == pytest.approx([0.0, -n, 0.0], abs=1e-15)
+        H = invariants.angular_momentum_N(h.node.sim.model, h.node.sim.y)
+        assert math.isclose(invariants.norm3(H), (100.0 - 0.05) * n, rel_tol=1e-12)
+    finally:
+        h.close()
