@@ -17,6 +17,7 @@ as a flight computer would be configured.
 
 import math
 import sys
+import time
 
 from attitude_sim.kinematics import quaternion as quat
 from attitude_sim.orbit.circular import CircularOrbit
@@ -58,6 +59,7 @@ class ExampleController(Node):
         self._rate = None
         self._att = None
         self._done_stamp = None
+        self._done_wall = 0.0
         self.commands = 0
         self.last_error_deg = float('nan')
         qos = QoSProfile(depth=10)
@@ -84,10 +86,13 @@ class ExampleController(Node):
         self._try_command()
 
     def _try_command(self):
-        if self._rate is None or self._att is None or self._rate[0] != self._att[0] or \
-                self._att[0] == self._done_stamp:
+        if self._rate is None or self._att is None or self._rate[0] != self._att[0]:
             return
+        now = time.monotonic()
+        if self._att[0] == self._done_stamp and now - self._done_wall < 0.5:
+            return  # answered already; a repeat after 0.5 s is a lockstep heartbeat
         self._done_stamp = self._att[0]
+        self._done_wall = now
         self.omega = self._rate[1]
         q_AB = self._att[1]
         self.last_error_deg = math.degrees(quat.angle_between(q_AB, quat.IDENTITY))

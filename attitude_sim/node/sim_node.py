@@ -38,6 +38,8 @@ _TYPES = {
     'string[]': (ParameterType.PARAMETER_STRING_ARRAY, Parameter.Type.STRING_ARRAY),
 }
 
+LOCKSTEP_HEARTBEAT = 1.0
+"""Wall seconds without a command after which a lockstep node republishes its last sample."""
 STATE_QOS = QoSProfile(depth=10)
 """State topics: reliable, volatile, keep last 10."""
 COMMAND_QOS = QoSProfile(depth=10, reliability=qos_profile_sensor_data.reliability,
@@ -96,6 +98,7 @@ class AttitudeSimNode(Node):
         self.published = 0
         self.finished = False
         self.recorder = None
+        self._last_publish = time.monotonic()
         self._pubs = {name: self.create_publisher(t, name, STATE_QOS)
                       for name, t in msgs.STATE_TOPICS.items()}
         self._clock_pub = (self.create_publisher(Clock, '/clock', STATE_QOS)
@@ -196,6 +199,11 @@ class AttitudeSimNode(Node):
             while self.pending_steps > 0 and not self.finished:
                 self.pending_steps -= 1
                 self._advance()
+            idle = time.monotonic() - self._last_publish
+            if self.config.lockstep and idle > LOCKSTEP_HEARTBEAT:
+                # nobody answered the last sample (a controller that joined late, a lost
+                # message): publish it again, same stamp, so that the loop can start
+                self.publish_sample()
             return 0.1
         if self.rate_factor <= 0.0:
             self._advance()
@@ -230,6 +238,7 @@ class AttitudeSimNode(Node):
         if self.recorder is not None:
             self.recorder.record_state(out, s.t)
         self.published += 1
+        self._last_publish = time.monotonic()
         return s
 
     # --- diagnostics ---------------------------------------------------------------------

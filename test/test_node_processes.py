@@ -1,0 +1,192 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""Cross-process tests: the node started from the command line, the test as a client."""
+
+import math
+import os
+import pathlib
+import signal
+import subprocess
+import sys
+import time
+
+from attitude_sim.kinematics import quaternion as quat
+from geometry_msgs.msg import QuaternionStamped
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import QoSProfile
+from std_msgs.msg import Float64MultiArray
+
+pytestmark = pytest.mark.ros
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+SCENARIOS = ROOT / 'config' / 'scenarios'
+DEFAULTS = ROOT / 'config' / 'attitude_sim.yaml'
+
+
+def node_cmd(*params, params_file=DEFAULTS, ns=None):
+    """Command line of attitude_sim_node with a params file and -p overrides."""
+    cmd = [sys.executable, '-m', 'attitude_sim.node.sim_node', '--ros-args',
+           '--params-file', str(params_file)]
+    for p in params:
+        cmd += ['-p', p]
+    if ns:
+        cmd += ['-r', f'__ns:={ns}']
+    return cmd
+
+
+def start(cmd):
+    """Start a process with the test's environment (its DDS domain, localhost only)."""
+    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=dict(os.environ, PYTHONUNBUFFERED='1'))
+
+
+@pytest.fixture
+def ros():
+    """Init and shut down rclpy around each test."""
+    rclpy.init()
+    yield
+    rclpy.shutdown()
+
+
+@pytest.mark.parametrize('param,rule', [
+    ('inertia:=[1.0,0.0,0.0,0.0,1.0,0.0,0.0,0.0,3.0]', 'triangle inequality'),
+    ('inertia:=[1.0,0.1,0.0,0.0,1.0,0.0,0.0,0.0,1.0]', 'symmetric'),
+    ('wheels.spin_inertia:=[0.05,0.05]', 'one value per wheel'),
+    ('integrator.dt:=0.0', 'integrator.dt'),
+    ('initial.frame:=body', "'lvlh' or 'eci'"),
+    ('orbit.altitude:=500000', 'double'),
+])
+def test_invalid_parameters_exit_nonzero_with_one_line(param, rule):
+    """The node exits non-zero at start with one line naming the parameter, no traceback."""
+    p = subprocess.run(node_cmd(param), capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2
+    lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1, p.stderr
+    assert 'Traceback' not in p.stderr
+    name = param.split(':=')[0]
+    assert f"'{name}'" in lines[0] and rule in lines[0]
+
+
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
+def test_signals_stop_cleanly_exit_zero(ros, sig):
+    """SIGINT and SIGTERM: exit code 0 once the node is running."""
+    proc = start(node_cmd('rate_factor:=1.0'))
+    node = rclpy.create_node('sig_probe')
+    got = []
+    node.create_subscription(QuaternionStamped, 'attitude', got.append, 10)
+    ex = SingleThreadedExecutor()
+    ex.add_node(node)
+    t0 = time.monotonic()
+    while len(got) < 5 and time.monotonic() - t0 < 30:
+        ex.spin_once(timeout_sec=0.1)
+    assert got, 'the node never published'
+    proc.send_signal(sig)
+    out, err = proc.communicate(timeout=30)
+    assert proc.returncode == 0, err
+    node.destroy_node()
+
+
+def test_stop_after_exits_zero_from_command_line():
+    """A plain run with stop_after ends by itself with exit 0."""
+    p = subprocess.run(node_cmd('rate_factor:=0.0', 'stop_after:=30.0'), capture_output=True,
+                       text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+
+
+def test_client_drives_wheels_across_processes(ros):
+    """A separate process sees the wheel momentum ramp at the commanded torque (lockstep)."""
+    proc = start(node_cmd('lockstep:=true', 'rate_factor:=0.0'))
+    try:
+        node = rclpy.create_node('client')
+        h = []
+        node.create_subscription(Float64MultiArray, 'wheel_momentum', h.append, 100)
+        pub = node.create_publisher(Float64MultiArray, 'wheel_torque_cmd', 10)
+        ex = SingleThreadedExecutor()
+        ex.add_node(node)
+        t0 = time.monotonic()
+        while (pub.get_subscription_count() == 0 or not h) and time.monotonic() - t0 < 30:
+            ex.spin_once(timeout_sec=0.1)
+        for k in range(20):
+            n = len(h)
+            pub.publish(Float64MultiArray(data=[0.1, 0.0, -0.05]))
+            while len(h) == n and time.monotonic() - t0 < 60:
+                ex.spin_once(timeout_sec=0.05)
+        # 20 lockstep periods of 0.1 s at 0.1 N m: h = 0.2 N m s (plus any heartbeat repeats)
+        assert h[-1].data[0] == pytest.approx(0.2, abs=1e-12)
+        assert h[-1].data[2] == pytest.approx(-0.1, abs=1e-12)
+        node.destroy_node()
+    finally:
+        proc.send_signal(signal.SIGINT)
+        proc.communicate(timeout=30)
+    assert proc.returncode == 0
+
+
+def test_two_namespaces_no_crosstalk(ros):
+    """Two nodes in /sc1 and /sc2: commands to one leave the other's wheels idle."""
+    procs = [start(node_cmd('lockstep:=true', 'rate_factor:=0.0', ns=ns))
+             for ns in ('/sc1', '/sc2')]
+    try:
+        node = rclpy.create_node('client')
+        h = {ns: [] for ns in ('sc1', 'sc2')}
+        for ns in h:
+            node.create_subscription(Float64MultiArray, f'/{ns}/wheel_momentum',
+                                     h[ns].append, 100)
+        pubs = {ns: node.create_publisher(Float64MultiArray, f'/{ns}/wheel_torque_cmd', 10)
+                for ns in h}
+        ex = SingleThreadedExecutor()
+        ex.add_node(node)
+        t0 = time.monotonic()
+        while (any(p.get_subscription_count() == 0 for p in pubs.values())
+               or not all(h.values())) and time.monotonic() - t0 < 30:
+            ex.spin_once(timeout_sec=0.1)
+        for k in range(5):
+            n1, n2 = len(h['sc1']), len(h['sc2'])
+            pubs['sc1'].publish(Float64MultiArray(data=[0.1, 0.0, 0.0]))
+            pubs['sc2'].publish(Float64MultiArray(data=[0.0, 0.0, 0.0]))
+            while (len(h['sc1']) == n1 or len(h['sc2']) == n2) and time.monotonic() - t0 < 60:
+                ex.spin_once(timeout_sec=0.05)
+        assert h['sc1'][-1].data[0] == pytest.approx(0.05, abs=1e-12)
+        assert h['sc2'][-1].data[0] == 0.0
+        node.destroy_node()
+    finally:
+        for p in procs:
+            p.send_signal(signal.SIGINT)
+            p.communicate(timeout=30)
+
+
+def test_closed_loop_example_controller_from_20_degrees(ros):
+    """The example controller brings a 20 deg error below 0.1 deg and holds it (lockstep)."""
+    q0 = quat.from_axis_angle((1.0, 1.0, 0.5), math.radians(20.0))
+    sim = start(node_cmd('lockstep:=true', 'rate_factor:=0.0', 'stop_after:=900.0',
+                         'publish_rate:=2.0', 'initial.quaternion:=[%r,%r,%r,%r]' % q0,
+                         params_file=SCENARIOS / 'leo_gyrostat.yaml'))
+    ctl = start([sys.executable, '-m', 'attitude_sim.node.example_controller', '--ros-args',
+                 '-p', 'inertia:=[100.0,0.0,0.0,0.0,120.0,0.0,0.0,0.0,80.0]'])
+    try:
+        node = rclpy.create_node('observer')
+        err = []
+
+        def on_att(m):
+            q = (m.quaternion.x, m.quaternion.y, m.quaternion.z, m.quaternion.w)
+            t = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
+            err.append((t, math.degrees(quat.angle_between(q, quat.IDENTITY))))
+
+        node.create_subscription(QuaternionStamped, 'attitude', on_att, QoSProfile(depth=1000))
+        ex = SingleThreadedExecutor()
+        ex.add_node(node)
+        t0 = time.monotonic()
+        while sim.poll() is None and time.monotonic() - t0 < 300:
+            ex.spin_once(timeout_sec=0.1)
+        assert sim.returncode == 0
+        assert err and err[-1][0] == pytest.approx(900.0)
+        assert max(e for t, e in err if t < 5.0) > 19.0
+        late = [e for t, e in err if t >= 400.0]
+        assert late and max(late) < 0.1
+        node.destroy_node()
+    finally:
+        for p in (sim, ctl):
+            if p.poll() is None:
+                p.send_signal(signal.SIGINT)
+            p.communicate(timeout=30)
