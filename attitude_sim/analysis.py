@@ -137,3 +137,43 @@ def lvlh_linearization(model, orbit, state_extra=(), tau=None, eps=1e-6, dt=None
         dx[j] = eps if j < 3 else eps * n
         phi[:, j] = (propagate(dx) - propagate(-dx)) / (2.0 * dx[j])
     return np.log(np.linalg.eigvals(phi).astype(complex)) / tau
+
+
+def dominant_frequencies(t, x, k=2, min_separation=None):
+    """
+    Return the ``k`` strongest angular frequencies (rad/s, ascending) of a sampled series.
+
+    Peaks of a zero-padded Hann-windowed FFT (at least ``min_separation`` rad/s apart, default
+    four bins of the unpadded transform), refined jointly by a least-squares fit of
+    ``c + sum_j a_j sin(w_j t) + b_j cos(w_j t)``.
+    """
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float) - np.mean(x)
+    dt = t[1] - t[0]
+    npad = 8 * len(x)
+    spec = np.abs(np.fft.rfft(x * np.hanning(len(x)), npad))
+    w = 2.0 * np.pi * np.fft.rfftfreq(npad, dt)
+    sep = 4.0 * 2.0 * np.pi / (len(x) * dt) if min_separation is None else min_separation
+    peaks = [i for i in range(1, len(spec) - 1) if spec[i] >= spec[i - 1] and
+             spec[i] >= spec[i + 1]]
+    peaks.sort(key=lambda i: -spec[i])
+    chosen = []
+    for i in peaks:
+        if all(abs(w[i] - w[j]) >= sep for j in chosen):
+            chosen.append(i)
+        if len(chosen) == k:
+            break
+    guess = [w[i] for i in chosen]
+
+    def resid(p):
+        out = np.full(t.shape, p[0])
+        for j in range(len(guess)):
+            wj, a, b = p[1 + 3 * j: 4 + 3 * j]
+            out = out + a * np.sin(wj * t) + b * np.cos(wj * t)
+        return out - x
+
+    p0 = [0.0]
+    for g in guess:
+        p0 += [g, np.std(x), 0.0]
+    sol = optimize.least_squares(resid, p0, x_scale='jac')
+    return sorted(abs(sol.x[1 + 3 * j]) for j in range(len(guess)))

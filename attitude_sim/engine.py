@@ -84,6 +84,7 @@ class Simulator:
         self._wheels_driven = False
         self.y = self.initial_state(0.0)
         self._inv0 = self._invariant_value()
+        self._inv_scale = self._invariant_scale()
 
     @property
     def t(self):
@@ -125,6 +126,7 @@ class Simulator:
         self._externally_driven = any(self.config.body_torque)
         self._wheels_driven = False
         self._inv0 = self._invariant_value()
+        self._inv_scale = self._invariant_scale()
 
     # --- commands ------------------------------------------------------------------------
 
@@ -204,6 +206,11 @@ class Simulator:
             return invariants.jacobi_energy(self.model, self.orbit, self.t, self.y)
         return invariants.angular_momentum_N(self.model, self.y)
 
+    def _invariant_scale(self):
+        if self.kind == 'gyrostat' and self.model.gravity_gradient:
+            return invariants.jacobi_energy_scale(self.model, self.orbit, self.t, self.y)
+        return invariants.norm3(self._inv0)
+
     def invariant_drift(self):
         """Relative drift of the conserved quantity since start/reset (NaN if none holds)."""
         name = self.invariant_name()
@@ -212,10 +219,9 @@ class Simulator:
         v = self._invariant_value()
         if name == 'angular_momentum':
             d = math.sqrt(sum((a - b) ** 2 for a, b in zip(v, self._inv0)))
-            s = invariants.norm3(self._inv0)
         else:
             d = abs(v - self._inv0)
-            s = abs(self._inv0) if self._inv0 != 0.0 else 1.0
+        s = self._inv_scale
         return d / s if s > 0.0 else d
 
     def sample(self):

@@ -33,3 +33,19 @@ def jacobi_energy(model, orbit, t, y):
 def norm3(v):
     """Euclidean norm of a 3-vector."""
     return math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+
+
+def jacobi_energy_scale(model, orbit, t, y):
+    """
+    Scale for the relative drift of the Jacobi energy: ``T_body + |V| + |n a2.H|``, J.
+
+    ``T_body = 1/2 w.J'w`` leaves out the idle wheels' spin energy sum h^2/2Js, which is
+    constant by itself and would otherwise dilute the drift by orders of magnitude.
+    """
+    w = y[4:7]
+    jr = model.J_rate
+    t_body = 0.5 * sum(w[i] * jr[i][k] * w[k] for i in range(3) for k in range(3))
+    _, a2_N, _ = orbit.lvlh_axes(t)
+    h_N = angular_momentum_N(model, y)
+    return (t_body + abs(model.potential_energy(t, y))
+            + orbit.rate * abs(sum(a * b for a, b in zip(a2_N, h_N))))

@@ -127,9 +127,14 @@ def from_axis_angle(axis, angle):
 
 
 def angle_between(p, q):
-    """Rotation angle (rad, in [0, pi]) of ``p^-1 q``; insensitive to the sign of either."""
-    d = abs(p[0] * q[0] + p[1] * q[1] + p[2] * q[2] + p[3] * q[3]) / (norm(p) * norm(q))
-    return 2.0 * math.acos(min(1.0, d))
+    """
+    Rotation angle (rad, in [0, pi]) of ``p^-1 q``; insensitive to the sign of either.
+
+    Computed as ``2 atan2(|v|, |w|)`` of the relative quaternion, accurate to rounding also
+    for tiny angles (an ``acos`` of the dot product loses half the digits there).
+    """
+    x, y, z, w = multiply(conjugate(p), q)
+    return 2.0 * math.atan2(math.sqrt(x * x + y * y + z * z), abs(w))
 
 
 def derivative(q_NB, omega_BN_B):

@@ -16,6 +16,7 @@ import time
 from attitude_sim import config as cfg
 from attitude_sim.engine import CommandRejected, Simulator
 from attitude_sim.node import messages as msgs
+from attitude_sim.recording import bag as bagmod
 from geometry_msgs.msg import Vector3Stamped
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
 from rcl_interfaces.msg import SetParametersResult
@@ -112,6 +113,8 @@ class AttitudeSimNode(Node):
         self.create_service(SetBool, '~/pause', self._on_pause)
         self.create_service(Trigger, '~/step', self._on_step)
         self.add_on_set_parameters_callback(self._on_set_parameters)
+        if self.config.record_path:
+            self.recorder = _NodeRecorder(self)
         self._diag_timer = self.create_timer(1.0, self.publish_diagnostics)
         self._anchor()
         self._rtf_window = (time.monotonic(), 0.0)
@@ -120,32 +123,36 @@ class AttitudeSimNode(Node):
 
     # --- callbacks -----------------------------------------------------------------------
 
-    def _reject(self, what, err):
+    def _reject(self, what, err, msg):
+        self._record_command(what, msg, True)
         self.rejected_commands += 1
         self.get_logger().warning(f'rejected {what}: {err} ({self.rejected_commands} so far)',
                                   throttle_duration_sec=1.0)
 
     def _on_wheel_cmd(self, msg):
         self.received_commands += 1
-        if self.recorder is not None:
-            self.recorder.record_command('wheel_torque_cmd', msg, self.sim.t)
         try:
             self.sim.set_wheel_command(msg.data)
         except CommandRejected as e:
-            self._reject('wheel_torque_cmd', e)
+            self._reject('wheel_torque_cmd', e, msg)
             return
+        self._record_command('wheel_torque_cmd', msg, False)
         if self.config.lockstep:
             self.pending_steps += 1
 
     def _on_body_cmd(self, msg):
         self.received_commands += 1
-        if self.recorder is not None:
-            self.recorder.record_command('body_torque_cmd', msg, self.sim.t)
         v = msg.vector
         try:
             self.sim.set_body_torque_command((v.x, v.y, v.z))
         except CommandRejected as e:
-            self._reject('body_torque_cmd', e)
+            self._reject('body_torque_cmd', e, msg)
+            return
+        self._record_command('body_torque_cmd', msg, False)
+
+    def _record_command(self, name, msg, rejected):
+        if self.recorder is not None:
+            self.recorder.record_command(name, msg, self.sim.t, rejected)
 
     def _on_reset(self, request, response):
         self.sim.reset()
@@ -278,10 +285,17 @@ class AttitudeSimNode(Node):
     def run(self, executor):
         """Spin until stop_after, shutdown or a signal; progress logged once a wall second."""
         last_log = time.monotonic()
+        last_spin = 0.0
         while rclpy.ok() and not self.finished:
             wait = self.update()
-            executor.spin_once(timeout_sec=min(wait, 0.1))
             now = time.monotonic()
+            # as fast as possible, events are processed every 2 ms of wall time: an rclpy
+            # spin_once costs more than a publish period of simulation
+            if wait > 0.0 or now - last_spin >= 0.002:
+                executor.spin_once(timeout_sec=min(wait, 0.1))
+                last_spin = time.monotonic()
+            if self.recorder is not None:
+                self.recorder.maybe_flush()
             if now - last_log >= 1.0:
                 last_log = now
                 self._log_progress()
@@ -297,6 +311,44 @@ class AttitudeSimNode(Node):
         if self.recorder is not None:
             self.recorder.close()
             self.recorder = None
+
+
+class _NodeRecorder:
+    """Adapter from the node's topics to a bag: resolved names, QoS, sim-time stamps."""
+
+    def __init__(self, node):
+        try:
+            self.bag = bagmod.BagRecorder(
+                node.config.record_path,
+                custom_data={'scenario': node.config.scenario,
+                             'package': 'attitude_sim'},
+                metadata=bagmod.parameters_metadata(node.param_values, node.config.scenario,
+                                                    node.get_fully_qualified_name()))
+        except bagmod.BagError as e:
+            raise cfg.ConfigError('record.path', str(e)) from None
+        self.names = {name: pub.topic_name for name, pub in node._pubs.items()}
+        self.names['/diagnostics'] = '/diagnostics'
+        self.names['/clock'] = '/clock'
+        ns = node.get_namespace().rstrip('/')
+        self.names['wheel_torque_cmd'] = f'{ns}/wheel_torque_cmd'
+        self.names['body_torque_cmd'] = f'{ns}/body_torque_cmd'
+        self.state_qos = bagmod.qos_dict('reliable', STATE_QOS.depth)
+        self.cmd_qos = bagmod.qos_dict('best_effort', COMMAND_QOS.depth)
+
+    def record_state(self, out, t):
+        ns = msgs.stamp_ns(t)
+        for name, m in out.items():
+            self.bag.write(self.names[name], m, ns, self.state_qos)
+
+    def record_command(self, name, msg, t, rejected):
+        topic = self.names[name] + ('/rejected' if rejected else '')
+        self.bag.write(topic, msg, msgs.stamp_ns(t), self.cmd_qos)
+
+    def maybe_flush(self):
+        self.bag.maybe_flush()
+
+    def close(self):
+        self.bag.close()
 
 
 def main(args=None):

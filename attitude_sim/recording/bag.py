@@ -1,0 +1,171 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Write a rosbag2 (Jazzy) bag directory with the ``mcap`` library.
+
+``<name>_0.mcap`` plus ``metadata.yaml`` (version 9), as ``ros2 bag record -s mcap`` leaves it.
+
+MCAP: profile ``ros2``, schemas ``ros2msg`` (complete concatenated definitions), messages
+``cdr`` (``rclpy.serialization.serialize_message``), chunked and indexed. log_time =
+publish_time = simulated time in ns. The open chunk is closed and written out at least once a
+wall second (and whenever it exceeds ``chunk_size``), and ``metadata.yaml`` is rewritten then,
+so that a killed process leaves a file readable up to its last second.
+"""
+
+import json
+import os
+import time
+
+from attitude_sim.recording import msgdefs
+from mcap.writer import CompressionType, Writer
+from rclpy.serialization import serialize_message
+import yaml
+
+ROS_DISTRO = 'jazzy'
+_INFINITE = {'sec': 9223372036, 'nsec': 854775807}
+
+
+def qos_dict(reliability='reliable', depth=10, durability='volatile'):
+    """One rosbag2 v9 offered-QoS profile as a dict."""
+    return {'history': 'keep_last', 'depth': depth, 'reliability': reliability,
+            'durability': durability, 'deadline': dict(_INFINITE),
+            'lifespan': dict(_INFINITE), 'liveliness': 'automatic',
+            'liveliness_lease_duration': dict(_INFINITE),
+            'avoid_ros_namespace_conventions': False}
+
+
+class _NoAliases(yaml.SafeDumper):
+    """YAML without anchors/aliases (each QoS profile written out in full, as rosbag2 does)."""
+
+    def ignore_aliases(self, data):
+        return True
+
+
+class BagError(RuntimeError):
+    """The bag cannot be created (path exists, not writable, ...)."""
+
+
+class BagRecorder:
+    """Write messages to a new bag directory; ``close()`` finishes and indexes it."""
+
+    def __init__(self, path, custom_data=None, metadata=None, chunk_size=1 << 20,
+                 flush_period=1.0):
+        self.path = os.path.abspath(path)
+        if os.path.exists(self.path) and os.listdir(self.path):
+            raise BagError(f'{self.path} exists and is not empty (rosbag2 will not overwrite)')
+        try:
+            os.makedirs(self.path, exist_ok=True)
+            self.file_name = os.path.basename(self.path.rstrip('/')) + '_0.mcap'
+            self._stream = open(os.path.join(self.path, self.file_name), 'wb')
+        except OSError as e:
+            raise BagError(f'cannot create {self.path}: {e}') from None
+        self._writer = Writer(self._stream, chunk_size=chunk_size,
+                              compression=CompressionType.NONE)
+        from attitude_sim import __version__
+        self._writer.start(profile='ros2', library=f'attitude_sim {__version__}')
+        self._writer.add_metadata('ROS_DISTRO', {'ROS_DISTRO': ROS_DISTRO})
+        for name, data in (metadata or {}).items():
+            self._writer.add_metadata(name, {k: str(v) for k, v in data.items()})
+        self.custom_data = {k: str(v) for k, v in (custom_data or {}).items()}
+        self._schemas = {}
+        self._channels = {}
+        self._topics = {}
+        self.counts = {}
+        self.start_ns = None
+        self.end_ns = None
+        self.flush_period = flush_period
+        self._last_flush = time.monotonic()
+        self.closed = False
+        self._write_metadata_yaml()
+
+    def channel(self, topic, msg_class, qos=None):
+        """Register (once) and return the channel id of a topic."""
+        cid = self._channels.get(topic)
+        if cid is not None:
+            return cid
+        tname = msgdefs.type_name(msg_class)
+        sid = self._schemas.get(tname)
+        if sid is None:
+            sid = self._writer.register_schema(
+                name=tname, encoding='ros2msg',
+                data=msgdefs.full_definition(tname).encode('utf-8'))
+            self._schemas[tname] = sid
+        qos = qos or qos_dict()
+        cid = self._writer.register_channel(
+            topic=topic, message_encoding='cdr', schema_id=sid,
+            metadata={'offered_qos_profiles': yaml.safe_dump([qos], sort_keys=False).strip()})
+        self._channels[topic] = cid
+        self._topics[topic] = (tname, qos)
+        self.counts[topic] = 0
+        return cid
+
+    def write(self, topic, msg, t_ns, qos=None):
+        """Append one message at simulated time ``t_ns`` (log = publish time)."""
+        cid = self.channel(topic, type(msg), qos)
+        self._writer.add_message(channel_id=cid, log_time=t_ns, publish_time=t_ns,
+                                 data=serialize_message(msg), sequence=self.counts[topic])
+        self.counts[topic] += 1
+        if self.start_ns is None or t_ns < self.start_ns:
+            self.start_ns = t_ns
+        if self.end_ns is None or t_ns > self.end_ns:
+            self.end_ns = t_ns
+        self.maybe_flush()
+
+    def maybe_flush(self):
+        """Flush if the last flush is ``flush_period`` wall seconds old."""
+        now = time.monotonic()
+        if now - self._last_flush >= self.flush_period:
+            self.flush(now)
+
+    def flush(self, now=None):
+        """Write out the open chunk and refresh metadata.yaml (bounded loss on a crash)."""
+        self._writer.flush()
+        self._write_metadata_yaml()
+        self._last_flush = time.monotonic() if now is None else now
+
+    def _write_metadata_yaml(self):
+        start = self.start_ns or 0
+        duration = (self.end_ns - start) if self.end_ns is not None else 0
+        total = sum(self.counts.values())
+        info = {
+            'version': 9,
+            'storage_identifier': 'mcap',
+            'duration': {'nanoseconds': duration},
+            'starting_time': {'nanoseconds_since_epoch': start},
+            'message_count': total,
+            'topics_with_message_count': [
+                {'topic_metadata': {'name': topic, 'type': tname, 'serialization_format': 'cdr',
+                                    'offered_qos_profiles': [qos],
+                                    'type_description_hash': ''},
+                 'message_count': self.counts[topic]}
+                for topic, (tname, qos) in self._topics.items()],
+            'compression_format': '',
+            'compression_mode': '',
+            'relative_file_paths': [self.file_name],
+            'files': [{'path': self.file_name, 'starting_time': {'nanoseconds_since_epoch': start},
+                       'duration': {'nanoseconds': duration}, 'message_count': total}],
+            'custom_data': self.custom_data,
+            'ros_distro': ROS_DISTRO,
+        }
+        tmp = os.path.join(self.path, 'metadata.yaml.tmp')
+        with open(tmp, 'w', encoding='utf-8') as f:
+            yaml.dump({'rosbag2_bagfile_information': info}, f, Dumper=_NoAliases,
+                      sort_keys=False)
+        os.replace(tmp, os.path.join(self.path, 'metadata.yaml'))
+
+    def close(self):
+        """Finish the MCAP (summary, indexes) and write the final metadata.yaml."""
+        if self.closed:
+            return
+        self.closed = True
+        self._writer.finish()
+        self._stream.close()
+        self._write_metadata_yaml()
+
+
+def parameters_metadata(values, scenario, node_name):
+    """Return the MCAP metadata of a run: package version, scenario, parameters (JSON)."""
+    from attitude_sim import __version__
+    return {'attitude_sim': {'package_version': __version__, 'scenario': scenario,
+                             'node': node_name,
+                             'parameters': json.dumps(values, sort_keys=True)}}
