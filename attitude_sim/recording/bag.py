@@ -16,7 +16,7 @@ import json
 import os
 import time
 
-from attitude_sim.recording import msgdefs
+from attitude_sim.recording import cdr, msgdefs
 from mcap.writer import CompressionType, Writer
 from rclpy.serialization import serialize_message
 import yaml
@@ -103,7 +103,8 @@ class BagRecorder:
         """Append one message at simulated time ``t_ns`` (log = publish time)."""
         cid = self.channel(topic, type(msg), qos)
         self._writer.add_message(channel_id=cid, log_time=t_ns, publish_time=t_ns,
-                                 data=serialize_message(msg), sequence=self.counts[topic])
+                                 data=cdr.exact(serialize_message(msg), msg),
+                                 sequence=self.counts[topic])
         self.counts[topic] += 1
         if self.start_ns is None or t_ns < self.start_ns:
             self.start_ns = t_ns
