@@ -1,39 +1,59 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
-"""`make demo`: a core-only run of the LEO gyrostat printing its invariants (no ROS needed)."""
+"""
+``make demo``: the main job, a recorded and checked simulation.
 
+Runs ``attitude_sim_node`` on ``config/scenarios/leo_gyrostat.yaml`` as fast as possible with
+recording (one orbit of a 3-wheel gyrostat with gravity gradient), then ``attitude_sim_check``
+with ``--report``, and prints the book table and where the report is.
+"""
+
+import argparse
+import os
+import pathlib
+import shutil
+import subprocess
 import sys
 import time
 
-from attitude_sim.dynamics import integrators, invariants, models
-from attitude_sim.kinematics import euler
-from attitude_sim.kinematics import quaternion as quat
-from attitude_sim.orbit.circular import CircularOrbit
+from attitude_sim.recording import checker
+
+
+def scenario_file(name):
+    """Path of a scenario file: the source tree's config/ or the installed share/."""
+    here = pathlib.Path(__file__).resolve().parents[1] / 'config' / 'scenarios' / f'{name}.yaml'
+    if here.exists():
+        return here
+    installed = pathlib.Path(sys.prefix) / 'share' / 'attitude_sim' / 'config' / 'scenarios'
+    return installed / f'{name}.yaml'
 
 
 def main(argv=None):
-    """Simulate one orbit of a 3-wheel gyrostat with gravity gradient; print invariants."""
-    orbit = CircularOrbit.from_altitude(500e3)
-    J_B = [[120.0, 0.0, 0.0], [0.0, 100.0, 0.0], [0.0, 0.0, 80.0]]
-    wheels = [models.Wheel(a, 0.05) for a in ((1.0, 0, 0), (0, 1.0, 0), (0, 0, 1.0))]
-    model = models.Gyrostat(J_B, wheels, orbit=orbit, gravity_gradient=True)
-    q_AB = euler.quaternion_from_euler((1, 2, 3), (0.02, -0.01, 0.03))
-    q_NB = quat.multiply(orbit.q_NA(0.0), q_AB)
-    w = [a + b for a, b in zip(quat.rotate_inverse(q_AB, orbit.omega_AN_A()), (1e-4, 0, -1e-4))]
-    y = model.initial_state(q_NB, w, h=(0.0, -2.0, 0.0))
-    e0 = invariants.jacobi_energy(model, orbit, 0.0, y)
-    dt, steps = 0.1, int(orbit.period / 0.1)
-    wall = time.perf_counter()
-    t, y = integrators.rk4(model.rhs, 0.0, y, dt, steps)
-    wall = time.perf_counter() - wall
-    e1 = invariants.jacobi_energy(model, orbit, t, y)
-    q_AB = quat.multiply(quat.conjugate(orbit.q_NA(t)), y[:4])
-    print(f'simulated {t:.1f} s ({steps} RK4 steps) in {wall:.2f} s wall: '
-          f'{steps / wall:.0f} steps/s, {wall / steps * 1e6:.1f} us/step')
-    print('roll/pitch/yaw at the end (rad):', [round(a, 6) for a in euler.roll_pitch_yaw(q_AB)])
-    print(f'Jacobi energy E = T + V + n a2.H: start {e0:.15e} J, end {e1:.15e} J, '
-          f'relative drift {abs(e1 - e0) / abs(e0):.3e}')
-    return 0
+    """Run the demo; exit code is the checker's."""
+    ap = argparse.ArgumentParser(prog='attitude_sim_demo', description=__doc__.split('\n')[1])
+    ap.add_argument('--scenario', default='leo_gyrostat')
+    ap.add_argument('--out', default='demo_output', help='output directory (replaced)')
+    args = ap.parse_args(argv)
+    out = pathlib.Path(args.out).resolve()
+    bag = out / args.scenario
+    if out.exists():
+        shutil.rmtree(out)
+    out.mkdir(parents=True)
+    params = scenario_file(args.scenario)
+    cmd = [sys.executable, '-m', 'attitude_sim.node.sim_node', '--ros-args', '--params-file',
+           str(params), '-p', f'record.path:={bag}']
+    print(f'running {args.scenario} as fast as possible, recording to {bag}', flush=True)
+    env = dict(os.environ)
+    env.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    t0 = time.monotonic()
+    rc = subprocess.call(cmd, env=env)
+    wall = time.monotonic() - t0
+    if rc != 0:
+        print(f'attitude_sim_node exited with {rc}', file=sys.stderr)
+        return rc
+    print(f'simulation finished in {wall:.1f} s of wall time; checking against the book',
+          flush=True)
+    return checker.main([str(bag), '--report', str(out / 'report')])
 
 
 if __name__ == '__main__':

@@ -10,7 +10,7 @@ node converts messages to the calls below and :class:`Sample` back to messages.
 from dataclasses import dataclass
 import math
 
-from attitude_sim.dynamics import integrators, invariants, models, torques
+from attitude_sim.dynamics import codegen, integrators, invariants, models, torques
 from attitude_sim.kinematics import euler
 from attitude_sim.kinematics import quaternion as quat
 
@@ -70,6 +70,8 @@ class Simulator:
             self.model = models.Gyrostat(_matrix(config.inertia), wheels, orbit=config.orbit,
                                          gravity_gradient=config.gravity_gradient)
         self.kind = kind
+        # the gyrostat's hot path: a fused RK4 step generated for this model (same results)
+        self._fast_step = codegen.make_rk4_step(self.model) if kind == 'gyrostat' else None
         self.n_wheels = len(config.wheels)
         self.wheel_names = tuple(w.name for w in config.wheels)
         self.steps = 0
@@ -175,7 +177,10 @@ class Simulator:
         """Advance by one RK4 integrator step with the held inputs."""
         dt = self.config.dt
         args = self._inputs(dt)
-        self.y = integrators.rk4_step(self.model.rhs, self.t, self.y, dt, args)
+        if self._fast_step is not None:
+            self.y = self._fast_step(self.t, self.y, dt, *args)
+        else:
+            self.y = integrators.rk4_step(self.model.rhs, self.t, self.y, dt, args)
         self.steps += 1
 
     def advance_period(self):

@@ -338,3 +338,22 @@ def test_dual_spinner_power_balance_and_momentum():
     _, y = integrators.rk4(d.rhs, 0.0, y, 0.01, 2000)
     h1 = np.array(invariants.angular_momentum_N(d, y))
     assert np.linalg.norm(h1 - h0) / np.linalg.norm(h0) < 1e-10
+
+
+@pytest.mark.parametrize('J,gg,n_wheels', [
+    (J_LEO, True, 3), (J_STABLE, True, 3), (np.diag([100.0, 120.0, 80.0]), True, 1),
+    (J_LEO, False, 0), (np.diag([3.0, 2.0, 1.0]), False, 2),
+])
+def test_generated_rk4_step_equals_generic(J, gg, n_wheels):
+    """The code-generated fused RK4 step reproduces rk4_step(model.rhs) to rounding (1e-15)."""
+    from attitude_sim.dynamics import codegen
+    model = models.Gyrostat(J, three_wheels()[:n_wheels], orbit=LEO, gravity_gradient=gg)
+    step = codegen.make_rk4_step(model)
+    y0 = model.initial_state(quat.normalize((0.1, 0.2, -0.3, 0.9)), (0.05, -0.03, 0.08),
+                             h=[0.5, -0.2, 0.3][:n_wheels])
+    u, tau = tuple([0.01, -0.02, 0.005][:n_wheels]), (0.001, 0.0, -0.002)
+    a, b = list(y0), list(y0)
+    for k in range(500):
+        a = step(k * 0.1, a, 0.1, u, tau)
+        b = integrators.rk4_step(model.rhs, k * 0.1, b, 0.1, (u, tau))
+    assert max(abs(x - y) for x, y in zip(a, b)) <= 1e-15 * max(1.0, max(abs(x) for x in b))

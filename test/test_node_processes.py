@@ -159,23 +159,29 @@ def test_two_namespaces_no_crosstalk(ros):
 def test_closed_loop_example_controller_from_20_degrees(ros):
     """The example controller brings a 20 deg error below 0.1 deg and holds it (lockstep)."""
     q0 = quat.from_axis_angle((1.0, 1.0, 0.5), math.radians(20.0))
+    node = rclpy.create_node('observer')
+    err = []
+
+    def on_att(m):
+        q = (m.quaternion.x, m.quaternion.y, m.quaternion.z, m.quaternion.w)
+        t = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
+        err.append((t, math.degrees(quat.angle_between(q, quat.IDENTITY))))
+
     sim = start(node_cmd('lockstep:=true', 'rate_factor:=0.0', 'stop_after:=900.0',
                          'publish_rate:=2.0', 'initial.quaternion:=[%r,%r,%r,%r]' % q0,
                          params_file=SCENARIOS / 'leo_gyrostat.yaml'))
-    ctl = start([sys.executable, '-m', 'attitude_sim.node.example_controller', '--ros-args',
-                 '-p', 'inertia:=[100.0,0.0,0.0,0.0,120.0,0.0,0.0,0.0,80.0]'])
+    ctl = None
     try:
-        node = rclpy.create_node('observer')
-        err = []
-
-        def on_att(m):
-            q = (m.quaternion.x, m.quaternion.y, m.quaternion.z, m.quaternion.w)
-            t = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
-            err.append((t, math.degrees(quat.angle_between(q, quat.IDENTITY))))
-
-        node.create_subscription(QuaternionStamped, 'attitude', on_att, QoSProfile(depth=1000))
+        # the controller starts once the observer has the t = 0 sample (the lockstep node
+        # republishes it every second until a command arrives)
         ex = SingleThreadedExecutor()
         ex.add_node(node)
+        node.create_subscription(QuaternionStamped, 'attitude', on_att, QoSProfile(depth=1000))
+        t0 = time.monotonic()
+        while not err and time.monotonic() - t0 < 60:
+            ex.spin_once(timeout_sec=0.1)
+        ctl = start([sys.executable, '-m', 'attitude_sim.node.example_controller',
+                     '--ros-args', '-p', 'inertia:=[100.0,0.0,0.0,0.0,120.0,0.0,0.0,0.0,80.0]'])
         t0 = time.monotonic()
         while sim.poll() is None and time.monotonic() - t0 < 300:
             ex.spin_once(timeout_sec=0.1)
@@ -187,6 +193,7 @@ def test_closed_loop_example_controller_from_20_degrees(ros):
         node.destroy_node()
     finally:
         for p in (sim, ctl):
-            if p.poll() is None:
-                p.send_signal(signal.SIGINT)
-            p.communicate(timeout=30)
+            if p is not None:
+                if p.poll() is None:
+                    p.send_signal(signal.SIGINT)
+                p.communicate(timeout=30)

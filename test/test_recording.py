@@ -11,9 +11,9 @@ import subprocess
 import sys
 import time
 
+from attitude_sim.node.sim_node import AttitudeSimNode
 from attitude_sim.recording import bag as bagmod
 from attitude_sim.recording import reader
-from attitude_sim.node.sim_node import AttitudeSimNode
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 import pytest
@@ -60,7 +60,7 @@ def run_check(path, *extra):
 
 @pytest.fixture(scope='module')
 def principal_bag(tmp_path_factory):
-    """A finished recording of principal_axes.yaml (60 s, 10 Hz)."""
+    """Record principal_axes.yaml for 60 s at 10 Hz (a finished bag)."""
     out = tmp_path_factory.mktemp('bags') / 'principal'
     run_node(SCENARIOS / 'principal_axes.yaml', out, 'stop_after:=60.0', 'publish_clock:=true')
     return out
@@ -120,7 +120,8 @@ def test_two_independent_readers_agree_message_for_message(principal_bag):
         rb = {}
         for con, ts, raw in rd.messages():
             rb.setdefault(con.topic, []).append((ts, rd.deserialize(raw, con.msgtype)))
-    assert set(dec) == set(rb) == set(ours.messages)
+    # channels without messages (commands never sent) are in the summary but yield nothing
+    assert set(dec) == set(rb) == {k for k, v in ours.messages.items() if v}
     for topic in ('/attitude_inertial', '/body_rate'):
         assert len(dec[topic]) == len(rb[topic]) == len(ours.messages[topic])
         for (t1, a), (t2, b), (t3, c) in zip(dec[topic], rb[topic], ours.messages[topic]):
@@ -218,7 +219,10 @@ def test_sigkill_leaves_a_file_readable_to_the_last_second(ros_init, tmp_path):
     cmd = [sys.executable, '-m', 'attitude_sim.node.sim_node', '--ros-args', '--params-file',
            str(ROOT / 'config' / 'attitude_sim.yaml'), '-p', f'rate_factor:={rate}',
            '-p', f'record.path:={out}']
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    # its own session, so that the kill takes the node and its writing process together: the
+    # harshest case (the writer alone would finish the file when the node's pipe closes)
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
     node = rclpy.create_node('kill_observer')
     seen = []
     from geometry_msgs.msg import QuaternionStamped
@@ -229,8 +233,9 @@ def test_sigkill_leaves_a_file_readable_to_the_last_second(ros_init, tmp_path):
     while (not seen or reader.stamp_s(seen[-1].header) < 60.0) and time.monotonic() - t0 < 60:
         ex.spin_once(timeout_sec=0.05)
     t_seen = reader.stamp_s(seen[-1].header)
-    proc.send_signal(signal.SIGKILL)
+    os.killpg(proc.pid, signal.SIGKILL)
     proc.wait(timeout=10)
+    time.sleep(0.5)
     node.destroy_node()
     rec = reader.read(str(out))
     assert not rec.complete

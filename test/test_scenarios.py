@@ -1,6 +1,6 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
-"""The scenario catalogue (SPEC 6): every file, run by the node and recorded, passes the checker."""
+"""The scenario catalogue (SPEC 6): each file, run by the node and recorded, passes the check."""
 
 import json
 import pathlib

@@ -17,6 +17,8 @@ from attitude_sim import config as cfg
 from attitude_sim.engine import CommandRejected, Simulator
 from attitude_sim.node import messages as msgs
 from attitude_sim.recording import bag as bagmod
+from attitude_sim.recording import cdr, msgdefs
+from attitude_sim.recording.writer_process import AsyncRecorder
 from geometry_msgs.msg import Vector3Stamped
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
 from rcl_interfaces.msg import SetParametersResult
@@ -27,6 +29,7 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import qos_profile_sensor_data, QoSProfile
+from rclpy.serialization import serialize_message
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import SetBool, Trigger
@@ -102,9 +105,10 @@ class AttitudeSimNode(Node):
         self._last_publish = time.monotonic()
         self._pubs = {name: self.create_publisher(t, name, STATE_QOS)
                       for name, t in msgs.STATE_TOPICS.items()}
-        self._clock_pub = (self.create_publisher(Clock, '/clock', STATE_QOS)
-                           if self.config.publish_clock else None)
-        self._diag_pub = self.create_publisher(msgs.DiagnosticArray, '/diagnostics', STATE_QOS)
+        if self.config.publish_clock:
+            self._pubs['/clock'] = self.create_publisher(Clock, '/clock', STATE_QOS)
+        self._pubs['/diagnostics'] = self.create_publisher(msgs.DiagnosticArray, '/diagnostics',
+                                                           STATE_QOS)
         self.create_subscription(Float64MultiArray, 'wheel_torque_cmd', self._on_wheel_cmd,
                                  COMMAND_QOS)
         self.create_subscription(Vector3Stamped, 'body_torque_cmd', self._on_body_cmd,
@@ -236,14 +240,9 @@ class AttitudeSimNode(Node):
         """Publish (and record) every state topic, and /clock, at the current time."""
         s = self.sim.sample()
         out = msgs.state_messages(s, self.sim.wheel_names)
-        for name, m in out.items():
-            self._pubs[name].publish(m)
-        if self._clock_pub is not None:
-            c = msgs.clock_message(s.t)
-            self._clock_pub.publish(c)
-            out['/clock'] = c
-        if self.recorder is not None:
-            self.recorder.record_state(out, s.t)
+        if '/clock' in self._pubs:
+            out['/clock'] = msgs.clock_message(s.t)
+        self._emit(out, s.t)
         self.published += 1
         self._last_publish = time.monotonic()
         return s
@@ -276,9 +275,19 @@ class AttitudeSimNode(Node):
                   ('paused', self.paused)]
         m = msgs.diagnostics_message(self.sim.t, self.get_fully_qualified_name(), level,
                                      summary, values)
-        self._diag_pub.publish(m)
-        if self.recorder is not None:
-            self.recorder.record_state({'/diagnostics': m}, self.sim.t)
+        self._emit({'/diagnostics': m}, self.sim.t)
+
+    def _emit(self, out, t):
+        """Publish messages; when recording, serialize once and publish/record those bytes."""
+        if self.recorder is None:
+            for name, m in out.items():
+                self._pubs[name].publish(m)
+            return
+        ns = msgs.stamp_ns(t)
+        for name, m in out.items():
+            data = cdr.exact(serialize_message(m), m)
+            self._pubs[name].publish(data)
+            self.recorder.write(name, data, ns)
 
     # --- running -------------------------------------------------------------------------
 
@@ -295,7 +304,7 @@ class AttitudeSimNode(Node):
                 executor.spin_once(timeout_sec=min(wait, 0.1))
                 last_spin = time.monotonic()
             if self.recorder is not None:
-                self.recorder.maybe_flush()
+                self.recorder.maybe_send()
             if now - last_log >= 1.0:
                 last_log = now
                 self._log_progress()
@@ -314,38 +323,42 @@ class AttitudeSimNode(Node):
 
 
 class _NodeRecorder:
-    """Adapter from the node's topics to a bag: resolved names, QoS, sim-time stamps."""
+    """Adapter from the node's topics to the recording: resolved names, QoS, channels."""
 
     def __init__(self, node):
         try:
-            self.bag = bagmod.BagRecorder(
+            self.bag = AsyncRecorder(
                 node.config.record_path,
-                custom_data={'scenario': node.config.scenario,
-                             'package': 'attitude_sim'},
+                custom_data={'scenario': node.config.scenario, 'package': 'attitude_sim'},
                 metadata=bagmod.parameters_metadata(node.param_values, node.config.scenario,
                                                     node.get_fully_qualified_name()))
         except bagmod.BagError as e:
             raise cfg.ConfigError('record.path', str(e)) from None
-        self.names = {name: pub.topic_name for name, pub in node._pubs.items()}
-        self.names['/diagnostics'] = '/diagnostics'
-        self.names['/clock'] = '/clock'
+        state_qos = bagmod.qos_dict('reliable', STATE_QOS.depth)
+        cmd_qos = bagmod.qos_dict('best_effort', COMMAND_QOS.depth)
+        self.channels = {}
+        for name, pub in node._pubs.items():
+            self._add(name, pub.topic_name, pub.msg_type, state_qos)
         ns = node.get_namespace().rstrip('/')
-        self.names['wheel_torque_cmd'] = f'{ns}/wheel_torque_cmd'
-        self.names['body_torque_cmd'] = f'{ns}/body_torque_cmd'
-        self.state_qos = bagmod.qos_dict('reliable', STATE_QOS.depth)
-        self.cmd_qos = bagmod.qos_dict('best_effort', COMMAND_QOS.depth)
+        for name, t in (('wheel_torque_cmd', Float64MultiArray),
+                        ('body_torque_cmd', Vector3Stamped)):
+            self._add(name, f'{ns}/{name}', t, cmd_qos)
+            self._add(name + '/rejected', f'{ns}/{name}/rejected', t, cmd_qos)
 
-    def record_state(self, out, t):
-        ns = msgs.stamp_ns(t)
-        for name, m in out.items():
-            self.bag.write(self.names[name], m, ns, self.state_qos)
+    def _add(self, name, topic, msg_type, qos):
+        cid = self.bag.channel(topic, msgdefs.type_name(msg_type), qos)
+        self.channels[name] = (topic, cid)
+
+    def write(self, name, data, ns):
+        topic, cid = self.channels[name]
+        self.bag.write(topic, cid, ns, data)
 
     def record_command(self, name, msg, t, rejected):
-        topic = self.names[name] + ('/rejected' if rejected else '')
-        self.bag.write(topic, msg, msgs.stamp_ns(t), self.cmd_qos)
+        key = name + ('/rejected' if rejected else '')
+        self.write(key, cdr.exact(serialize_message(msg), msg), msgs.stamp_ns(t))
 
-    def maybe_flush(self):
-        self.bag.maybe_flush()
+    def maybe_send(self):
+        self.bag.maybe_send()
 
     def close(self):
         self.bag.close()

@@ -16,9 +16,8 @@ import json
 import os
 import time
 
-from attitude_sim.recording import cdr, msgdefs
+from attitude_sim.recording import msgdefs
 from mcap.writer import CompressionType, Writer
-from rclpy.serialization import serialize_message
 import yaml
 
 ROS_DISTRO = 'jazzy'
@@ -69,6 +68,7 @@ class BagRecorder:
         self.custom_data = {k: str(v) for k, v in (custom_data or {}).items()}
         self._schemas = {}
         self._channels = {}
+        self._cid_topic = {}
         self._topics = {}
         self.counts = {}
         self.start_ns = None
@@ -78,38 +78,45 @@ class BagRecorder:
         self.closed = False
         self._write_metadata_yaml()
 
-    def channel(self, topic, msg_class, qos=None):
-        """Register (once) and return the channel id of a topic."""
+    def channel(self, topic, type_name, qos=None):
+        """Register (once) and return the channel id of a topic of type ``pkg/msg/Name``."""
         cid = self._channels.get(topic)
         if cid is not None:
             return cid
-        tname = msgdefs.type_name(msg_class)
-        sid = self._schemas.get(tname)
+        sid = self._schemas.get(type_name)
         if sid is None:
             sid = self._writer.register_schema(
-                name=tname, encoding='ros2msg',
-                data=msgdefs.full_definition(tname).encode('utf-8'))
-            self._schemas[tname] = sid
+                name=type_name, encoding='ros2msg',
+                data=msgdefs.full_definition(type_name).encode('utf-8'))
+            self._schemas[type_name] = sid
         qos = qos or qos_dict()
         cid = self._writer.register_channel(
             topic=topic, message_encoding='cdr', schema_id=sid,
-            metadata={'offered_qos_profiles': yaml.safe_dump([qos], sort_keys=False).strip()})
+            metadata={'offered_qos_profiles': yaml.dump([qos], Dumper=_NoAliases,
+                                                        sort_keys=False).strip()})
         self._channels[topic] = cid
-        self._topics[topic] = (tname, qos)
+        self._topics[topic] = (type_name, qos)
+        self._cid_topic[cid] = topic
         self.counts[topic] = 0
         return cid
 
-    def write(self, topic, msg, t_ns, qos=None):
-        """Append one message at simulated time ``t_ns`` (log = publish time)."""
-        cid = self.channel(topic, type(msg), qos)
-        self._writer.add_message(channel_id=cid, log_time=t_ns, publish_time=t_ns,
-                                 data=cdr.exact(serialize_message(msg), msg),
+    def write_raw(self, cid, t_ns, data):
+        """Append serialized CDR ``data`` on channel ``cid`` at ``t_ns`` (log = publish time)."""
+        topic = self._cid_topic[cid]
+        self._writer.add_message(channel_id=cid, log_time=t_ns, publish_time=t_ns, data=data,
                                  sequence=self.counts[topic])
         self.counts[topic] += 1
         if self.start_ns is None or t_ns < self.start_ns:
             self.start_ns = t_ns
         if self.end_ns is None or t_ns > self.end_ns:
             self.end_ns = t_ns
+
+    def write(self, topic, msg, t_ns, qos=None):
+        """Serialize and append one ROS message (rclpy needed only here)."""
+        from attitude_sim.recording import cdr
+        from rclpy.serialization import serialize_message
+        cid = self.channel(topic, msgdefs.type_name(type(msg)), qos)
+        self.write_raw(cid, t_ns, cdr.exact(serialize_message(msg), msg))
         self.maybe_flush()
 
     def maybe_flush(self):
