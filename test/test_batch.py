@@ -13,7 +13,7 @@ ORBIT = CircularOrbit.from_altitude(500e3, inclination=0.5, raan=0.2)
 
 
 def test_batch_rigid_gravity_gradient_equals_scalar_model():
-    """BatchRigid with gravity gradient reproduces Gyrostat (no wheels) to 1e-13 per state."""
+    """The batch rigid body with gravity gradient reproduces Gyrostat (no wheels) to 1e-13 per state."""
     J = np.array([[100.0, 120.0, 80.0], [300.0, 200.0, 150.0], [50.0, 60.0, 70.0]])
     rng = np.random.default_rng(1)
     y = np.zeros((7, 3))
@@ -29,7 +29,7 @@ def test_batch_rigid_gravity_gradient_equals_scalar_model():
 
 
 def test_batch_fuel_slug_equals_scalar_model():
-    """BatchFuelSlug reproduces FuelSlug (Problem 6.8) to 1e-12 per state over 20 s."""
+    """The batch fuel slug reproduces FuelSlug (Problem 6.8) to 1e-12 per state over 20 s."""
     w1 = np.array([0.1224, 0.125, 0.2])
     b = batch.BatchFuelSlug((2000.0, 1500.0, 1000.0), 18.0, 30.0)
     y = np.zeros((10, 3))
