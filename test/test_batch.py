@@ -13,7 +13,7 @@ ORBIT = CircularOrbit.from_altitude(500e3, inclination=0.5, raan=0.2)
 
 
 def test_batch_rigid_gravity_gradient_equals_scalar_model():
-    """The batch rigid body with gravity gradient reproduces Gyrostat (no wheels) to 1e-13 per state."""
+    """The batch rigid body with gravity gradient equals Gyrostat (no wheels) to 1e-13."""
     J = np.array([[100.0, 120.0, 80.0], [300.0, 200.0, 150.0], [50.0, 60.0, 70.0]])
     rng = np.random.default_rng(1)
     y = np.zeros((7, 3))
