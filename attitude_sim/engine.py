@@ -29,9 +29,10 @@ class Sample:
     wheel_speed: tuple
     u_applied: tuple
     H_N: tuple
-    invariant_name: str
-    invariant_drift: float
     saturated: tuple
+
+
+_ZERO3 = (0.0, 0.0, 0.0)
 
 
 class CommandRejected(ValueError):
@@ -80,8 +81,10 @@ class Simulator:
         self.u_cmd_time = None
         self.tau_cmd = (0.0, 0.0, 0.0)
         self.tau_cmd_time = None
-        self.u_applied = (0.0,) * self.n_wheels
-        self.saturated = (False,) * self.n_wheels
+        self._zero_u = (0.0,) * self.n_wheels
+        self._no_sat = (False,) * self.n_wheels
+        self.u_applied = self._zero_u
+        self.saturated = self._no_sat
         self._externally_driven = any(config.body_torque)
         self._wheels_driven = False
         self.y = self.initial_state(0.0)
@@ -152,12 +155,18 @@ class Simulator:
 
     def _inputs(self, dt):
         c = self.config
-        tau = self._held(self.tau_cmd, self.tau_cmd_time, (0.0, 0.0, 0.0))
-        tau_B = tuple(a + b for a, b in zip(c.body_torque, tau))
-        if any(tau_B):
+        tau = self._held(self.tau_cmd, self.tau_cmd_time, _ZERO3)
+        tau_B = (c.body_torque[0] + tau[0], c.body_torque[1] + tau[1],
+                 c.body_torque[2] + tau[2])
+        if tau_B != _ZERO3:
             self._externally_driven = True
         if self.kind == 'gyrostat':
-            u_cmd = self._held(self.u_cmd, self.u_cmd_time, (0.0,) * self.n_wheels)
+            u_cmd = self._held(self.u_cmd, self.u_cmd_time, self._zero_u)
+            if not any(u_cmd):
+                # idle wheels: nothing to limit (the common case, kept cheap)
+                self.u_applied = self._zero_u
+                self.saturated = self._no_sat
+                return (self.u_applied, tau_B)
             applied, sat = [], []
             for i, w in enumerate(c.wheels):
                 u, s = torques.limit_wheel_torque(u_cmd[i], self.y[7 + i], w.max_torque,
@@ -193,8 +202,30 @@ class Simulator:
                                              rtol=1e-11, atol=1e-12)
             self.steps += k
             return
+        if self._fast_step is not None and self._inputs_constant_over(k):
+            # idle wheels and no command expiring within the period: the inputs are the same
+            # for every step, so they are computed once (same results as step() k times)
+            dt = self.config.dt
+            step = self._fast_step
+            u, tau = self._inputs(dt)
+            y, n0 = self.y, self.steps
+            for i in range(k):
+                y = step((n0 + i) * dt, y, dt, u, tau)
+            self.y, self.steps = y, n0 + k
+            return
         for _ in range(k):
             self.step()
+
+    def _inputs_constant_over(self, k):
+        if any(self._held(self.u_cmd, self.u_cmd_time, self._zero_u)):
+            return False
+        timeout = self.config.command_timeout
+        if timeout > 0.0:
+            end = self.t + k * self.config.dt
+            for stamp in (self.u_cmd_time, self.tau_cmd_time):
+                if stamp is not None and self.t - stamp < timeout and end - stamp >= timeout:
+                    return False
+        return True
 
     # --- outputs -------------------------------------------------------------------------
 
@@ -244,8 +275,7 @@ class Simulator:
         return Sample(t=self.t, q_NB=q_NB, q_AB=q_AB, rpy=euler.roll_pitch_yaw(q_AB),
                       omega_BN_B=tuple(y[4:7]), h=h, wheel_angle=ang, wheel_speed=spd,
                       u_applied=self.u_applied, H_N=invariants.angular_momentum_N(self.model, y),
-                      invariant_name=self.invariant_name(),
-                      invariant_drift=self.invariant_drift(), saturated=self.saturated)
+                      saturated=self.saturated)
 
 
 def _matrix(flat):

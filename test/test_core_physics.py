@@ -357,3 +357,9 @@ def test_generated_rk4_step_equals_generic(J, gg, n_wheels):
         a = step(k * 0.1, a, 0.1, u, tau)
         b = integrators.rk4_step(model.rhs, k * 0.1, b, 0.1, (u, tau))
     assert max(abs(x - y) for x, y in zip(a, b)) <= 1e-15 * max(1.0, max(abs(x) for x in b))
+
+
+def test_q_NA_closed_form_equals_triad():
+    """q_NA(t) = q_NA(0) (0, sin(-nt/2), 0, cos(-nt/2)) equals the LVLH triad's quaternion."""
+    for t in np.linspace(0.0, 3.0 * LEO.period, 97):
+        assert quat.angle_between(LEO.q_NA(t), LEO.q_NA_from_axes(t)) < 1e-14

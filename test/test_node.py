@@ -414,3 +414,27 @@ def test_lvlh_initial_rate_holds_lvlh(ros):
         assert math.isclose(invariants.norm3(H), (100.0 - 0.05) * n, rel_tol=1e-12)
     finally:
         h.close()
+
+
+@pytest.mark.parametrize('names', [['wx', 'wy', 'wz'], [], ['pitch_wheel']])
+def test_fast_cdr_packing_equals_rclpy_messages(names):
+    """Directly packed CDR decodes (rclpy) to exactly the messages of SPEC 4, exact length."""
+    from attitude_sim.engine import Sample
+    from attitude_sim.node.fastcdr import StatePacker
+    from attitude_sim.node.messages import clock_message, StateMessages
+    from attitude_sim.recording.cdr import payload_length
+    from rclpy.serialization import deserialize_message
+    n = len(names)
+    s = Sample(t=12.3456789, q_NB=(0.1, 0.2, 0.3, 0.9), q_AB=(0.01, -0.02, 0.03, 0.99),
+               rpy=(0.1, 0.2, 0.3), omega_BN_B=(1e-3, -2e-3, 3e-3),
+               h=tuple(0.1 * i for i in range(n)), wheel_angle=tuple(1.0 + i for i in range(n)),
+               wheel_speed=tuple(2.0 + i for i in range(n)),
+               u_applied=tuple(0.01 * i for i in range(n)), H_N=(4.0, 5.0, 6.0),
+               saturated=(False,) * n)
+    packed = StatePacker(names).pack(s, clock=True)
+    expected = dict(StateMessages(names).fill(s))
+    expected['/clock'] = clock_message(s.t)
+    assert set(packed) == set(expected)
+    for name, msg in expected.items():
+        assert deserialize_message(packed[name], type(msg)) == msg, name
+        assert len(packed[name]) == payload_length(msg), name

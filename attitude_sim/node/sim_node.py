@@ -16,6 +16,7 @@ import time
 from attitude_sim import config as cfg
 from attitude_sim.engine import CommandRejected, Simulator
 from attitude_sim.node import messages as msgs
+from attitude_sim.node.fastcdr import StatePacker
 from attitude_sim.recording import bag as bagmod
 from attitude_sim.recording import cdr, msgdefs
 from attitude_sim.recording.writer_process import AsyncRecorder
@@ -42,6 +43,8 @@ _TYPES = {
     'string[]': (ParameterType.PARAMETER_STRING_ARRAY, Parameter.Type.STRING_ARRAY),
 }
 
+AFAP_SPIN_PERIOD = 0.02
+"""Wall seconds between event processing while running as fast as possible."""
 LOCKSTEP_HEARTBEAT = 1.0
 """Wall seconds without a command after which a lockstep node republishes its last sample."""
 STATE_QOS = QoSProfile(depth=10)
@@ -103,6 +106,8 @@ class AttitudeSimNode(Node):
         self.finished = False
         self.recorder = None
         self._last_publish = time.monotonic()
+        # state messages are packed straight to CDR (fastcdr) and published as bytes
+        self._packer = StatePacker(self.sim.wheel_names)
         self._pubs = {name: self.create_publisher(t, name, STATE_QOS)
                       for name, t in msgs.STATE_TOPICS.items()}
         if self.config.publish_clock:
@@ -239,10 +244,14 @@ class AttitudeSimNode(Node):
     def publish_sample(self):
         """Publish (and record) every state topic, and /clock, at the current time."""
         s = self.sim.sample()
-        out = msgs.state_messages(s, self.sim.wheel_names)
-        if '/clock' in self._pubs:
-            out['/clock'] = msgs.clock_message(s.t)
-        self._emit(out, s.t)
+        out = self._packer.pack(s, clock='/clock' in self._pubs)
+        pubs = self._pubs
+        for name, data in out.items():
+            pubs[name].publish(data)
+        if self.recorder is not None:
+            ns = msgs.stamp_ns(s.t)
+            for name, data in out.items():
+                self.recorder.write(name, data, ns)
         self.published += 1
         self._last_publish = time.monotonic()
         return s
@@ -278,7 +287,7 @@ class AttitudeSimNode(Node):
         self._emit({'/diagnostics': m}, self.sim.t)
 
     def _emit(self, out, t):
-        """Publish messages; when recording, serialize once and publish/record those bytes."""
+        """Publish messages objects; when recording, serialize once, publish and record."""
         if self.recorder is None:
             for name, m in out.items():
                 self._pubs[name].publish(m)
@@ -298,9 +307,9 @@ class AttitudeSimNode(Node):
         while rclpy.ok() and not self.finished:
             wait = self.update()
             now = time.monotonic()
-            # as fast as possible, events are processed every 2 ms of wall time: an rclpy
-            # spin_once costs more than a publish period of simulation
-            if wait > 0.0 or now - last_spin >= 0.002:
+            # as fast as possible, events are processed every 20 ms of wall time: an rclpy
+            # spin_once (~0.3 ms) costs more than a publish period of simulation
+            if wait > 0.0 or now - last_spin >= AFAP_SPIN_PERIOD:
                 executor.spin_once(timeout_sec=min(wait, 0.1))
                 last_spin = time.monotonic()
             if self.recorder is not None:
@@ -310,10 +319,13 @@ class AttitudeSimNode(Node):
                 self._log_progress()
 
     def _log_progress(self):
+        now = time.monotonic()
+        w0, s0 = getattr(self, '_progress_window', (self._wall0, self._sim0))
+        rtf = (self.sim.t - s0) / (now - w0) if now > w0 else float('nan')
+        self._progress_window = (now, self.sim.t)
         stop = self.config.stop_after
         pct = f' ({100.0 * self.sim.t / stop:.1f} %)' if stop > 0 else ''
-        self.get_logger().info(f'simulated {self.sim.t:.1f} s{pct}, real-time factor '
-                               f'{self.real_time_factor:.1f}')
+        self.get_logger().info(f'simulated {self.sim.t:.1f} s{pct}, real-time factor {rtf:.1f}')
 
     def finish(self):
         """Flush and close the recording (idempotent)."""

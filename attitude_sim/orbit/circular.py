@@ -83,12 +83,29 @@ class CircularOrbit:
         a2 = tuple(-wi for wi in w)
         return a1, a2, a3
 
-    def q_NA(self, t):
-        """Orientation of LVLH in ECI, ``q_NA`` (v_N = R(q_NA) v_A), w >= 0."""
+    def q_NA_from_axes(self, t):
+        """Orientation of LVLH in ECI from the triad (columns of R are a1, a2, a3 in N)."""
         a1, a2, a3 = self.lvlh_axes(t)
-        # columns of R are a1, a2, a3 in N
         m = tuple((a1[i], a2[i], a3[i]) for i in range(3))
         return quat.from_rotation_matrix(m)
+
+    def q_NA(self, t):
+        """
+        Orientation of LVLH in ECI, ``q_NA`` (v_N = R(q_NA) v_A); unit, sign continuous in t.
+
+        A rotates at the constant ``omega_AN_A = (0, -n, 0)`` (6.138), so
+        ``q_NA(t) = q_NA(0) * (0, sin(-n t / 2), 0, cos(-n t / 2))``: two trigonometric
+        calls instead of building the triad (tested against :meth:`q_NA_from_axes`).
+        """
+        q0 = self.__dict__.get('_q_NA0')
+        if q0 is None:
+            q0 = self.q_NA_from_axes(0.0)
+            object.__setattr__(self, '_q_NA0', q0)
+        h = -0.5 * self.rate * t
+        s, c = math.sin(h), math.cos(h)
+        x, y, z, w = q0
+        # q0 * (0, s, 0, c)
+        return (x * c - z * s, w * s + y * c, z * c + x * s, w * c - y * s)
 
     def omega_AN_A(self):
         """Angular velocity of LVLH relative to ECI, in LVLH: (0, -n, 0) rad/s (6.138)."""

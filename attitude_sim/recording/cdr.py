@@ -90,9 +90,34 @@ def needs_trim(cls):
     return v
 
 
+_TOP = {}
+
+
+def _top_level_wide(cls):
+    """Names of top-level 8-byte sequences, or None if a nested message has one too."""
+    v = _TOP.get(cls, False)
+    if v is False:
+        names = []
+        for name, t in zip(cls.__slots__, cls.SLOT_TYPES):
+            if isinstance(t, (UnboundedSequence, BoundedSequence)) and \
+                    isinstance(t.value_type, BasicType) and _SIZES[t.value_type.typename] > 4:
+                names.append(name)
+            elif isinstance(t, (NamespacedType, AbstractNestedType)) and \
+                    isinstance(getattr(t, 'value_type', t), NamespacedType) and \
+                    _has_wide_sequence(_class(getattr(t, 'value_type', t))):
+                names = None
+                break
+        v = _TOP[cls] = names
+    return v
+
+
 def exact(data, msg):
     """Cut ``serialize_message`` output to the payload's exact length."""
-    if needs_trim(type(msg)):
+    cls = type(msg)
+    if needs_trim(cls):
+        top = _top_level_wide(cls)
+        if top is not None and all(len(getattr(msg, n)) for n in top):
+            return data  # only empty 8-byte sequences are over-reported
         n = payload_length(msg)
         if n < len(data):
             return data[:n]

@@ -1,0 +1,154 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Direct CDR encoding of the state messages, from an engine Sample to bytes.
+
+rclpy's ``serialize_message`` costs about 13 us per message here (Python object to C struct to
+CDR), more than the simulation step. The state messages have a layout fixed at start-up (the
+frame ids, the wheel names and count are constant), so each is packed with precompiled
+``struct`` formats around constant byte runs: XCDR1 little endian, the 4-byte encapsulation
+header ``00 01 00 00``, alignment relative to the payload, zero padding, empty sequences not
+aligned. The node publishes these bytes (``publish_raw``) and records the same bytes. Tests
+check every topic against rclpy's own encoding of the same message.
+"""
+
+import struct
+
+ENCAPSULATION = b'\x00\x01\x00\x00'
+
+
+class _Builder:
+    """Accumulate a message layout as constant bytes and variable struct segments."""
+
+    def __init__(self):
+        self.pos = 0
+        self.parts = []  # ('c', bytes) or ('v', fmt, count)
+
+    def _const(self, b):
+        if self.parts and self.parts[-1][0] == 'c':
+            self.parts[-1] = ('c', self.parts[-1][1] + b)
+        else:
+            self.parts.append(('c', b))
+        self.pos += len(b)
+
+    def align(self, n):
+        pad = (-self.pos) % n
+        if pad:
+            self._const(b'\x00' * pad)
+
+    def var(self, code, size, count=1):
+        self.align(size)
+        if self.parts and self.parts[-1][0] == 'v':
+            _, fmt, c = self.parts[-1]
+            self.parts[-1] = ('v', fmt + code * count, c + count)
+        else:
+            self.parts.append(('v', code * count, count))
+        self.pos += size * count
+
+    def u32(self, value):
+        self.align(4)
+        self._const(struct.pack('<I', value))
+
+    def string(self, s):
+        b = s.encode('utf-8') + b'\x00'
+        self.u32(len(b))
+        self._const(b)
+
+    def doubles_const(self, values):
+        self.align(8)
+        self._const(struct.pack(f'<{len(values)}d', *values))
+
+    def header(self, frame_id):
+        self.var('i', 4)
+        self.var('I', 4)
+        self.string(frame_id)
+
+    def double_seq(self, n):
+        self.u32(n)
+        if n:
+            self.var('d', 8, n)
+
+    def compile(self):
+        """Return ``pack(values) -> bytes`` for the flat list of variable values."""
+        consts, structs, lines, i = {}, {}, [], 0
+        for k, part in enumerate(self.parts):
+            if part[0] == 'c':
+                consts[f'C{k}'] = part[1]
+                lines.append(f'C{k}')
+            else:
+                _, fmt, count = part
+                structs[f'S{k}'] = struct.Struct('<' + fmt).pack
+                lines.append(f'S{k}(*v[{i}:{i + count}])')
+                i += count
+        src = 'def pack(v):\n    return b"".join((E, ' + ', '.join(lines) + '))\n'
+        ns = dict(consts, **structs, E=ENCAPSULATION)
+        exec(compile(src, '<cdr packer>', 'exec'), ns)  # noqa: S102
+        return ns['pack']
+
+
+def _stamped(frame, n_doubles):
+    b = _Builder()
+    b.header(frame)
+    b.var('d', 8, n_doubles)
+    return b.compile()
+
+
+class StatePacker:
+    """Pack every state topic (and /clock) of one node from a Sample."""
+
+    def __init__(self, wheel_names):
+        n = len(wheel_names)
+        self.n = n
+        self.attitude = _stamped('lvlh', 4)
+        self.attitude_inertial = _stamped('eci', 4)
+        self.rpy = _stamped('lvlh', 3)
+        self.body_rate = _stamped('body', 3)
+        self.angular_momentum = _stamped('eci', 3)
+        b = _Builder()
+        b.u32(1)                       # layout.dim: one dimension
+        b.string('wheels')
+        b.u32(n)                       # size
+        b.u32(n)                       # stride
+        b.u32(0)                       # data_offset
+        b.double_seq(n)
+        self.wheel_momentum = b.compile()
+        b = _Builder()
+        b.header('body')
+        b.u32(n)
+        for name in wheel_names:
+            b.string(name)
+        for _ in range(3):             # position, velocity, effort
+            b.double_seq(n)
+        self.wheel_state = b.compile()
+        b = _Builder()
+        b.header('body')
+        b.var('d', 8, 4)               # orientation
+        b.doubles_const([0.0] * 9)     # orientation_covariance: exact
+        b.var('d', 8, 3)               # angular_velocity
+        b.doubles_const([0.0] * 9)
+        b.doubles_const([0.0] * 3)     # linear_acceleration: free fall, zero
+        b.doubles_const([0.0] * 9)
+        self.imu = b.compile()
+        b = _Builder()
+        b.var('i', 4)
+        b.var('I', 4)
+        self.clock = b.compile()
+
+    def pack(self, s, clock=False):
+        """Return ``{topic: bytes}`` for the Sample ``s`` (SPEC section 4 contents)."""
+        ns = int(round(s.t * 1e9))
+        sec, nsec = ns // 1_000_000_000, ns % 1_000_000_000
+        out = {
+            'attitude': self.attitude((sec, nsec) + tuple(s.q_AB)),
+            'attitude_inertial': self.attitude_inertial((sec, nsec) + tuple(s.q_NB)),
+            'attitude_rpy': self.rpy((sec, nsec) + tuple(s.rpy)),
+            'body_rate': self.body_rate((sec, nsec) + tuple(s.omega_BN_B)),
+            'wheel_momentum': self.wheel_momentum(tuple(s.h)),
+            'wheel_state': self.wheel_state((sec, nsec) + tuple(s.wheel_angle)
+                                            + tuple(s.wheel_speed) + tuple(s.u_applied)),
+            'angular_momentum': self.angular_momentum((sec, nsec) + tuple(s.H_N)),
+            'imu': self.imu((sec, nsec) + tuple(s.q_NB) + tuple(s.omega_BN_B)),
+        }
+        if clock:
+            out['/clock'] = self.clock((sec, nsec))
+        return out
