@@ -68,7 +68,7 @@ class _Builder:
         if n:
             self.var('d', 8, n)
 
-    def compile(self):
+    def build(self):
         """Return ``pack(values) -> bytes`` for the flat list of variable values."""
         consts, structs, lines, i = {}, {}, [], 0
         for k, part in enumerate(self.parts):
@@ -111,7 +111,7 @@ class StatePacker:
         b.u32(n)                       # stride
         b.u32(0)                       # data_offset
         b.double_seq(n)
-        self.wheel_momentum = b.compile()
+        self.wheel_momentum = b.build()
         b = _Builder()
         b.header('body')
         b.u32(n)
@@ -119,7 +119,7 @@ class StatePacker:
             b.string(name)
         for _ in range(3):             # position, velocity, effort
             b.double_seq(n)
-        self.wheel_state = b.compile()
+        self.wheel_state = b.build()
         b = _Builder()
         b.header('body')
         b.var('d', 8, 4)               # orientation
@@ -128,11 +128,11 @@ class StatePacker:
         b.doubles_const([0.0] * 9)
         b.doubles_const([0.0] * 3)     # linear_acceleration: free fall, zero
         b.doubles_const([0.0] * 9)
-        self.imu = b.compile()
+        self.imu = b.build()
         b = _Builder()
         b.var('i', 4)
         b.var('I', 4)
-        self.clock = b.compile()
+        self.clock = b.build()
 
     def pack(self, s, clock=False):
         """Return ``{topic: bytes}`` for the Sample ``s`` (SPEC section 4 contents)."""

@@ -249,9 +249,7 @@ class AttitudeSimNode(Node):
         for name, data in out.items():
             pubs[name].publish(data)
         if self.recorder is not None:
-            ns = msgs.stamp_ns(s.t)
-            for name, data in out.items():
-                self.recorder.write(name, data, ns)
+            self.recorder.write_sample(out, msgs.stamp_ns(s.t))
         self.published += 1
         self._last_publish = time.monotonic()
         return s
@@ -349,6 +347,7 @@ class _NodeRecorder:
         state_qos = bagmod.qos_dict('reliable', STATE_QOS.depth)
         cmd_qos = bagmod.qos_dict('best_effort', COMMAND_QOS.depth)
         self.channels = {}
+        self._order = {}
         for name, pub in node._pubs.items():
             self._add(name, pub.topic_name, pub.msg_type, state_qos)
         ns = node.get_namespace().rstrip('/')
@@ -362,8 +361,14 @@ class _NodeRecorder:
         self.channels[name] = (topic, cid)
 
     def write(self, name, data, ns):
-        topic, cid = self.channels[name]
-        self.bag.write(topic, cid, ns, data)
+        self.bag.write(self.channels[name][1], ns, data)
+
+    def write_sample(self, out, ns):
+        keys = tuple(out)
+        gid = self._order.get(keys)
+        if gid is None:
+            gid = self._order[keys] = self.bag.group([self.channels[k][1] for k in keys])
+        self.bag.write_group(gid, list(out.values()), ns)
 
     def record_command(self, name, msg, t, rejected):
         key = name + ('/rejected' if rejected else '')

@@ -3,7 +3,9 @@
 """
 Write a rosbag2 (Jazzy) bag directory with the ``mcap`` library.
 
-``<name>_0.mcap`` plus ``metadata.yaml`` (version 9), as ``ros2 bag record -s mcap`` leaves it.
+``<name>_0.mcap`` plus ``metadata.yaml`` (version 9), as ``ros2 bag record -s mcap`` leaves
+it. Records are written with the ``mcap`` library's record classes through
+:class:`attitude_sim.recording.mcap_lean.LeanWriter` (a fast path for messages).
 
 MCAP: profile ``ros2``, schemas ``ros2msg`` (complete concatenated definitions), messages
 ``cdr`` (``rclpy.serialization.serialize_message``), chunked and indexed. log_time =
@@ -17,7 +19,7 @@ import os
 import time
 
 from attitude_sim.recording import msgdefs
-from mcap.writer import CompressionType, Writer
+from attitude_sim.recording.mcap_lean import LeanWriter
 import yaml
 
 ROS_DISTRO = 'jazzy'
@@ -58,8 +60,7 @@ class BagRecorder:
             self._stream = open(os.path.join(self.path, self.file_name), 'wb')
         except OSError as e:
             raise BagError(f'cannot create {self.path}: {e}') from None
-        self._writer = Writer(self._stream, chunk_size=chunk_size,
-                              compression=CompressionType.NONE)
+        self._writer = LeanWriter(self._stream, chunk_size=chunk_size)
         from attitude_sim import __version__
         self._writer.start(profile='ros2', library=f'attitude_sim {__version__}')
         self._writer.add_metadata('ROS_DISTRO', {'ROS_DISTRO': ROS_DISTRO})
@@ -68,9 +69,7 @@ class BagRecorder:
         self.custom_data = {k: str(v) for k, v in (custom_data or {}).items()}
         self._schemas = {}
         self._channels = {}
-        self._cid_topic = {}
         self._topics = {}
-        self.counts = {}
         self.start_ns = None
         self.end_ns = None
         self.flush_period = flush_period
@@ -96,20 +95,28 @@ class BagRecorder:
                                                         sort_keys=False).strip()})
         self._channels[topic] = cid
         self._topics[topic] = (type_name, qos)
-        self._cid_topic[cid] = topic
-        self.counts[topic] = 0
         return cid
 
     def write_raw(self, cid, t_ns, data):
         """Append serialized CDR ``data`` on channel ``cid`` at ``t_ns`` (log = publish time)."""
-        topic = self._cid_topic[cid]
-        self._writer.add_message(channel_id=cid, log_time=t_ns, publish_time=t_ns, data=data,
-                                 sequence=self.counts[topic])
-        self.counts[topic] += 1
+        self._writer.add_message(cid, t_ns, data, t_ns, self._writer.count(cid))
+        self._times(t_ns)
+
+    def write_group(self, cids, t_ns, lengths, buf, pos):
+        """Append one message per channel from ``buf`` (see LeanWriter.add_group)."""
+        self._times(t_ns)
+        return self._writer.add_group(cids, t_ns, lengths, buf, pos)
+
+    def _times(self, t_ns):
         if self.start_ns is None or t_ns < self.start_ns:
             self.start_ns = t_ns
         if self.end_ns is None or t_ns > self.end_ns:
             self.end_ns = t_ns
+
+    @property
+    def counts(self):
+        """Messages recorded per topic."""
+        return {topic: self._writer.count(cid) for topic, cid in self._channels.items()}
 
     def write(self, topic, msg, t_ns, qos=None):
         """Serialize and append one ROS message (rclpy needed only here)."""
@@ -128,13 +135,15 @@ class BagRecorder:
     def flush(self, now=None):
         """Write out the open chunk and refresh metadata.yaml (bounded loss on a crash)."""
         self._writer.flush()
+        self._stream.flush()
         self._write_metadata_yaml()
         self._last_flush = time.monotonic() if now is None else now
 
     def _write_metadata_yaml(self):
         start = self.start_ns or 0
         duration = (self.end_ns - start) if self.end_ns is not None else 0
-        total = sum(self.counts.values())
+        counts = self.counts
+        total = sum(counts.values())
         info = {
             'version': 9,
             'storage_identifier': 'mcap',
@@ -145,7 +154,7 @@ class BagRecorder:
                 {'topic_metadata': {'name': topic, 'type': tname, 'serialization_format': 'cdr',
                                     'offered_qos_profiles': [qos],
                                     'type_description_hash': ''},
-                 'message_count': self.counts[topic]}
+                 'message_count': counts[topic]}
                 for topic, (tname, qos) in self._topics.items()],
             'compression_format': '',
             'compression_mode': '',

@@ -16,8 +16,10 @@ import pickle
 import struct
 import time
 
-_HEAD = struct.Struct('<HQI')  # channel id, log time ns, length
-_CTRL_CHANNEL = 0xFFFF
+# the pipe protocol: records of kind SINGLE (channel, time, length, data), GROUP (group, time,
+# the lengths of the group's channels, the data back to back: one per sample) or CONTROL
+_SINGLE, _GROUP, _CONTROL = 0, 1, 2
+_HEAD = struct.Struct('<BHQI')
 
 
 def _child(conn, path, custom_data, metadata, ready):
@@ -28,32 +30,36 @@ def _child(conn, path, custom_data, metadata, ready):
         ready.send(str(e))
         return
     ready.send('')
-    ids = {}
+    ids, groups = {}, {}
     try:
         while True:
             try:
                 buf = conn.recv_bytes()
             except EOFError:
                 break
-            view = memoryview(buf)
-            pos = 0
-            while pos < len(buf):
-                cid, t_ns, n = _HEAD.unpack_from(view, pos)
+            pos, end = 0, len(buf)
+            while pos < end:
+                kind, key, t_ns, n = _HEAD.unpack_from(buf, pos)
                 pos += _HEAD.size
-                data = bytes(view[pos:pos + n])
+                if kind == _GROUP:
+                    cids, lens_struct = groups[key]
+                    lens = lens_struct.unpack_from(buf, pos)
+                    pos = bag.write_group(cids, t_ns, lens, buf, pos + lens_struct.size)
+                    continue
+                data = buf[pos:pos + n]
                 pos += n
-                if cid == _CTRL_CHANNEL:
-                    kind, args = pickle.loads(data)
-                    if kind == 'channel':
-                        local_id, topic, type_name, qos = args
-                        ids[local_id] = bag.channel(topic, type_name, qos)
-                    elif kind == 'close':
-                        raise EOFError
-                else:
-                    bag.write_raw(ids[cid], t_ns, data)
+                if kind == _SINGLE:
+                    bag.write_raw(ids[key], t_ns, data)
+                    continue
+                what, args = pickle.loads(data)
+                if what == 'channel':
+                    local_id, topic, type_name, qos = args
+                    ids[local_id] = bag.channel(topic, type_name, qos)
+                elif what == 'group':
+                    gid, members = args
+                    groups[gid] = ([ids[m] for m in members],
+                                   struct.Struct(f'<{len(members)}I'))
             bag.maybe_flush()
-    except EOFError:
-        pass
     finally:
         bag.close()
 
@@ -79,7 +85,7 @@ class AsyncRecorder:
         self._size = 0
         self._batch_bytes = batch_bytes
         self._ids = {}
-        self.counts = {}
+        self._groups = []
         self.closed = False
         self._last_send = time.monotonic()
 
@@ -88,22 +94,37 @@ class AsyncRecorder:
         cid = self._ids.get(topic)
         if cid is None:
             cid = self._ids[topic] = len(self._ids)
-            self.counts[topic] = 0
-            self._append(_CTRL_CHANNEL, 0, pickle.dumps(('channel', (cid, topic, type_name,
-                                                                     qos))))
+            self._append(_CONTROL, 0, 0, pickle.dumps(('channel', (cid, topic, type_name,
+                                                                   qos))))
         return cid
 
-    def _append(self, cid, t_ns, data):
-        self._batch.append(_HEAD.pack(cid, t_ns, len(data)))
+    def group(self, cids):
+        """Register a fixed list of channels written together; return the group id."""
+        gid = len(self._groups)
+        self._groups.append(struct.Struct(f'<BHQI{len(cids)}I').pack)
+        self._append(_CONTROL, 0, 0, pickle.dumps(('group', (gid, list(cids)))))
+        return gid
+
+    def _append(self, kind, key, t_ns, data):
+        self._batch.append(_HEAD.pack(kind, key, t_ns, len(data)))
         self._batch.append(data)
         self._size += len(data) + _HEAD.size
         if self._size >= self._batch_bytes:
             self.send()
 
-    def write(self, topic, cid, t_ns, data):
+    def write(self, cid, t_ns, data):
         """Queue serialized ``data`` on channel ``cid``."""
-        self.counts[topic] += 1
-        self._append(cid, t_ns, data)
+        self._append(_SINGLE, cid, t_ns, data)
+
+    def write_group(self, gid, datas, t_ns):
+        """Queue one message per channel of a group, all at ``t_ns`` (the per-sample path)."""
+        lens = [len(d) for d in datas]
+        batch = self._batch
+        batch.append(self._groups[gid](_GROUP, gid, t_ns, 0, *lens))
+        batch.extend(datas)
+        self._size += sum(lens) + _HEAD.size + 4 * len(lens)
+        if self._size >= self._batch_bytes:
+            self.send()
 
     def send(self):
         """Hand the queued messages to the writing process (one pipe write)."""

@@ -1,0 +1,218 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+An MCAP writer for the recorder's hot path: messages appended as pre-packed bytes.
+
+``mcap.writer.Writer.add_message`` costs about 3.4 us a message here (a record object, field
+by field writes, statistics); at eight state messages a sample that alone is as much as the
+node's whole loop. This writer keeps the open chunk as one ``bytearray`` and packs each Message
+record with a single ``struct`` call (0.4 us). Everything else, the header, schemas, channels,
+chunks, message indexes, chunk indexes, metadata, statistics, summary offsets and footer, is
+written with the ``mcap`` library's own record classes, in the same layout as its Writer
+(chunked, indexed, uncompressed, summary with CRC). Tests read the result with three readers.
+"""
+
+from collections import defaultdict
+import struct
+import zlib
+
+from mcap.data_stream import RecordBuilder
+from mcap.opcode import Opcode
+from mcap.records import (Channel, Chunk, ChunkIndex, DataEnd, Footer, Header, MessageIndex,
+                          Metadata, MetadataIndex, Schema, Statistics, SummaryOffset)
+
+MAGIC = b'\x89MCAP0\r\n'
+_MSG = struct.Struct('<BQHIQQ')  # opcode, record length, channel, sequence, log, publish
+_MSG_FIXED = 2 + 4 + 8 + 8
+
+
+class LeanWriter:
+    """Chunked, indexed MCAP writer with a fast ``add_message`` (profile-agnostic)."""
+
+    def __init__(self, stream, chunk_size=1 << 20):
+        self._s = stream
+        self._rb = RecordBuilder()
+        self._chunk_size = chunk_size
+        self._schemas = {}
+        self._channels = {}
+        self._chunk = bytearray()
+        self._index = defaultdict(list)
+        self._t0 = None
+        self._t1 = None
+        self._chunk_messages = 0
+        self._chunk_indexes = []
+        self._metadata_indexes = []
+        self._counts = defaultdict(int)
+        self._n_messages = 0
+        self._t_start = None
+        self._t_end = 0
+        self._n_chunks = 0
+
+    def _flush_records(self):
+        self._s.write(self._rb.end())
+
+    def start(self, profile, library):
+        """Write the magic and the Header record."""
+        self._s.write(MAGIC)
+        Header(profile=profile, library=library).write(self._rb)
+        self._flush_records()
+
+    def _into_chunk(self, record):
+        rb = RecordBuilder()
+        record.write(rb)
+        self._chunk += rb.end()
+
+    def register_schema(self, name, encoding, data):
+        """Add a Schema (into the open chunk, as mcap's Writer does); return its id."""
+        sid = len(self._schemas) + 1
+        schema = Schema(id=sid, name=name, encoding=encoding, data=data)
+        self._schemas[sid] = schema
+        self._into_chunk(schema)
+        return sid
+
+    def register_channel(self, topic, message_encoding, schema_id, metadata=None):
+        """Add a Channel (into the open chunk); return its id."""
+        cid = len(self._channels) + 1
+        ch = Channel(id=cid, topic=topic, message_encoding=message_encoding,
+                     schema_id=schema_id, metadata=dict(metadata or {}))
+        self._channels[cid] = ch
+        self._into_chunk(ch)
+        return cid
+
+    def add_message(self, channel_id, log_time, data, publish_time, sequence=0):
+        """Append one Message record to the open chunk (the hot path)."""
+        chunk = self._chunk
+        self._index[channel_id].append((log_time, len(chunk)))
+        chunk += _MSG.pack(Opcode.MESSAGE, _MSG_FIXED + len(data), channel_id, sequence,
+                           log_time, publish_time)
+        chunk += data
+        if self._chunk_messages == 0:
+            self._t0 = self._t1 = log_time
+        elif log_time < self._t0:
+            self._t0 = log_time
+        elif log_time > self._t1:
+            self._t1 = log_time
+        self._chunk_messages += 1
+        self._counts[channel_id] += 1
+        if len(chunk) > self._chunk_size:
+            self.flush_chunk()
+
+    def add_group(self, channel_ids, log_time, lengths, buf, pos):
+        """
+        Append one message per channel, their data back to back in ``buf`` from ``pos``.
+
+        The recorder's per-sample path (same records as ``add_message`` for each); returns the
+        position after the last message's data.
+        """
+        chunk = self._chunk
+        index = self._index
+        pack = _MSG.pack
+        counts = self._counts
+        for cid, n in zip(channel_ids, lengths):
+            index[cid].append((log_time, len(chunk)))
+            chunk += pack(Opcode.MESSAGE, _MSG_FIXED + n, cid, counts[cid], log_time, log_time)
+            chunk += buf[pos:pos + n]
+            pos += n
+            counts[cid] += 1
+        if self._chunk_messages == 0:
+            self._t0 = self._t1 = log_time
+        elif log_time < self._t0:
+            self._t0 = log_time
+        elif log_time > self._t1:
+            self._t1 = log_time
+        self._chunk_messages += len(lengths)
+        if len(chunk) > self._chunk_size:
+            self.flush_chunk()
+        return pos
+
+    def count(self, channel_id):
+        """Messages written on a channel so far."""
+        return self._counts[channel_id]
+
+    def add_metadata(self, name, data):
+        """Write a Metadata record (outside chunks) and remember its index."""
+        self._flush_records()
+        offset = self._s.tell()
+        Metadata(name=name, metadata=dict(data)).write(self._rb)
+        length = self._rb.count
+        self._flush_records()
+        self._metadata_indexes.append(MetadataIndex(offset=offset, length=length, name=name))
+
+    def flush_chunk(self):
+        """Close the open chunk: Chunk record, its MessageIndex records, a ChunkIndex."""
+        if not self._chunk:
+            return
+        data = bytes(self._chunk)
+        t0 = self._t0 if self._chunk_messages else 0
+        t1 = self._t1 if self._chunk_messages else 0
+        chunk = Chunk(message_start_time=t0, message_end_time=t1, uncompressed_size=len(data),
+                      uncompressed_crc=zlib.crc32(data), compression='', data=data)
+        start = self._s.tell()
+        chunk.write(self._rb)
+        length = self._rb.count
+        self._flush_records()
+        index_start = self._s.tell()
+        offsets = {}
+        for cid, entries in self._index.items():
+            offsets[cid] = index_start + self._rb.count
+            MessageIndex(channel_id=cid, records=entries).write(self._rb)
+        index_length = self._rb.count
+        self._flush_records()
+        self._chunk_indexes.append(ChunkIndex(
+            message_start_time=t0, message_end_time=t1, chunk_start_offset=start,
+            chunk_length=length, message_index_offsets=offsets,
+            message_index_length=index_length, compression='', compressed_size=len(data),
+            uncompressed_size=len(data)))
+        if self._chunk_messages:
+            self._t_start = t0 if self._t_start is None else min(self._t_start, t0)
+            self._t_end = max(self._t_end, t1)
+        self._n_messages += self._chunk_messages
+        self._n_chunks += 1
+        self._chunk = bytearray()
+        self._index = defaultdict(list)
+        self._chunk_messages = 0
+
+    def flush(self):
+        """Close the open chunk and flush the stream (what a crash can still read)."""
+        self.flush_chunk()
+        self._s.flush()
+
+    def finish(self):
+        """Write the data end, the summary (with offsets and CRC), the footer and magic."""
+        self.flush_chunk()
+        DataEnd(data_section_crc=0).write(self._rb)
+        self._flush_records()
+        summary_start = self._s.tell()
+        sb = RecordBuilder()
+        offsets = []
+
+        def group(opcode, records):
+            begin = sb.count
+            for r in records:
+                r.write(sb)
+            offsets.append(SummaryOffset(group_opcode=opcode, group_start=summary_start + begin,
+                                         group_length=sb.count - begin))
+
+        group(Opcode.SCHEMA, self._schemas.values())
+        group(Opcode.CHANNEL, self._channels.values())
+        stats = Statistics(
+            message_count=self._n_messages, schema_count=len(self._schemas),
+            channel_count=len(self._channels), attachment_count=0,
+            metadata_count=len(self._metadata_indexes), chunk_count=self._n_chunks,
+            message_start_time=self._t_start or 0, message_end_time=self._t_end,
+            channel_message_counts={c: self._counts[c] for c in self._channels})
+        group(Opcode.STATISTICS, [stats])
+        group(Opcode.CHUNK_INDEX, self._chunk_indexes)
+        group(Opcode.METADATA_INDEX, self._metadata_indexes)
+        summary_offset_start = summary_start + sb.count
+        for o in offsets:
+            o.write(sb)
+        summary = sb.end()
+        crc = zlib.crc32(summary)
+        crc = zlib.crc32(struct.pack('<BQQQ', Opcode.FOOTER, 8 + 8 + 4, summary_start,
+                                     summary_offset_start), crc)
+        self._s.write(summary)
+        Footer(summary_start=summary_start, summary_offset_start=summary_offset_start,
+               summary_crc=crc).write(self._rb)
+        self._flush_records()
+        self._s.write(MAGIC)
