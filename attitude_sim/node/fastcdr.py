@@ -90,7 +90,7 @@ def _stamped(frame, n_doubles):
     b = _Builder()
     b.header(frame)
     b.var('d', 8, n_doubles)
-    return b.compile()
+    return b.build()
 
 
 class StatePacker:
