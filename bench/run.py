@@ -1,0 +1,457 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+``make bench``: every benchmark of issue 5, written to bench/RESULTS.md.
+
+Figures are medians with min-max over repeats; each ratio is measured side by side in the same
+run, alternating A B A B. Whole-process figures are wall times of separate processes.
+"""
+
+import argparse
+import json
+import math
+import os
+import pathlib
+import platform
+import shutil
+import signal
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / 'bench'))
+
+from attitude_sim.dynamics import integrators  # noqa: E402
+from attitude_sim.recording import reader  # noqa: E402
+import bench_core  # noqa: E402
+import numpy as np  # noqa: E402
+
+LEO = ROOT / 'config' / 'scenarios' / 'leo_gyrostat.yaml'
+PY = sys.executable
+
+
+def fmt(values, unit='', digits=2):
+    """Median (min-max) of a list."""
+    return (f'{statistics.median(values):.{digits}f}{unit} '
+            f'({min(values):.{digits}f}-{max(values):.{digits}f})')
+
+
+def node_cmd(*params, params_file=LEO):
+    """Command line of attitude_sim_node."""
+    cmd = [PY, '-m', 'attitude_sim.node.sim_node', '--ros-args', '--params-file', str(params_file)]
+    for p in params:
+        cmd += ['-p', p]
+    return cmd
+
+
+def wall(cmd, env=None):
+    """Whole-process wall time of a command (s)."""
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                   env=env)
+    return time.perf_counter() - t0
+
+
+# --- (a) core ------------------------------------------------------------------------------
+
+def core(repeats):
+    """Microseconds per RK4 step, generic and generated, and DOP853 at equal accuracy."""
+    from attitude_sim.dynamics import codegen
+    rows = []
+    for name, rhs, y0, args, model in bench_core.cases():
+        generic = bench_core.time_steps(rhs, y0, args, repeats=repeats)
+        row = {'model': name, 'generic': generic}
+        if hasattr(model, 'n_wheels'):
+            step = codegen.make_rk4_step(model)
+            u = args[0] if args else ()
+            tau = args[1] if len(args) > 1 else (0.0, 0.0, 0.0)
+            fused = []
+            for _ in range(repeats):
+                y = list(y0)
+                t0 = time.perf_counter()
+                for k in range(20000):
+                    y = step(k * 0.1, y, 0.1, u, tau)
+                fused.append((time.perf_counter() - t0) / 20000 * 1e6)
+            row['fused'] = fused
+        rows.append(row)
+    # DOP853 at equal final accuracy, one orbit of the gyrostat with gravity gradient
+    name, rhs, y0, args, model = bench_core.cases()[1]
+    period = model.orbit.period
+    steps = int(period / 0.1)
+    t_end = steps * 0.1
+    ref = integrators.dop853(rhs, 0.0, y0, t_end, args=args, rtol=1e-13, atol=1e-15).y[:, -1]
+    _, y_rk4 = integrators.rk4(rhs, 0.0, y0, 0.1, steps, args=args)
+    err_rk4 = float(np.max(np.abs(np.array(y_rk4[4:7]) - ref[4:7])))
+    chosen = None
+    for rtol in (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12):
+        sol = integrators.dop853(rhs, 0.0, y0, t_end, args=args, rtol=rtol, atol=rtol * 1e-3)
+        err = float(np.max(np.abs(sol.y[4:7, -1] - ref[4:7])))
+        if err <= err_rk4:
+            chosen = (rtol, err)
+            break
+    t_rk4, t_dop = [], []
+    step = codegen.make_rk4_step(model)
+    for _ in range(3):  # A B A B
+        t0 = time.perf_counter()
+        y = list(y0)
+        for k in range(steps):
+            y = step(k * 0.1, y, 0.1, *args)
+        t_rk4.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        integrators.dop853(rhs, 0.0, y0, t_end, args=args, rtol=chosen[0],
+                           atol=chosen[0] * 1e-3)
+        t_dop.append(time.perf_counter() - t0)
+    return rows, {'err_rk4': err_rk4, 'rtol': chosen[0], 'err_dop': chosen[1],
+                  't_rk4': t_rk4, 't_dop': t_dop}
+
+
+# --- (b) peer: Basilisk --------------------------------------------------------------------
+
+def basilisk_case(path):
+    """Write the Basilisk case JSON of leo_gyrostat.yaml (same initial state)."""
+    import yaml
+    from attitude_sim import config as cfg
+    from attitude_sim.engine import Simulator
+    p = yaml.safe_load(open(LEO))['/**']['ros__parameters']
+    flat = {}
+
+    def walk(prefix, d):
+        for k, v in d.items():
+            if isinstance(v, dict):
+                walk(prefix + k + '.', v)
+            else:
+                flat[prefix + k] = v
+    walk('', p)
+    c = cfg.build_config(flat)
+    sim = Simulator(c)
+    y = sim.y
+    w = y[3]
+    case = dict(dt=0.1, inertia=list(c.inertia), axes=[list(wh.axis) for wh in c.wheels],
+                spin_inertia=[wh.spin_inertia for wh in c.wheels],
+                wheel_speed_rpm=[o * 60 / (2 * math.pi) for o in sim.model.wheel_speeds(y)],
+                mu=3.986004418e14, r_N=list(c.orbit.position(0.0)),
+                v_N=list(c.orbit.velocity(0.0)), sigma_BN=[x / (1 + w) for x in y[:3]],
+                omega_BN_B=list(y[4:7]), t_end=p['stop_after'])
+    json.dump(case, open(path, 'w'))
+    return case
+
+
+def attitude_difference(npz, bag):
+    """Largest angle between Basilisk's and attitude_sim's q_NB at common times (rad)."""
+    from attitude_sim.kinematics import quaternion as quat
+    d = np.load(npz)
+    s = reader.series(reader.read(str(bag)))
+    idx = {round(float(x), 6): i for i, x in enumerate(s.t)}
+    worst, n = 0.0, 0
+    for ti, si in zip(d['t'], d['sigma']):
+        i = idx.get(round(float(ti), 6))
+        if i is None:
+            continue
+        s2 = float(si @ si)
+        q = tuple(list(2 * si / (1 + s2)) + [(1 - s2) / (1 + s2)])
+        worst = max(worst, quat.angle_between(q, tuple(s.q_NB[i])))
+        n += 1
+    return worst, n
+
+
+def peer(tmp, repeats):
+    """Basilisk vs attitude_sim_node, one orbit, whole processes, A B A B."""
+    case = os.path.join(tmp, 'bsk.json')
+    basilisk_case(case)
+    out = os.path.join(tmp, 'bsk.npz')
+    bsk_cmd = [PY, str(ROOT / 'bench' / 'basilisk_orbit.py'), case, out]
+    res = {'basilisk': [], 'node_1hz': [], 'node_10hz': []}
+    for k in range(repeats):
+        res['basilisk'].append(wall(bsk_cmd))
+        for rate, key in ((1.0, 'node_1hz'), (10.0, 'node_10hz')):
+            bag = os.path.join(tmp, f'peer_{key}_{k}')
+            res[key].append(wall(node_cmd(f'publish_rate:={rate}', f'record.path:={bag}')))
+    diff, n = attitude_difference(out, os.path.join(tmp, 'peer_node_1hz_0'))
+    res['attitude_difference'] = diff
+    res['compared_samples'] = n
+    return res
+
+
+# --- (c) real time --------------------------------------------------------------------------
+
+OBSERVER = r'''
+import json, sys, time, rclpy
+from geometry_msgs.msg import Vector3Stamped
+from rclpy.qos import QoSProfile
+rclpy.init()
+node = rclpy.create_node('rt_observer')
+got = []
+node.create_subscription(Vector3Stamped, 'body_rate',
+                         lambda m: got.append((time.monotonic(), m.header.stamp.sec
+                                               + 1e-9 * m.header.stamp.nanosec)),
+                         QoSProfile(depth=10000))
+end = time.monotonic() + float(sys.argv[1])
+while time.monotonic() < end:
+    rclpy.spin_once(node, timeout_sec=0.05)
+json.dump(got, open(sys.argv[2], 'w'))
+'''
+
+
+def cpu_seconds(pid):
+    """User + system CPU seconds of a process."""
+    with open(f'/proc/{pid}/stat') as f:
+        fields = f.read().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
+def realtime(tmp, seconds):
+    """Real time at 100 Hz and 1 kHz: CPU, period error seen by a subscriber, drift."""
+    out = {}
+    obs_py = os.path.join(tmp, 'observer.py')
+    open(obs_py, 'w').write(OBSERVER)
+    for hz in (100.0, 1000.0):
+        dt = min(0.01, 1.0 / hz)
+        data = os.path.join(tmp, f'rt_{int(hz)}.json')
+        obs = subprocess.Popen([PY, obs_py, str(seconds + 8.0), data])
+        time.sleep(2.0)
+        node = subprocess.Popen(node_cmd('rate_factor:=1.0', f'publish_rate:={hz}',
+                                         f'integrator.dt:={dt}', f'stop_after:={seconds}'),
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        time.sleep(1.5)
+        c0, w0 = cpu_seconds(node.pid), time.monotonic()
+        time.sleep(seconds - 3.0)
+        c1, w1 = cpu_seconds(node.pid), time.monotonic()
+        node.wait()
+        obs.wait()
+        got = json.load(open(data))
+        arr = np.array([a for a, _ in got])
+        st = np.array([s for _, s in got])
+        keep = st > 1.0  # leave out start-up
+        arr, st = arr[keep], st[keep]
+        err = np.abs(np.diff(arr) - np.diff(st)) * 1e3
+        drift = ((arr[-1] - arr[0]) - (st[-1] - st[0])) * 1e3
+        out[int(hz)] = {'cpu': 100.0 * (c1 - c0) / (w1 - w0), 'p50': float(np.median(err)),
+                        'p99': float(np.percentile(err, 99)), 'drift_ms': float(drift),
+                        'span_s': float(st[-1] - st[0]), 'samples': int(len(st))}
+    return out
+
+
+# --- (d) lockstep ------------------------------------------------------------------------------
+
+LOCKSTEP_OBS = r'''
+import json, sys, time, rclpy
+from geometry_msgs.msg import QuaternionStamped
+from rclpy.qos import QoSProfile
+rclpy.init()
+node = rclpy.create_node('ls_observer')
+got = []
+node.create_subscription(QuaternionStamped, 'attitude', lambda m: got.append(time.monotonic()),
+                         QoSProfile(depth=100000))
+end = time.monotonic() + float(sys.argv[1])
+while time.monotonic() < end:
+    rclpy.spin_once(node, timeout_sec=0.05)
+json.dump(got, open(sys.argv[2], 'w'))
+'''
+
+
+def lockstep(tmp, periods):
+    """Closed-loop lockstep with the example controller in a separate process: steps/s."""
+    obs_py = os.path.join(tmp, 'ls_obs.py')
+    open(obs_py, 'w').write(LOCKSTEP_OBS)
+    data = os.path.join(tmp, 'ls.json')
+    obs = subprocess.Popen([PY, obs_py, '40', data])
+    time.sleep(2.0)
+    node = subprocess.Popen(node_cmd('lockstep:=true', 'rate_factor:=0.0',
+                                     f'stop_after:={periods * 0.1}'),
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(2.0)
+    ctl = subprocess.Popen([PY, '-m', 'attitude_sim.node.example_controller', '--ros-args', '-p',
+                            'inertia:=[100.0,0.0,0.0,0.0,120.0,0.0,0.0,0.0,80.0]'],
+                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    node.wait(timeout=120)
+    ctl.send_signal(signal.SIGINT)
+    ctl.wait(timeout=30)
+    obs.wait()
+    got = np.array(json.load(open(data)))
+    got = got[10:]  # after the loop started
+    return {'steps_per_s': float((len(got) - 1) / (got[-1] - got[0])), 'steps': int(len(got))}
+
+
+# --- (e) recorder ------------------------------------------------------------------------------
+
+def recorder(tmp, repeats):
+    """Recorder throughput (messages/s) and its cost on the node's loop at 10 Hz."""
+    from attitude_sim.recording.bag import BagRecorder
+    from attitude_sim.recording.writer_process import AsyncRecorder
+    data = bytes(60)
+    n = 400000
+    direct, parent = [], []
+    for k in range(repeats):
+        b = BagRecorder(os.path.join(tmp, f'rec_direct_{k}'))
+        cid = b.channel('/a', 'geometry_msgs/msg/QuaternionStamped')
+        t0 = time.perf_counter()
+        for i in range(n):
+            b.write_raw(cid, i, data)
+        b.close()
+        direct.append(n / (time.perf_counter() - t0))
+        a = AsyncRecorder(os.path.join(tmp, f'rec_async_{k}'))
+        cids = [a.channel(f'/t{j}', 'geometry_msgs/msg/QuaternionStamped', None)
+                for j in range(8)]
+        gid = a.group(cids)
+        t0 = time.perf_counter()
+        for i in range(n // 8):
+            a.write_group(gid, [data] * 8, i)
+        a.close()
+        parent.append(n / (time.perf_counter() - t0))
+    with_rec, without = [], []
+    for k in range(repeats):  # A B A B
+        without.append(wall(node_cmd()))
+        with_rec.append(wall(node_cmd(f'record.path:={os.path.join(tmp, f"cost_{k}")}')))
+    return {'direct': direct, 'async_end_to_end': parent, 'node_without': without,
+            'node_with': with_rec}
+
+
+# --- (f) batch ----------------------------------------------------------------------------------
+
+def batch_throughput(repeats):
+    """Spacecraft-steps per second of the vectorised RK4 at M = 10,000 (gravity gradient)."""
+    from attitude_sim.dynamics import batch
+    from attitude_sim.orbit.circular import CircularOrbit
+    m = 10000
+    rng = np.random.default_rng(0)
+    J = rng.uniform(80.0, 120.0, size=(m, 3))
+    model = batch.BatchRigid(J, CircularOrbit.from_altitude(500e3), gravity_gradient=True)
+    y = np.zeros((7, m))
+    y[3] = 1.0
+    y[4:7] = rng.normal(scale=1e-3, size=(3, m))
+    out = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        batch.rk4(model, 0.0, y, 1.0, 200)
+        out.append(m * 200 / (time.perf_counter() - t0))
+    return out
+
+
+def versions():
+    """Versions of the interpreter and the main libraries."""
+    import importlib.metadata as md
+    out = {'python': platform.python_version()}
+    for pkg in ('ros-rclpy', 'numpy', 'scipy', 'mcap', 'bsk'):
+        try:
+            out[pkg] = md.version(pkg)
+        except md.PackageNotFoundError:
+            out[pkg] = 'not installed'
+    return out
+
+
+def main(argv=None):
+    """Run everything and write bench/RESULTS.md."""
+    ap = argparse.ArgumentParser()
+    ap.add_argument('--quick', action='store_true', help='shorter runs (10 s real time)')
+    ap.add_argument('--out', default=str(ROOT / 'bench' / 'RESULTS.md'))
+    args = ap.parse_args(argv)
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    os.environ.setdefault('ROS_DOMAIN_ID', str(60 + os.getpid() % 30))
+    tmp = tempfile.mkdtemp(prefix='attitude_sim_bench_')
+    reps = 3
+    print('(a) core ...', flush=True)
+    core_rows, dop = core(5)
+    print('(b) Basilisk ...', flush=True)
+    peer_res = peer(tmp, 2 if args.quick else reps)
+    print('(c) real time ...', flush=True)
+    rt = realtime(tmp, 12.0 if args.quick else 60.0)
+    print('(d) lockstep ...', flush=True)
+    ls = lockstep(tmp, 3000)
+    print('(e) recorder ...', flush=True)
+    rec = recorder(tmp, reps)
+    print('(f) batch ...', flush=True)
+    bt = batch_throughput(reps)
+    shutil.rmtree(tmp, ignore_errors=True)
+    write_results(args.out, core_rows, dop, peer_res, rt, ls, rec, bt, args.quick)
+    print(f'wrote {args.out}')
+    return 0
+
+
+def _ok(flag):
+    return 'met' if flag else '**missed**'
+
+
+def write_results(path, core_rows, dop, peer_res, rt, ls, rec, bt, quick):
+    """Write the Markdown report."""
+    med = statistics.median
+    v = versions()
+    gyro = [r for r in core_rows if r['model'].startswith('gyrostat')]
+    L = ['# attitude_sim benchmarks', '',
+         f'Machine: {platform.machine()}, {os.cpu_count()} cores, {platform.platform()}; '
+         + ', '.join(f'{k} {x}' for k, x in v.items()) + '.',
+         f'Generated by `make bench` ({"quick" if quick else "full"} run) on '
+         f'{time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}. Medians (min-max).', '',
+         '## (a) Core: microseconds per RK4 step', '',
+         '| model | generic rhs + rk4_step | generated fused step (the node uses) |',
+         '| --- | --- | --- |']
+    for r in core_rows:
+        L.append(f"| {r['model']} | {fmt(r['generic'])} | "
+                 f"{fmt(r['fused']) if 'fused' in r else 'n/a (generic)'} |")
+    ratio = [b / a for a, b in zip(dop['t_rk4'], dop['t_dop'])]
+    L += ['', f"One orbit of the gyrostat (dt 0.1 s): RK4 final rate error {dop['err_rk4']:.2e} "
+          f"rad/s against DOP853 at rtol 1e-13; DOP853 needs rtol {dop['rtol']:.0e} "
+          f"(error {dop['err_dop']:.2e}) for the same accuracy and takes "
+          f"{fmt(dop['t_dop'], ' s')} against the generated RK4's {fmt(dop['t_rk4'], ' s')}: "
+          f"ratio DOP853/RK4 = {fmt(ratio, 'x', 1)}.", '']
+    b = peer_res
+    r1 = [n / s for n, s in zip(b['node_1hz'], b['basilisk'])]
+    r10 = [n / s for n, s in zip(b['node_10hz'], b['basilisk'])]
+    L += ['## (b) Peer: one orbit against Basilisk (whole processes, A B A B)', '',
+          '| run | wall time (s) | ratio to Basilisk |', '| --- | --- | --- |',
+          f"| Basilisk {v['bsk']} (hub + 3 balanced RWs + gravity gradient, dt 0.1 s, "
+          f"1 Hz log) | {fmt(b['basilisk'])} | 1 |",
+          f"| attitude_sim_node, publishing + recording at 1 Hz | {fmt(b['node_1hz'])} | "
+          f"{fmt(r1, 'x')} |",
+          f"| attitude_sim_node, publishing + recording at 10 Hz | {fmt(b['node_10hz'])} | "
+          f"{fmt(r10, 'x')} |", '',
+          f"Largest attitude difference between the two runs over the orbit: "
+          f"{b['attitude_difference']:.2e} rad ({b['compared_samples']} samples at 1 Hz).", '']
+    L += ['## (c) Real time for %s s' % ('12' if quick else '60'), '',
+          '| rate | CPU of the node (% of a core) | period error p50 / p99 (ms, at a subscriber '
+          'in another process) | drift, simulated minus wall (ms) |', '| --- | --- | --- | --- |']
+    for hz, x in rt.items():
+        L.append(f"| {hz} Hz | {x['cpu']:.1f} | {x['p50']:.3f} / {x['p99']:.3f} | "
+                 f"{x['drift_ms']:+.3f} over {x['span_s']:.1f} s |")
+    L += ['', '## (d) Lockstep closed loop (example controller in another process)', '',
+          f"{ls['steps_per_s']:.0f} lockstep periods per second ({ls['steps']} periods).", '',
+          '## (e) Recorder', '',
+          f"BagRecorder.write_raw (lean MCAP writer): {fmt([x / 1e3 for x in rec['direct']], 'k', 0)}"
+          f" messages/s; node side to finished file through the writing process: "
+          f"{fmt([x / 1e3 for x in rec['async_end_to_end']], 'k', 0)} messages/s.", '',
+          f"Cost on the node: one orbit at 10 Hz as fast as possible, without recording "
+          f"{fmt(rec['node_without'], ' s')}, with {fmt(rec['node_with'], ' s')}: "
+          f"{fmt([100 * (a / c - 1) for a, c in zip(rec['node_with'], rec['node_without'])], ' %', 0)}"
+          ' slower.', '',
+          '## (f) Batch integrator', '',
+          f"Vectorised RK4 (BatchRigid, gravity gradient), M = 10,000: "
+          f"{fmt([x / 1e6 for x in bt], 'M', 2)} spacecraft-steps/s.", '']
+    fused_gyro = min(med(r['fused']) for r in gyro)
+    full_gyro = max(med(r['fused']) for r in gyro)
+    L += ['## Targets', '', '| target | measured | |', '| --- | --- | --- |',
+          f"| RK4 step, gyrostat 3 wheels + gravity gradient <= 10 us | {full_gyro:.2f} us "
+          f"(full J), {fused_gyro:.2f} us (principal J) | {_ok(full_gyro <= 10.0)} |",
+          f"| one orbit at 1 Hz with recording <= 0.5 x Basilisk | {med(r1):.2f} x | "
+          f"{_ok(med(r1) <= 0.5)} |",
+          f"| one orbit at 10 Hz with recording <= 1.0 x Basilisk | {med(r10):.2f} x | "
+          f"{_ok(med(r10) <= 1.0)} |"]
+    k = rt.get(1000)
+    if k:
+        L += [f"| 1 kHz: p99 period error <= 0.5 ms | {k['p99']:.3f} ms | {_ok(k['p99'] <= 0.5)} |",
+              f"| 1 kHz: drift <= 1 ms per minute | {k['drift_ms'] * 60 / k['span_s']:+.3f} ms/min "
+              f"| {_ok(abs(k['drift_ms']) * 60 / k['span_s'] <= 1.0)} |",
+              f"| 1 kHz: CPU <= 50 % of a core | {k['cpu']:.1f} % | {_ok(k['cpu'] <= 50.0)} |"]
+    L += [f"| lockstep across processes >= 1500 steps/s | {ls['steps_per_s']:.0f} | "
+          f"{_ok(ls['steps_per_s'] >= 1500)} |",
+          f"| recorder >= 50,000 messages/s | {med(rec['direct']):,.0f} | "
+          f"{_ok(med(rec['direct']) >= 50000)} |",
+          f"| batch >= 1,000,000 spacecraft-steps/s at M = 10,000 | {med(bt):,.0f} | "
+          f"{_ok(med(bt) >= 1e6)} |", '']
+    open(path, 'w').write('\n'.join(L))
+
+
+if __name__ == '__main__':
+    sys.exit(main())
