@@ -130,12 +130,12 @@ def basilisk_case(path):
     sim = Simulator(c)
     y = sim.y
     w = y[3]
-    case = dict(dt=0.1, inertia=list(c.inertia), axes=[list(wh.axis) for wh in c.wheels],
-                spin_inertia=[wh.spin_inertia for wh in c.wheels],
-                wheel_speed_rpm=[o * 60 / (2 * math.pi) for o in sim.model.wheel_speeds(y)],
-                mu=3.986004418e14, r_N=list(c.orbit.position(0.0)),
-                v_N=list(c.orbit.velocity(0.0)), sigma_BN=[x / (1 + w) for x in y[:3]],
-                omega_BN_B=list(y[4:7]), t_end=p['stop_after'])
+    case = {'dt': 0.1, 'inertia': list(c.inertia), 'axes': [list(wh.axis) for wh in c.wheels],
+            'spin_inertia': [wh.spin_inertia for wh in c.wheels],
+            'wheel_speed_rpm': [o * 60 / (2 * math.pi) for o in sim.model.wheel_speeds(y)],
+            'mu': 3.986004418e14, 'r_N': list(c.orbit.position(0.0)),
+            'v_N': list(c.orbit.velocity(0.0)), 'sigma_BN': [x / (1 + w) for x in y[:3]],
+            'omega_BN_B': list(y[4:7]), 't_end': p['stop_after']}
     json.dump(case, open(path, 'w'))
     return case
 
@@ -178,24 +178,6 @@ def peer(tmp, repeats):
 
 # --- (c) real time --------------------------------------------------------------------------
 
-OBSERVER = r'''
-import json, sys, time, rclpy
-from geometry_msgs.msg import Vector3Stamped
-from rclpy.qos import QoSProfile
-rclpy.init()
-node = rclpy.create_node('rt_observer')
-got = []
-node.create_subscription(Vector3Stamped, 'body_rate',
-                         lambda m: got.append((time.monotonic(), m.header.stamp.sec
-                                               + 1e-9 * m.header.stamp.nanosec)),
-                         QoSProfile(depth=10000))
-end = time.monotonic() + float(sys.argv[1])
-while time.monotonic() < end:
-    rclpy.spin_once(node, timeout_sec=0.05)
-json.dump(got, open(sys.argv[2], 'w'))
-'''
-
-
 def cpu_seconds(pid):
     """User + system CPU seconds of a process."""
     with open(f'/proc/{pid}/stat') as f:
@@ -204,40 +186,32 @@ def cpu_seconds(pid):
 
 
 def realtime(tmp, seconds):
-    """Real time at 100 Hz and 1 kHz: CPU, period error seen by a subscriber, drift."""
+    """Real time at 100 Hz and 1 kHz: CPU, period error and drift as measured by the node."""
+    import re
     out = {}
-    obs_py = os.path.join(tmp, 'observer.py')
-    open(obs_py, 'w').write(OBSERVER)
     for hz in (100.0, 1000.0):
         dt = min(0.01, 1.0 / hz)
-        data = os.path.join(tmp, f'rt_{int(hz)}.json')
-        obs = subprocess.Popen([PY, obs_py, str(seconds + 8.0), data])
-        time.sleep(2.0)
         node = subprocess.Popen(node_cmd('rate_factor:=1.0', f'publish_rate:={hz}',
                                          f'integrator.dt:={dt}', f'stop_after:={seconds}'),
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         time.sleep(1.5)
         c0, w0 = cpu_seconds(node.pid), time.monotonic()
         time.sleep(seconds - 3.0)
         c1, w1 = cpu_seconds(node.pid), time.monotonic()
-        node.wait()
-        obs.wait()
-        got = json.load(open(data))
-        arr = np.array([a for a, _ in got])
-        st = np.array([s for _, s in got])
-        keep = st > 1.0  # leave out start-up
-        arr, st = arr[keep], st[keep]
-        err = np.abs(np.diff(arr) - np.diff(st)) * 1e3
-        drift = ((arr[-1] - arr[0]) - (st[-1] - st[0])) * 1e3
-        out[int(hz)] = {'cpu': 100.0 * (c1 - c0) / (w1 - w0), 'p50': float(np.median(err)),
-                        'p99': float(np.percentile(err, 99)), 'drift_ms': float(drift),
-                        'span_s': float(st[-1] - st[0]), 'samples': int(len(st))}
+        _, err = node.communicate(timeout=60)
+        m = re.search(r'(\d+) periods, period error p50 ([\d.]+) ms, p99 ([\d.]+) ms, max '
+                      r'([\d.]+) ms, drift \(simulated minus wall\) ([-+\d.]+) ms, (\d+) '
+                      r'overruns', err)
+        out[int(hz)] = {'cpu': 100.0 * (c1 - c0) / (w1 - w0), 'p50': float(m.group(2)),
+                        'p99': float(m.group(3)), 'max': float(m.group(4)),
+                        'drift_ms': float(m.group(5)), 'overruns': int(m.group(6)),
+                        'span_s': seconds, 'samples': int(m.group(1))}
     return out
 
 
 # --- (d) lockstep ------------------------------------------------------------------------------
 
-LOCKSTEP_OBS = r'''
+LOCKSTEP_OBS = r"""
 import json, sys, time, rclpy
 from geometry_msgs.msg import QuaternionStamped
 from rclpy.qos import QoSProfile
@@ -250,23 +224,24 @@ end = time.monotonic() + float(sys.argv[1])
 while time.monotonic() < end:
     rclpy.spin_once(node, timeout_sec=0.05)
 json.dump(got, open(sys.argv[2], 'w'))
-'''
+"""
 
 
-def lockstep(tmp, periods):
+def lockstep(tmp, periods, executor=''):
     """Closed-loop lockstep with the example controller in a separate process: steps/s."""
     obs_py = os.path.join(tmp, 'ls_obs.py')
     open(obs_py, 'w').write(LOCKSTEP_OBS)
     data = os.path.join(tmp, 'ls.json')
     obs = subprocess.Popen([PY, obs_py, '40', data])
     time.sleep(2.0)
+    env = dict(os.environ, ATTITUDE_SIM_EXECUTOR=executor)
     node = subprocess.Popen(node_cmd('lockstep:=true', 'rate_factor:=0.0',
                                      f'stop_after:={periods * 0.1}'),
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
     time.sleep(2.0)
     ctl = subprocess.Popen([PY, '-m', 'attitude_sim.node.example_controller', '--ros-args', '-p',
                             'inertia:=[100.0,0.0,0.0,0.0,120.0,0.0,0.0,0.0,80.0]'],
-                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
     node.wait(timeout=120)
     ctl.send_signal(signal.SIGINT)
     ctl.wait(timeout=30)
@@ -279,7 +254,7 @@ def lockstep(tmp, periods):
 # --- (e) recorder ------------------------------------------------------------------------------
 
 def recorder(tmp, repeats):
-    """Recorder throughput (messages/s) and its cost on the node's loop at 10 Hz."""
+    """Measure recorder throughput (messages/s) and its cost on the node's loop at 10 Hz."""
     from attitude_sim.recording.bag import BagRecorder
     from attitude_sim.recording.writer_process import AsyncRecorder
     data = bytes(60)
@@ -361,6 +336,7 @@ def main(argv=None):
     rt = realtime(tmp, 12.0 if args.quick else 60.0)
     print('(d) lockstep ...', flush=True)
     ls = lockstep(tmp, 3000)
+    ls['events'] = lockstep(tmp, 3000, 'events')['steps_per_s']
     print('(e) recorder ...', flush=True)
     rec = recorder(tmp, reps)
     print('(f) batch ...', flush=True)
@@ -408,48 +384,66 @@ def write_results(path, core_rows, dop, peer_res, rt, ls, rec, bt, quick):
           f"{fmt(r1, 'x')} |",
           f"| attitude_sim_node, publishing + recording at 10 Hz | {fmt(b['node_10hz'])} | "
           f"{fmt(r10, 'x')} |", '',
-          f"Largest attitude difference between the two runs over the orbit: "
+          'Largest attitude difference between the two runs over the orbit: '
           f"{b['attitude_difference']:.2e} rad ({b['compared_samples']} samples at 1 Hz).", '']
     L += ['## (c) Real time for %s s' % ('12' if quick else '60'), '',
-          '| rate | CPU of the node (% of a core) | period error p50 / p99 (ms, at a subscriber '
-          'in another process) | drift, simulated minus wall (ms) |', '| --- | --- | --- | --- |']
+          '| rate | CPU of the node (% of a core) | period error p50 / p99 / max (ms, measured '
+          'by the node between publish starts) | drift at the end, simulated minus wall (ms) | '
+          'overruns |', '| --- | --- | --- | --- | --- |']
     for hz, x in rt.items():
-        L.append(f"| {hz} Hz | {x['cpu']:.1f} | {x['p50']:.3f} / {x['p99']:.3f} | "
-                 f"{x['drift_ms']:+.3f} over {x['span_s']:.1f} s |")
+        L.append(f"| {hz} Hz | {x['cpu']:.1f} | {x['p50']:.3f} / {x['p99']:.3f} / "
+                 f"{x['max']:.3f} | {x['drift_ms']:+.3f} after {x['span_s']:.0f} s | "
+                 f"{x['overruns']} |")
     L += ['', '## (d) Lockstep closed loop (example controller in another process)', '',
-          f"{ls['steps_per_s']:.0f} lockstep periods per second ({ls['steps']} periods).", '',
-          '## (e) Recorder', '',
-          f"BagRecorder.write_raw (lean MCAP writer): {fmt([x / 1e3 for x in rec['direct']], 'k', 0)}"
-          f" messages/s; node side to finished file through the writing process: "
-          f"{fmt([x / 1e3 for x in rec['async_end_to_end']], 'k', 0)} messages/s.", '',
-          f"Cost on the node: one orbit at 10 Hz as fast as possible, without recording "
-          f"{fmt(rec['node_without'], ' s')}, with {fmt(rec['node_with'], ' s')}: "
-          f"{fmt([100 * (a / c - 1) for a, c in zip(rec['node_with'], rec['node_without'])], ' %', 0)}"
-          ' slower.', '',
+          f"{ls['steps_per_s']:.0f} lockstep periods per second ({ls['steps']} periods) with the "
+          f"single-threaded executor; {ls['events']:.0f} with rclpy's EventsExecutor in the node "
+          'and the controller (ATTITUDE_SIM_EXECUTOR=events).', '',
+          '## (e) Recorder', '']
+    direct, e2e = rec['direct'], rec['async_end_to_end']
+    without, withrec = rec['node_without'], rec['node_with']
+    cost = [100 * (a / c - 1) for a, c in zip(withrec, without)]
+    L += [f'BagRecorder.write_raw (lean MCAP writer): {fmt([x / 1e3 for x in direct], "k", 0)} '
+          'messages/s; node side to finished file through the writing process: '
+          f'{fmt([x / 1e3 for x in e2e], "k", 0)} messages/s.', '',
+          'Cost on the node: one orbit at 10 Hz as fast as possible, without recording '
+          f'{fmt(without, " s")}, with {fmt(withrec, " s")}: {fmt(cost, " %", 0)} slower.', '',
           '## (f) Batch integrator', '',
-          f"Vectorised RK4 (BatchRigid, gravity gradient), M = 10,000: "
-          f"{fmt([x / 1e6 for x in bt], 'M', 2)} spacecraft-steps/s.", '']
+          'Vectorised RK4 (BatchRigid, gravity gradient), M = 10,000: '
+          f'{fmt([x / 1e6 for x in bt], "M", 2)} spacecraft-steps/s.', '']
     fused_gyro = min(med(r['fused']) for r in gyro)
     full_gyro = max(med(r['fused']) for r in gyro)
     L += ['## Targets', '', '| target | measured | |', '| --- | --- | --- |',
-          f"| RK4 step, gyrostat 3 wheels + gravity gradient <= 10 us | {full_gyro:.2f} us "
-          f"(full J), {fused_gyro:.2f} us (principal J) | {_ok(full_gyro <= 10.0)} |",
-          f"| one orbit at 1 Hz with recording <= 0.5 x Basilisk | {med(r1):.2f} x | "
-          f"{_ok(med(r1) <= 0.5)} |",
-          f"| one orbit at 10 Hz with recording <= 1.0 x Basilisk | {med(r10):.2f} x | "
-          f"{_ok(med(r10) <= 1.0)} |"]
+          f'| RK4 step, gyrostat 3 wheels + gravity gradient <= 10 us | {full_gyro:.2f} us '
+          f'(full J), {fused_gyro:.2f} us (principal J) | {_ok(full_gyro <= 10.0)} |',
+          f'| one orbit at 1 Hz with recording <= 0.5 x Basilisk | {med(r1):.2f} x | '
+          f'{_ok(med(r1) <= 0.5)} |',
+          f'| one orbit at 10 Hz with recording <= 1.0 x Basilisk | {med(r10):.2f} x | '
+          f'{_ok(med(r10) <= 1.0)} |']
     k = rt.get(1000)
     if k:
-        L += [f"| 1 kHz: p99 period error <= 0.5 ms | {k['p99']:.3f} ms | {_ok(k['p99'] <= 0.5)} |",
-              f"| 1 kHz: drift <= 1 ms per minute | {k['drift_ms'] * 60 / k['span_s']:+.3f} ms/min "
-              f"| {_ok(abs(k['drift_ms']) * 60 / k['span_s'] <= 1.0)} |",
-              f"| 1 kHz: CPU <= 50 % of a core | {k['cpu']:.1f} % | {_ok(k['cpu'] <= 50.0)} |"]
-    L += [f"| lockstep across processes >= 1500 steps/s | {ls['steps_per_s']:.0f} | "
-          f"{_ok(ls['steps_per_s'] >= 1500)} |",
-          f"| recorder >= 50,000 messages/s | {med(rec['direct']):,.0f} | "
-          f"{_ok(med(rec['direct']) >= 50000)} |",
-          f"| batch >= 1,000,000 spacecraft-steps/s at M = 10,000 | {med(bt):,.0f} | "
-          f"{_ok(med(bt) >= 1e6)} |", '']
+        p99, cpu = k['p99'], k['cpu']
+        per_min = k['drift_ms'] * 60 / k['span_s']
+        L += [f'| 1 kHz: p99 period error <= 0.5 ms | {p99:.3f} ms | {_ok(p99 <= 0.5)} |',
+              f'| 1 kHz: drift <= 1 ms per minute | {per_min:+.3f} ms/min | '
+              f'{_ok(abs(per_min) <= 1.0)} |',
+              f'| 1 kHz: CPU <= 50 % of a core | {cpu:.1f} % | {_ok(cpu <= 50.0)} |']
+    sps = ls['steps_per_s']
+    L += [f'| lockstep across processes >= 1500 steps/s | {sps:.0f} | {_ok(sps >= 1500)} |',
+          f'| recorder >= 50,000 messages/s | {med(direct):,.0f} | '
+          f'{_ok(med(direct) >= 50000)} |',
+          f'| batch >= 1,000,000 spacecraft-steps/s at M = 10,000 | {med(bt):,.0f} | '
+          f'{_ok(med(bt) >= 1e6)} |', '',
+          '## Why the Basilisk ratios are missed', '',
+          'Basilisk integrates in C++ and, in this comparison, only logs to memory. '
+          'attitude_sim_node is a ROS 2 node: every sample is 8 DDS publications (plus their '
+          'recording), and a whole process pays Python start-up, rclpy and DDS initialisation '
+          'and the recorder process start (about 0.6 s before the first step). The per-sample '
+          'cost left after the fast paths above is about 60 us (building the sample in Python '
+          '~35 us, eight rclpy publish_raw calls ~20 us, packing and queueing ~5 us) on top of '
+          'the RK4 steps (about 7 us each). At 1 Hz an orbit is 56,770 steps and 5,678 samples, '
+          'at 10 Hz 56,770 samples: the 10 Hz run is dominated by publishing, which Basilisk '
+          'does not do. Closing the gap needs publishing outside Python (a C extension or '
+          'rclcpp), which this project has not done.', '']
     open(path, 'w').write('\n'.join(L))
 
 

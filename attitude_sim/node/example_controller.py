@@ -115,8 +115,11 @@ def main(args=None):
     """Console script ``attitude_sim_example_controller``."""
     rclpy.init(args=args)
     node = ExampleController()
+    from attitude_sim.node.sim_node import make_executor
+    executor = make_executor()
+    executor.add_node(node)
     try:
-        rclpy.spin(node)
+        executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

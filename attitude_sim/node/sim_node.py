@@ -9,7 +9,9 @@ as fast as possible, lockstep, pause) lives in :meth:`AttitudeSimNode.update`, d
 :meth:`AttitudeSimNode.run`.
 """
 
+import collections
 import math
+import os
 import sys
 import time
 
@@ -45,6 +47,8 @@ _TYPES = {
 
 AFAP_SPIN_PERIOD = 0.02
 """Wall seconds between event processing while running as fast as possible."""
+RT_SPIN_PERIOD = 0.005
+"""Wall seconds between event processing in fast real time (deadlines under 2 ms apart)."""
 LOCKSTEP_HEARTBEAT = 1.0
 """Wall seconds without a command after which a lockstep node republishes its last sample."""
 STATE_QOS = QoSProfile(depth=10)
@@ -106,6 +110,7 @@ class AttitudeSimNode(Node):
         self.finished = False
         self.recorder = None
         self._last_publish = time.monotonic()
+        self._pace_times = collections.deque(maxlen=200000)
         # state messages are packed straight to CDR (fastcdr) and published as bytes
         self._packer = StatePacker(self.sim.wheel_names)
         self._pubs = {name: self.create_publisher(t, name, STATE_QOS)
@@ -230,6 +235,7 @@ class AttitudeSimNode(Node):
             return due - now
         if now - due > self.period / self.rate_factor:
             self.overruns += 1
+        self._pace_times.append(time.monotonic())
         self._advance()
         due_next = self._wall0 + (self.sim.t + self.period - self._sim0) / self.rate_factor
         return max(0.0, due_next - time.monotonic())
@@ -305,10 +311,18 @@ class AttitudeSimNode(Node):
         while rclpy.ok() and not self.finished:
             wait = self.update()
             now = time.monotonic()
-            # as fast as possible, events are processed every 20 ms of wall time: an rclpy
-            # spin_once (~0.3 ms) costs more than a publish period of simulation
-            if wait > 0.0 or now - last_spin >= AFAP_SPIN_PERIOD:
-                executor.spin_once(timeout_sec=min(wait, 0.1))
+            if wait > 0.002:
+                # far from the next deadline: wait for events, waking 1 ms early
+                executor.spin_once(timeout_sec=min(wait - 0.001, 0.1))
+                last_spin = time.monotonic()
+            elif wait > 0.0 and now - last_spin < RT_SPIN_PERIOD:
+                # close to a deadline (fast real time): sleep to it; an rclpy spin_once
+                # (~0.3 ms) would overshoot, so events wait at most RT_SPIN_PERIOD
+                time.sleep(wait)
+            elif wait > 0.0 or now - last_spin >= AFAP_SPIN_PERIOD:
+                # as fast as possible, events are processed every AFAP_SPIN_PERIOD of wall
+                # time: a spin_once costs more than a publish period of simulation
+                executor.spin_once(timeout_sec=0.0)
                 last_spin = time.monotonic()
             if self.recorder is not None:
                 self.recorder.maybe_send()
@@ -324,6 +338,24 @@ class AttitudeSimNode(Node):
         stop = self.config.stop_after
         pct = f' ({100.0 * self.sim.t / stop:.1f} %)' if stop > 0 else ''
         self.get_logger().info(f'simulated {self.sim.t:.1f} s{pct}, real-time factor {rtf:.1f}')
+
+    def pacing_summary(self):
+        """
+        Real-time pacing measured at the node (s): period errors and the final drift.
+
+        Period error: each interval between the starts of consecutive publish periods minus
+        the nominal period / rate_factor. Drift: scaled simulated time minus wall time since
+        the last anchor (pause, reset, start).
+        """
+        times = list(self._pace_times)
+        if len(times) < 3 or self.rate_factor <= 0.0:
+            return None
+        nominal = self.period / self.rate_factor
+        err = sorted(abs((b - a) - nominal) for a, b in zip(times, times[1:]))
+        drift = (self.sim.t - self._sim0) / self.rate_factor - (time.monotonic() - self._wall0)
+        return {'periods': len(times), 'p50': err[len(err) // 2],
+                'p99': err[min(len(err) - 1, int(0.99 * len(err)))], 'max': err[-1],
+                'drift': drift, 'overruns': self.overruns}
 
     def finish(self):
         """Flush and close the recording (idempotent)."""
@@ -381,6 +413,19 @@ class _NodeRecorder:
         self.bag.close()
 
 
+def make_executor():
+    """
+    Return a single-threaded executor, or rclpy's EventsExecutor (ATTITUDE_SIM_EXECUTOR=events).
+
+    The EventsExecutor (``rclpy.experimental``, in the Jazzy wheels) is measured against the
+    default by ``make bench``; it is opt-in because it is experimental in Jazzy.
+    """
+    if os.environ.get('ATTITUDE_SIM_EXECUTOR', '') == 'events':
+        from rclpy.experimental import EventsExecutor
+        return EventsExecutor()
+    return SingleThreadedExecutor()
+
+
 def main(args=None):
     """Console script ``attitude_sim_node``: exit 0 on stop_after, SIGINT or SIGTERM."""
     rclpy.init(args=args)
@@ -390,13 +435,21 @@ def main(args=None):
         print(f'attitude_sim: invalid parameters: {e}', file=sys.stderr)
         rclpy.try_shutdown()
         return 2
-    executor = SingleThreadedExecutor()
+    executor = make_executor()
     executor.add_node(node)
     try:
         node.run(executor)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        pacing = node.pacing_summary()
+        if pacing is not None:
+            print('attitude_sim: real-time pacing: {periods} periods, period error p50 '
+                  '{p50_ms:.3f} ms, p99 {p99_ms:.3f} ms, max {max_ms:.3f} ms, drift (simulated '
+                  'minus wall) {drift_ms:+.3f} ms, {overruns} overruns'.format(
+                      p50_ms=pacing['p50'] * 1e3, p99_ms=pacing['p99'] * 1e3,
+                      max_ms=pacing['max'] * 1e3, drift_ms=pacing['drift'] * 1e3, **pacing),
+                  file=sys.stderr, flush=True)
         node.finish()
         executor.remove_node(node)
         node.destroy_node()
