@@ -241,7 +241,7 @@ def lockstep(tmp, periods, executor=''):
     time.sleep(2.0)
     ctl = subprocess.Popen([PY, '-m', 'attitude_sim.node.example_controller', '--ros-args', '-p',
                             'inertia:=[100.0,0.0,0.0,0.0,120.0,0.0,0.0,0.0,80.0]'],
-                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     node.wait(timeout=120)
     ctl.send_signal(signal.SIGINT)
     ctl.wait(timeout=30)
@@ -397,7 +397,7 @@ def write_results(path, core_rows, dop, peer_res, rt, ls, rec, bt, quick):
     L += ['', '## (d) Lockstep closed loop (example controller in another process)', '',
           f"{ls['steps_per_s']:.0f} lockstep periods per second ({ls['steps']} periods) with the "
           f"single-threaded executor; {ls['events']:.0f} with rclpy's EventsExecutor in the node "
-          'and the controller (ATTITUDE_SIM_EXECUTOR=events).', '',
+          '(ATTITUDE_SIM_EXECUTOR=events; the controller keeps rclpy.spin).', '',
           '## (e) Recorder', '']
     direct, e2e = rec['direct'], rec['async_end_to_end']
     without, withrec = rec['node_without'], rec['node_with']

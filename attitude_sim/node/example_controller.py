@@ -115,11 +115,8 @@ def main(args=None):
     """Console script ``attitude_sim_example_controller``."""
     rclpy.init(args=args)
     node = ExampleController()
-    from attitude_sim.node.sim_node import make_executor
-    executor = make_executor()
-    executor.add_node(node)
     try:
-        executor.spin()
+        rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

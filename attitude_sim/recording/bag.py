@@ -46,14 +46,23 @@ class BagError(RuntimeError):
     """The bag cannot be created (path exists, not writable, ...)."""
 
 
+def check_path(path):
+    """Raise BagError unless ``path`` can become a new bag directory."""
+    path = os.path.abspath(path)
+    if os.path.exists(path) and (not os.path.isdir(path) or os.listdir(path)):
+        raise BagError(f'{path} exists and is not empty (rosbag2 will not overwrite)')
+    parent = os.path.dirname(path.rstrip('/')) or '.'
+    if os.path.exists(parent) and not os.access(parent, os.W_OK):
+        raise BagError(f'cannot create {path}: {parent} is not writable')
+
+
 class BagRecorder:
     """Write messages to a new bag directory; ``close()`` finishes and indexes it."""
 
     def __init__(self, path, custom_data=None, metadata=None, chunk_size=1 << 20,
                  flush_period=1.0):
         self.path = os.path.abspath(path)
-        if os.path.exists(self.path) and os.listdir(self.path):
-            raise BagError(f'{self.path} exists and is not empty (rosbag2 will not overwrite)')
+        check_path(self.path)
         try:
             os.makedirs(self.path, exist_ok=True)
             self.file_name = os.path.basename(self.path.rstrip('/')) + '_0.mcap'
@@ -102,10 +111,16 @@ class BagRecorder:
         self._writer.add_message(cid, t_ns, data, t_ns, self._writer.count(cid))
         self._times(t_ns)
 
-    def write_group(self, cids, t_ns, lengths, buf, pos):
-        """Append one message per channel from ``buf`` (see LeanWriter.add_group)."""
+    def write_records(self, cids, t_ns, lengths, blob):
+        """Append complete Message records (see LeanWriter.add_records)."""
         self._times(t_ns)
-        return self._writer.add_group(cids, t_ns, lengths, buf, pos)
+        self._writer.add_records(cids, t_ns, lengths, blob)
+
+    def write_run(self, cids, lengths, times, blob):
+        """Append a run of samples of complete records (see LeanWriter.add_run)."""
+        self._times(min(times))
+        self._times(max(times))
+        self._writer.add_run(cids, lengths, times, blob)
 
     def _times(self, t_ns):
         if self.start_ns is None or t_ns < self.start_ns:

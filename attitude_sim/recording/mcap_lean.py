@@ -9,21 +9,34 @@ node's whole loop. This writer keeps the open chunk as one ``bytearray`` and pac
 record with a single ``struct`` call (0.4 us). Everything else, the header, schemas, channels,
 chunks, message indexes, chunk indexes, metadata, statistics, summary offsets and footer, is
 written with the ``mcap`` library's own record classes, in the same layout as its Writer
-(chunked, indexed, uncompressed, summary with CRC). Tests read the result with three readers.
+(chunked, indexed, uncompressed, summary with CRC), except the MessageIndex records, packed
+in one ``struct``/``array`` call each. Tests read the result with three readers.
 """
 
+from array import array
 from collections import defaultdict
 import struct
+import sys
 import zlib
 
 from mcap.data_stream import RecordBuilder
 from mcap.opcode import Opcode
-from mcap.records import (Channel, Chunk, ChunkIndex, DataEnd, Footer, Header, MessageIndex,
-                          Metadata, MetadataIndex, Schema, Statistics, SummaryOffset)
+from mcap.records import (Channel, Chunk, ChunkIndex, DataEnd, Footer, Header, Metadata,
+                          MetadataIndex, Schema, Statistics, SummaryOffset)
 
 MAGIC = b'\x89MCAP0\r\n'
-_MSG = struct.Struct('<BQHIQQ')  # opcode, record length, channel, sequence, log, publish
-_MSG_FIXED = 2 + 4 + 8 + 8
+MESSAGE_HEADER = struct.Struct('<BQHIQQ')  # opcode, record length, channel, sequence, log, pub
+MESSAGE_FIXED = 2 + 4 + 8 + 8
+_MSG, _MSG_FIXED = MESSAGE_HEADER, MESSAGE_FIXED
+
+
+def _message_index(channel_id, entries):
+    """One MessageIndex record, packed in one go (the record class writes entry by entry)."""
+    flat = array('Q', [v for entry in entries for v in entry])
+    if sys.byteorder != 'little':
+        flat.byteswap()
+    body = struct.pack('<HI', channel_id, 16 * len(entries)) + flat.tobytes()
+    return struct.pack('<BQ', Opcode.MESSAGE_INDEX, len(body)) + body
 
 
 class LeanWriter:
@@ -86,44 +99,57 @@ class LeanWriter:
         chunk += _MSG.pack(Opcode.MESSAGE, _MSG_FIXED + len(data), channel_id, sequence,
                            log_time, publish_time)
         chunk += data
-        if self._chunk_messages == 0:
-            self._t0 = self._t1 = log_time
-        elif log_time < self._t0:
-            self._t0 = log_time
-        elif log_time > self._t1:
-            self._t1 = log_time
-        self._chunk_messages += 1
         self._counts[channel_id] += 1
-        if len(chunk) > self._chunk_size:
-            self.flush_chunk()
+        self._account(log_time, 1)
 
-    def add_group(self, channel_ids, log_time, lengths, buf, pos):
+    def add_records(self, channel_ids, log_time, lengths, blob):
         """
-        Append one message per channel, their data back to back in ``buf`` from ``pos``.
+        Append complete Message records built elsewhere (``blob``, ``lengths`` bytes each).
 
-        The recorder's per-sample path (same records as ``add_message`` for each); returns the
-        position after the last message's data.
+        The recorder's per-sample path: the node packs the records (channel ids and sequence
+        numbers as this writer assigns them), the writing process only indexes them.
         """
         chunk = self._chunk
+        offset = len(chunk)
+        chunk += blob
         index = self._index
-        pack = _MSG.pack
         counts = self._counts
         for cid, n in zip(channel_ids, lengths):
-            index[cid].append((log_time, len(chunk)))
-            chunk += pack(Opcode.MESSAGE, _MSG_FIXED + n, cid, counts[cid], log_time, log_time)
-            chunk += buf[pos:pos + n]
-            pos += n
+            index[cid].append((log_time, offset))
+            offset += n
             counts[cid] += 1
+        self._account(log_time, len(lengths))
+
+    def add_run(self, channel_ids, lengths, times, blob):
+        """
+        Append a run of samples: for each time, one complete Message record per channel.
+
+        ``blob`` holds the records sample after sample, each sample the channels in order with
+        the record lengths ``lengths``; indexing is arithmetic (the writer process's path).
+        """
+        chunk = self._chunk
+        base = len(chunk)
+        chunk += blob
+        stride = sum(lengths)
+        n = len(times)
+        off = base
+        for cid, length in zip(channel_ids, lengths):
+            self._index[cid].extend(zip(times, range(off, off + stride * n, stride)))
+            self._counts[cid] += n
+            off += length
+        self._account(min(times), n * len(lengths), max(times))
+
+    def _account(self, log_time, n, last=None):
+        """Update the open chunk's time window and message count; close it when full."""
+        last = log_time if last is None else last
         if self._chunk_messages == 0:
-            self._t0 = self._t1 = log_time
-        elif log_time < self._t0:
-            self._t0 = log_time
-        elif log_time > self._t1:
-            self._t1 = log_time
-        self._chunk_messages += len(lengths)
-        if len(chunk) > self._chunk_size:
+            self._t0, self._t1 = log_time, last
+        else:
+            self._t0 = min(self._t0, log_time)
+            self._t1 = max(self._t1, last)
+        self._chunk_messages += n
+        if len(self._chunk) > self._chunk_size:
             self.flush_chunk()
-        return pos
 
     def count(self, channel_id):
         """Messages written on a channel so far."""
@@ -153,11 +179,15 @@ class LeanWriter:
         self._flush_records()
         index_start = self._s.tell()
         offsets = {}
+        records = []
+        pos = 0
         for cid, entries in self._index.items():
-            offsets[cid] = index_start + self._rb.count
-            MessageIndex(channel_id=cid, records=entries).write(self._rb)
-        index_length = self._rb.count
-        self._flush_records()
+            offsets[cid] = index_start + pos
+            rec = _message_index(cid, entries)
+            records.append(rec)
+            pos += len(rec)
+        self._s.write(b''.join(records))
+        index_length = pos
         self._chunk_indexes.append(ChunkIndex(
             message_start_time=t0, message_end_time=t1, chunk_start_offset=start,
             chunk_length=length, message_index_offsets=offsets,
