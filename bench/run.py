@@ -443,7 +443,16 @@ def write_results(path, core_rows, dop, peer_res, rt, ls, rec, bt, quick):
           'the RK4 steps (about 7 us each). At 1 Hz an orbit is 56,770 steps and 5,678 samples, '
           'at 10 Hz 56,770 samples: the 10 Hz run is dominated by publishing, which Basilisk '
           'does not do. Closing the gap needs publishing outside Python (a C extension or '
-          'rclcpp), which this project has not done.', '']
+          'rclcpp), which this project has not done.', '',
+          '## Why the real-time and lockstep targets are missed', '',
+          'Real time: the pacing uses absolute deadlines, so the drift does not accumulate, but '
+          'an rclpy node in Python is stalled now and then for tens of milliseconds (event '
+          'processing, the diagnostics timer, the interpreter); the p99 period error and the '
+          'final lateness show those stalls, and at 1 kHz each stall costs tens of missed '
+          'deadlines (the overruns column) that are then caught up as fast as possible. '
+          'Lockstep: each period is a round trip between two Python processes through DDS '
+          '(eight publications, three subscription callbacks in the controller, one command '
+          'back), about 1.3-2 ms with rclpy executors, so 500-800 periods/s instead of 1500.', '']
     open(path, 'w').write('\n'.join(L))
 
 
