@@ -200,11 +200,12 @@ def realtime(tmp, seconds):
         c1, w1 = cpu_seconds(node.pid), time.monotonic()
         _, err = node.communicate(timeout=60)
         m = re.search(r'(\d+) periods, period error p50 ([\d.]+) ms, p99 ([\d.]+) ms, max '
-                      r'([\d.]+) ms, drift \(simulated minus wall\) ([-+\d.]+) ms, (\d+) '
-                      r'overruns', err)
+                      r'([\d.]+) ms, drift \(simulated minus wall\) ([-+\d.]+) ms, worst '
+                      r'([-+\d.]+) ms in the last second, (\d+) overruns', err)
         out[int(hz)] = {'cpu': 100.0 * (c1 - c0) / (w1 - w0), 'p50': float(m.group(2)),
                         'p99': float(m.group(3)), 'max': float(m.group(4)),
-                        'drift_ms': float(m.group(5)), 'overruns': int(m.group(6)),
+                        'drift_ms': float(m.group(5)), 'worst_ms': float(m.group(6)),
+                        'overruns': int(m.group(7)),
                         'span_s': seconds, 'samples': int(m.group(1))}
     return out
 
@@ -388,12 +389,13 @@ def write_results(path, core_rows, dop, peer_res, rt, ls, rec, bt, quick):
           f"{b['attitude_difference']:.2e} rad ({b['compared_samples']} samples at 1 Hz).", '']
     L += ['## (c) Real time for %s s' % ('12' if quick else '60'), '',
           '| rate | CPU of the node (% of a core) | period error p50 / p99 / max (ms, measured '
-          'by the node between publish starts) | drift at the end, simulated minus wall (ms) | '
-          'overruns |', '| --- | --- | --- | --- | --- |']
+          'by the node between publish starts) | drift after the run: median offset, simulated '
+          'minus wall, over its last second (worst offset in that second) (ms) | overruns |',
+          '| --- | --- | --- | --- | --- |']
     for hz, x in rt.items():
         L.append(f"| {hz} Hz | {x['cpu']:.1f} | {x['p50']:.3f} / {x['p99']:.3f} / "
-                 f"{x['max']:.3f} | {x['drift_ms']:+.3f} after {x['span_s']:.0f} s | "
-                 f"{x['overruns']} |")
+                 f"{x['max']:.3f} | {x['drift_ms']:+.3f} ({x['worst_ms']:+.3f}) after "
+                 f"{x['span_s']:.0f} s | {x['overruns']} |")
     L += ['', '## (d) Lockstep closed loop (example controller in another process)', '',
           f"{ls['steps_per_s']:.0f} lockstep periods per second ({ls['steps']} periods) with the "
           f"single-threaded executor; {ls['events']:.0f} with rclpy's EventsExecutor in the node "

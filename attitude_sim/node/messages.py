@@ -86,11 +86,6 @@ class StateMessages:
         return m
 
 
-def state_messages(sample, wheel_names):
-    """Return fresh ``{topic: message}`` for one engine Sample (SPEC section 4)."""
-    return dict(StateMessages(wheel_names).fill(sample))
-
-
 def clock_message(t):
     """rosgraph_msgs/Clock of simulated time."""
     return Clock(clock=stamp(t))

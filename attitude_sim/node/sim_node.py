@@ -235,7 +235,7 @@ class AttitudeSimNode(Node):
             return due - now
         if now - due > self.period / self.rate_factor:
             self.overruns += 1
-        self._pace_times.append(time.monotonic())
+        self._pace_times.append((time.monotonic(), self.sim.t + self.period))
         self._advance()
         due_next = self._wall0 + (self.sim.t + self.period - self._sim0) / self.rate_factor
         return max(0.0, due_next - time.monotonic())
@@ -341,21 +341,26 @@ class AttitudeSimNode(Node):
 
     def pacing_summary(self):
         """
-        Real-time pacing measured at the node (s): period errors and the final drift.
+        Real-time pacing measured at the node (s): period errors and the drift.
 
         Period error: each interval between the starts of consecutive publish periods minus
-        the nominal period / rate_factor. Drift: scaled simulated time minus wall time since
-        the last anchor (pause, reset, start).
+        the nominal period / rate_factor. Offset of a period: its deadline (scaled simulated
+        time) minus the wall time it started at, relative to the last anchor (start, pause,
+        reset). Drift: the median offset over the last wall second (what has accumulated), and
+        the worst offset in that second (transient stalls included).
         """
-        times = list(self._pace_times)
-        if len(times) < 3 or self.rate_factor <= 0.0:
+        paces = list(self._pace_times)
+        if len(paces) < 3 or self.rate_factor <= 0.0:
             return None
+        times = [w for w, _ in paces]
         nominal = self.period / self.rate_factor
         err = sorted(abs((b - a) - nominal) for a, b in zip(times, times[1:]))
-        drift = (self.sim.t - self._sim0) / self.rate_factor - (time.monotonic() - self._wall0)
+        offsets = [(s - self._sim0) / self.rate_factor - (w - self._wall0) for w, s in paces]
+        last = [o for o, t in zip(offsets, times) if t >= times[-1] - 1.0]
         return {'periods': len(times), 'p50': err[len(err) // 2],
                 'p99': err[min(len(err) - 1, int(0.99 * len(err)))], 'max': err[-1],
-                'drift': drift, 'overruns': self.overruns}
+                'drift': sorted(last)[len(last) // 2], 'worst_offset': min(last),
+                'overruns': self.overruns}
 
     def finish(self):
         """Flush and close the recording (idempotent)."""
@@ -446,9 +451,11 @@ def main(args=None):
         if pacing is not None:
             print('attitude_sim: real-time pacing: {periods} periods, period error p50 '
                   '{p50_ms:.3f} ms, p99 {p99_ms:.3f} ms, max {max_ms:.3f} ms, drift (simulated '
-                  'minus wall) {drift_ms:+.3f} ms, {overruns} overruns'.format(
+                  'minus wall) {drift_ms:+.3f} ms, worst {worst_ms:+.3f} ms in the last second, '
+                  '{overruns} overruns'.format(
                       p50_ms=pacing['p50'] * 1e3, p99_ms=pacing['p99'] * 1e3,
-                      max_ms=pacing['max'] * 1e3, drift_ms=pacing['drift'] * 1e3, **pacing),
+                      max_ms=pacing['max'] * 1e3, drift_ms=pacing['drift'] * 1e3,
+                      worst_ms=pacing['worst_offset'] * 1e3, **pacing),
                   file=sys.stderr, flush=True)
         node.finish()
         executor.remove_node(node)

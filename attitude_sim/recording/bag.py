@@ -111,11 +111,6 @@ class BagRecorder:
         self._writer.add_message(cid, t_ns, data, t_ns, self._writer.count(cid))
         self._times(t_ns)
 
-    def write_records(self, cids, t_ns, lengths, blob):
-        """Append complete Message records (see LeanWriter.add_records)."""
-        self._times(t_ns)
-        self._writer.add_records(cids, t_ns, lengths, blob)
-
     def write_run(self, cids, lengths, times, blob):
         """Append a run of samples of complete records (see LeanWriter.add_run)."""
         self._times(min(times))

@@ -102,24 +102,6 @@ class LeanWriter:
         self._counts[channel_id] += 1
         self._account(log_time, 1)
 
-    def add_records(self, channel_ids, log_time, lengths, blob):
-        """
-        Append complete Message records built elsewhere (``blob``, ``lengths`` bytes each).
-
-        The recorder's per-sample path: the node packs the records (channel ids and sequence
-        numbers as this writer assigns them), the writing process only indexes them.
-        """
-        chunk = self._chunk
-        offset = len(chunk)
-        chunk += blob
-        index = self._index
-        counts = self._counts
-        for cid, n in zip(channel_ids, lengths):
-            index[cid].append((log_time, offset))
-            offset += n
-            counts[cid] += 1
-        self._account(log_time, len(lengths))
-
     def add_run(self, channel_ids, lengths, times, blob):
         """
         Append a run of samples: for each time, one complete Message record per channel.

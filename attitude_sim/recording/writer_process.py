@@ -24,9 +24,9 @@ import time
 from attitude_sim.recording.mcap_lean import MESSAGE_FIXED
 from mcap.opcode import Opcode
 
-# the pipe protocol: records of kind SINGLE (channel, time, length, data), GROUP (group, time,
-# the lengths of the group's channels, the data back to back: one per sample) or CONTROL
-_SINGLE, _GROUP, _CONTROL, _RUN = 0, 1, 2, 3
+# the pipe protocol: records of kind SINGLE (channel, time, length, data), RUN (a group's
+# record lengths, the sample times, then complete MCAP Message records) or CONTROL (pickled)
+_SINGLE, _CONTROL, _RUN = 0, 2, 3
 _HEAD = struct.Struct('<BHQI')
 _PREFIX = struct.Struct('<BQHI')  # Message record: opcode, length, channel, sequence
 _TIMES = struct.Struct('<QQ')     # log time, publish time
@@ -78,14 +78,6 @@ def _child(stream, path, custom_data, metadata):
                     bag.write_run(cids, lens, times, buf[pos:pos + n])
                     pos += n
                     continue
-                if kind == _GROUP:
-                    cids, lens_struct = groups[key]
-                    lens = lens_struct.unpack_from(buf, pos)
-                    pos += lens_struct.size
-                    total = sum(lens)
-                    bag.write_records(cids, t_ns, lens, buf[pos:pos + total])
-                    pos += total
-                    continue
                 data = buf[pos:pos + n]
                 pos += n
                 if kind == _SINGLE:
@@ -135,9 +127,12 @@ class AsyncRecorder:
         check_path(path)  # errors (a non-empty directory) are raised here, before the child
         # a plain child interpreter (not multiprocessing's spawn, which would import the node's
         # main module and rclpy again): it imports only the bag writer
+        # close_fds=False lets subprocess use posix_spawn (no fork of a process with DDS
+        # threads: a forked child can deadlock on a lock held by another thread); Python's own
+        # descriptors are non-inheritable anyway
         self._proc = subprocess.Popen(
             [sys.executable, '-m', 'attitude_sim.recording.writer_process'],
-            stdin=subprocess.PIPE, bufsize=0)
+            stdin=subprocess.PIPE, bufsize=0, close_fds=False)
         self._fd = self._proc.stdin.fileno()
         _enlarge_pipe(self._fd)
         self._write_frame(json.dumps({'path': path, 'custom_data': custom_data or {},
@@ -164,8 +159,7 @@ class AsyncRecorder:
         """Register a fixed list of channels written together; return the group id."""
         gid = len(self._groups)
         # MCAP channel ids are assigned in registration order from 1: local id + 1
-        self._groups.append((struct.Struct(f'<BHQI{len(cids)}I').pack,
-                             [c + 1 for c in cids]))
+        self._groups.append([c + 1 for c in cids])
         self._append(_CONTROL, 0, 0, pickle.dumps(('group', (gid, list(cids)))))
         return gid
 
@@ -196,7 +190,7 @@ class AsyncRecorder:
             # change; a different layout starts a new run)
             self._close_run()
             lens = tuple(map(len, datas))
-            _, mcap_ids = self._groups[gid]
+            mcap_ids = self._groups[gid]
             pres = tuple(_PREFIX.pack(Opcode.MESSAGE, MESSAGE_FIXED + n, cid, 0)
                          for cid, n in zip(mcap_ids, lens))
             run = self._run = (gid, lens, pres, array('Q'), [], sum(lens),
@@ -216,7 +210,6 @@ class AsyncRecorder:
             return
         self._run = None
         gid, lens, _, times, parts, _, _ = run
-        head, _ = self._groups[gid]
         records = b''.join(parts)
         if sys.byteorder != 'little':
             times.byteswap()
