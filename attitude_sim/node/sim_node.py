@@ -29,6 +29,7 @@ import rclpy
 from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterValueException,
                               ParameterUninitializedException)
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import qos_profile_sensor_data, QoSProfile
@@ -89,6 +90,9 @@ def declare_parameters(node):
             values[p.name] = []
     return {k: (list(v) if isinstance(v, (list, tuple)) or hasattr(v, 'tolist') else v)
             for k, v in values.items()}
+
+
+RCLError = _rclpy.RCLError
 
 
 class AttitudeSimNode(Node):
@@ -309,21 +313,26 @@ class AttitudeSimNode(Node):
         last_log = time.monotonic()
         last_spin = 0.0
         while rclpy.ok() and not self.finished:
-            wait = self.update()
-            now = time.monotonic()
-            if wait > 0.002:
-                # far from the next deadline: wait for events, waking 1 ms early
-                executor.spin_once(timeout_sec=min(wait - 0.001, 0.1))
-                last_spin = time.monotonic()
-            elif wait > 0.0 and now - last_spin < RT_SPIN_PERIOD:
-                # close to a deadline (fast real time): sleep to it; an rclpy spin_once
-                # (~0.3 ms) would overshoot, so events wait at most RT_SPIN_PERIOD
-                time.sleep(wait)
-            elif wait > 0.0 or now - last_spin >= AFAP_SPIN_PERIOD:
-                # as fast as possible, events are processed every AFAP_SPIN_PERIOD of wall
-                # time: a spin_once costs more than a publish period of simulation
-                executor.spin_once(timeout_sec=0.0)
-                last_spin = time.monotonic()
+            try:
+                wait = self.update()
+                now = time.monotonic()
+                if wait > 0.002:
+                    # far from the next deadline: wait for events, waking 1 ms early
+                    executor.spin_once(timeout_sec=min(wait - 0.001, 0.1))
+                    last_spin = time.monotonic()
+                elif wait > 0.0 and now - last_spin < RT_SPIN_PERIOD:
+                    # close to a deadline (fast real time): sleep to it; an rclpy spin_once
+                    # (~0.3 ms) would overshoot, so events wait at most RT_SPIN_PERIOD
+                    time.sleep(wait)
+                elif wait > 0.0 or now - last_spin >= AFAP_SPIN_PERIOD:
+                    # as fast as possible, events are processed every AFAP_SPIN_PERIOD of wall
+                    # time: a spin_once costs more than a publish period of simulation
+                    executor.spin_once(timeout_sec=0.0)
+                    last_spin = time.monotonic()
+            except RCLError:
+                if rclpy.ok():
+                    raise
+                break  # a signal shut the context down in mid-publish: a clean stop
             if self.recorder is not None:
                 self.recorder.maybe_send()
             if now - last_log >= 1.0:
