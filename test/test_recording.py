@@ -21,7 +21,6 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
-from rclpy.serialization import serialize_message
 from rosbags.highlevel import AnyReader
 from std_msgs.msg import Float64MultiArray
 import yaml
@@ -373,9 +372,11 @@ def test_replay_delivers_identical_messages_in_order(ros_init, principal_bag):
         ex.spin_once(timeout_sec=0.05)
     assert proc.returncode == 0, proc.stderr.read()
     for t in topics:
-        want = [serialize_message(m) for _, m in rec.messages[t]]
-        have = [serialize_message(m) for m in got[t]]
-        assert have == want, t
+        # compare the messages (rclpy's serializer leaves the CDR padding bytes uninitialised,
+        # so equal messages need not serialize to equal bytes)
+        want = [m for _, m in rec.messages[t]]
+        assert len(got[t]) == len(want), t
+        assert all(a == b for a, b in zip(got[t], want)), t
     assert len(clock) == len(rec.messages['/clock'])
     node.destroy_node()
 
