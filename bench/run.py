@@ -272,7 +272,7 @@ def recorder(tmp, repeats):
         a = AsyncRecorder(os.path.join(tmp, f'rec_async_{k}'))
         cids = [a.channel(f'/t{j}', 'geometry_msgs/msg/QuaternionStamped', None)
                 for j in range(8)]
-        gid = a.group(cids)
+        gid = a.group(cids, [len(data)] * 8)
         t0 = time.perf_counter()
         for i in range(n // 8):
             a.write_group(gid, [data] * 8, i)

@@ -7,6 +7,7 @@ import os
 import pathlib
 import shutil
 import signal
+import struct
 import subprocess
 import sys
 import time
@@ -14,7 +15,10 @@ import time
 from attitude_sim.node.sim_node import AttitudeSimNode
 from attitude_sim.recording import bag as bagmod
 from attitude_sim.recording import reader
+from attitude_sim.recording.writer_process import AsyncRecorder
 from mcap.reader import make_reader
+from mcap.records import Chunk, Message, MessageIndex
+from mcap.stream_reader import StreamReader
 from mcap_ros2.decoder import DecoderFactory
 import pytest
 import rclpy
@@ -389,3 +393,62 @@ def test_bag_refuses_to_overwrite(tmp_path):
         bagmod.BagRecorder(str(tmp_path / 'x'))
     assert (tmp_path / 'x' / 'file').read_text() == 'keep me'
     shutil.rmtree(tmp_path / 'x')
+
+
+def test_async_recorder_runs_and_message_indexes(tmp_path):
+    """
+    Grouped samples and single messages, interleaved, come out in order and indexed.
+
+    Every MessageIndex entry must point at a Message record of its channel with its log time
+    inside its chunk (the index of a run is computed by arithmetic, not per message).
+    """
+    out = tmp_path / 'bag'
+    rec = AsyncRecorder(str(out), batch_bytes=4096)
+    a = rec.channel('/a', 'std_msgs/msg/String', None)
+    b = rec.channel('/b', 'std_msgs/msg/String', None)
+    c = rec.channel('/c', 'std_msgs/msg/String', None)
+    gid = rec.group([a, b], [12, 7])
+    expected = []
+    for k in range(3000):
+        t = 1_000_000 * k
+        pa, pb = bytes([k % 251]) * 12, bytes([k % 13]) * 7
+        rec.write_group(gid, (pa, pb), t)
+        expected += [(1 + a, t, pa), (1 + b, t, pb)]
+        if k % 97 == 0:
+            pc = b'single %d' % k
+            rec.write(c, t, pc)
+            expected.append((1 + c, t, pc))
+    rec.close()
+    files = list(out.glob('*.mcap'))
+    with open(files[0], 'rb') as f:
+        got = [(m.channel_id, m.log_time, m.data) for m in StreamReader(f).records
+               if isinstance(m, Message)]
+    assert got == expected  # the order of the calls, every byte
+    with open(files[0], 'rb') as f:
+        recs = list(StreamReader(f, emit_chunks=True).records)
+    checked = 0
+    for i, r in enumerate(recs):
+        if not isinstance(r, Chunk):
+            continue
+        j = i + 1
+        while j < len(recs) and isinstance(recs[j], MessageIndex):
+            for t, off in recs[j].records:
+                body = r.data[off:]
+                (opcode,) = body[:1]
+                assert opcode == 0x05  # Message
+                channel, _, log_time, publish_time = struct.unpack_from('<HIQQ', body, 9)
+                assert (channel, log_time, publish_time) == (recs[j].channel_id, t, t)
+                checked += 1
+            j += 1
+    assert checked == len(expected)
+
+
+def test_async_recorder_refuses_a_group_whose_lengths_change(tmp_path):
+    """A payload of another length in a fixed-layout group is a bug: refused, not garbled."""
+    rec = AsyncRecorder(str(tmp_path / 'bag'))
+    gid = rec.group([rec.channel('/a', 'std_msgs/msg/String', None)], [8])
+    rec.write_group(gid, (bytes(8),), 0)
+    rec.write_group(gid, (bytes(9),), 1)
+    with pytest.raises(ValueError, match='payload lengths changed'):
+        rec.send()
+    rec.close()

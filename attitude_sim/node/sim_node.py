@@ -318,8 +318,7 @@ class AttitudeSimNode(Node):
                 now = time.monotonic()
                 if wait > 0.002:
                     # far from the next deadline: wait for events, waking 1 ms early
-                    executor.spin_once(timeout_sec=min(wait - 0.001, 0.1))
-                    last_spin = time.monotonic()
+                    last_spin = self._spin(executor, min(wait - 0.001, 0.1))
                 elif wait > 0.0 and now - last_spin < RT_SPIN_PERIOD:
                     # close to a deadline (fast real time): sleep to it; an rclpy spin_once
                     # (~0.3 ms) would overshoot, so events wait at most RT_SPIN_PERIOD
@@ -327,17 +326,21 @@ class AttitudeSimNode(Node):
                 elif wait > 0.0 or now - last_spin >= AFAP_SPIN_PERIOD:
                     # as fast as possible, events are processed every AFAP_SPIN_PERIOD of wall
                     # time: a spin_once costs more than a publish period of simulation
-                    executor.spin_once(timeout_sec=0.0)
-                    last_spin = time.monotonic()
+                    last_spin = self._spin(executor, 0.0)
             except RCLError:
                 if rclpy.ok():
                     raise
                 break  # a signal shut the context down in mid-publish: a clean stop
-            if self.recorder is not None:
-                self.recorder.maybe_send()
             if now - last_log >= 1.0:
                 last_log = now
                 self._log_progress()
+
+    def _spin(self, executor, timeout):
+        """Process events, then hand the recording its queued messages if due; return when."""
+        executor.spin_once(timeout_sec=timeout)
+        if self.recorder is not None:  # at least every 0.25 s: bounds what a kill loses
+            self.recorder.maybe_send()
+        return time.monotonic()
 
     def _log_progress(self):
         now = time.monotonic()
@@ -393,7 +396,7 @@ class _NodeRecorder:
         state_qos = bagmod.qos_dict('reliable', STATE_QOS.depth)
         cmd_qos = bagmod.qos_dict('best_effort', COMMAND_QOS.depth)
         self.channels = {}
-        self._order = {}
+        self._gid = None
         for name, pub in node._pubs.items():
             self._add(name, pub.topic_name, pub.msg_type, state_qos)
         ns = node.get_namespace().rstrip('/')
@@ -410,11 +413,13 @@ class _NodeRecorder:
         self.bag.write(self.channels[name][1], ns, data)
 
     def write_sample(self, out, ns):
-        keys = tuple(out)
-        gid = self._order.get(keys)
+        # the state packer's topics, their order and payload lengths are fixed at start-up
+        # (a change would be refused by the recorder), so the group is registered once
+        gid = self._gid
         if gid is None:
-            gid = self._order[keys] = self.bag.group([self.channels[k][1] for k in keys])
-        self.bag.write_group(gid, list(out.values()), ns)
+            gid = self._gid = self.bag.group([self.channels[k][1] for k in out],
+                                             [len(d) for d in out.values()])
+        self.bag.write_group(gid, out.values(), ns)
 
     def record_command(self, name, msg, t, rejected):
         key = name + ('/rejected' if rejected else '')

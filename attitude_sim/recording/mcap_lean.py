@@ -30,12 +30,20 @@ MESSAGE_FIXED = 2 + 4 + 8 + 8
 _MSG, _MSG_FIXED = MESSAGE_HEADER, MESSAGE_FIXED
 
 
-def _message_index(channel_id, entries):
-    """One MessageIndex record, packed in one go (the record class writes entry by entry)."""
-    flat = array('Q', [v for entry in entries for v in entry])
+def _index_array():
+    return array('Q')
+
+
+def _message_index(channel_id, flat):
+    """
+    One MessageIndex record, packed in one go (the record class writes entry by entry).
+
+    ``flat`` is an ``array('Q')`` of the entries' (log time, offset) pairs, flattened.
+    """
     if sys.byteorder != 'little':
+        flat = array('Q', flat)
         flat.byteswap()
-    body = struct.pack('<HI', channel_id, 16 * len(entries)) + flat.tobytes()
+    body = struct.pack('<HI', channel_id, 8 * len(flat)) + flat.tobytes()
     return struct.pack('<BQ', Opcode.MESSAGE_INDEX, len(body)) + body
 
 
@@ -49,7 +57,7 @@ class LeanWriter:
         self._schemas = {}
         self._channels = {}
         self._chunk = bytearray()
-        self._index = defaultdict(list)
+        self._index = defaultdict(_index_array)
         self._t0 = None
         self._t1 = None
         self._chunk_messages = 0
@@ -95,7 +103,7 @@ class LeanWriter:
     def add_message(self, channel_id, log_time, data, publish_time, sequence=0):
         """Append one Message record to the open chunk (the hot path)."""
         chunk = self._chunk
-        self._index[channel_id].append((log_time, len(chunk)))
+        self._index[channel_id].extend((log_time, len(chunk)))
         chunk += _MSG.pack(Opcode.MESSAGE, _MSG_FIXED + len(data), channel_id, sequence,
                            log_time, publish_time)
         chunk += data
@@ -107,16 +115,21 @@ class LeanWriter:
         Append a run of samples: for each time, one complete Message record per channel.
 
         ``blob`` holds the records sample after sample, each sample the channels in order with
-        the record lengths ``lengths``; indexing is arithmetic (the writer process's path).
+        the record lengths ``lengths``; ``times`` is an ``array('Q')``. Indexing is arithmetic
+        on arrays, no Python work per message (the writer process's path).
         """
-        chunk = self._chunk
-        base = len(chunk)
-        chunk += blob
         stride = sum(lengths)
         n = len(times)
-        off = base
+        if len(blob) != n * stride:
+            raise ValueError(f'run of {n} samples of {stride} bytes: got {len(blob)} bytes')
+        chunk = self._chunk
+        off = len(chunk)
+        chunk += blob
+        flat = array('Q', bytes(16 * n))
+        flat[0::2] = times
         for cid, length in zip(channel_ids, lengths):
-            self._index[cid].extend(zip(times, range(off, off + stride * n, stride)))
+            flat[1::2] = array('Q', range(off, off + stride * n, stride))
+            self._index[cid] += flat
             self._counts[cid] += n
             off += length
         self._account(min(times), n * len(lengths), max(times))
@@ -181,7 +194,7 @@ class LeanWriter:
         self._n_messages += self._chunk_messages
         self._n_chunks += 1
         self._chunk = bytearray()
-        self._index = defaultdict(list)
+        self._index = defaultdict(_index_array)
         self._chunk_messages = 0
 
     def flush(self):

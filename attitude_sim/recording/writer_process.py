@@ -7,6 +7,9 @@ The node packs each message once, publishes those bytes and hands the same bytes
 :class:`AsyncRecorder`, which batches them, framed, into the standard input of a child
 interpreter (``python -m attitude_sim.recording.writer_process``, no rclpy in it) running
 :class:`attitude_sim.recording.bag.BagRecorder`. The MCAP work then runs on the other core.
+The per-sample path in the node is only list and array appends (about 1 us a sample): the state
+topics form a group with fixed payload lengths, consecutive samples a run, sent as its times
+and its payloads; the child makes the Message records of a run with numpy.
 The child flushes the open chunk and ``metadata.yaml`` once a wall second; when the pipe
 closes (clean stop, or the node killed) it finishes the file. If both processes are killed, at
 most the last second is lost.
@@ -24,12 +27,12 @@ import time
 from attitude_sim.recording.mcap_lean import MESSAGE_FIXED
 from mcap.opcode import Opcode
 
-# the pipe protocol: records of kind SINGLE (channel, time, length, data), RUN (a group's
-# record lengths, the sample times, then complete MCAP Message records) or CONTROL (pickled)
+# the pipe protocol: records of kind SINGLE (channel, time, length, data), RUN (group, count,
+# length; the count sample times, then the samples' payloads) or CONTROL (pickled)
 _SINGLE, _CONTROL, _RUN = 0, 2, 3
 _HEAD = struct.Struct('<BHQI')
 _PREFIX = struct.Struct('<BQHI')  # Message record: opcode, length, channel, sequence
-_TIMES = struct.Struct('<QQ')     # log time, publish time
+_RECORD_FIXED = _PREFIX.size + 16  # + log time, publish time
 
 
 _FRAME = struct.Struct('<I')
@@ -56,6 +59,46 @@ def _frames(stream):
             return
 
 
+class _Group:
+    """Child side of a group: its MCAP channels and how to make records from its payloads."""
+
+    def __init__(self, cids, lengths):
+        self.cids = cids
+        self.lengths = lengths
+        self.stride = sum(lengths)
+        self.record_lengths = [_RECORD_FIXED + n for n in lengths]
+        self.prefixes = [_PREFIX.pack(Opcode.MESSAGE, MESSAGE_FIXED + n, cid, 0)
+                         for cid, n in zip(cids, lengths)]
+
+    def records(self, times, blob):
+        """
+        Return the complete MCAP Message records of a run, sample after sample.
+
+        ``blob`` holds ``len(times)`` samples of payloads, each the group's channels in order;
+        each record is its cached prefix (opcode, length, channel, sequence 0, which MCAP
+        allows: the field is an optional publisher counter), log time = publish time = the
+        sample's time, then the payload. Assembled column by column with numpy.
+        """
+        import numpy as np
+        n = len(times)
+        if len(blob) != n * self.stride:
+            raise ValueError(f'run of {n} samples of {self.stride} bytes: got {len(blob)}')
+        src = np.frombuffer(blob, np.uint8).reshape(n, self.stride)
+        stamp = np.frombuffer(times.tobytes(), np.uint8).reshape(n, 8)
+        out = np.empty((n, sum(self.record_lengths)), np.uint8)
+        col = off = 0
+        for pre, length in zip(self.prefixes, self.lengths):
+            out[:, col:col + _PREFIX.size] = np.frombuffer(pre, np.uint8)
+            col += _PREFIX.size
+            out[:, col:col + 8] = stamp  # log time
+            out[:, col + 8:col + 16] = stamp  # publish time
+            col += 16
+            out[:, col:col + length] = src[:, off:off + length]
+            col += length
+            off += length
+        return out.tobytes()
+
+
 def _child(stream, path, custom_data, metadata):
     from attitude_sim.recording.bag import BagRecorder
     bag = BagRecorder(path, custom_data=custom_data, metadata=metadata)
@@ -64,24 +107,23 @@ def _child(stream, path, custom_data, metadata):
         for buf in _frames(stream):
             pos, end = 0, len(buf)
             while pos < end:
-                kind, key, t_ns, n = _HEAD.unpack_from(buf, pos)
+                kind, key, count, n = _HEAD.unpack_from(buf, pos)
                 pos += _HEAD.size
-                if kind == _RUN:
-                    cids, lens_struct = groups[key]
-                    lens = lens_struct.unpack_from(buf, pos)
-                    pos += lens_struct.size
+                if kind == _RUN:  # count samples: their times, then their payloads
+                    group = groups[key]
                     times = array('Q')
-                    times.frombytes(buf[pos:pos + 8 * t_ns])  # t_ns carries the count
+                    times.frombytes(buf[pos:pos + 8 * count])
                     if sys.byteorder != 'little':
                         times.byteswap()
-                    pos += 8 * t_ns
-                    bag.write_run(cids, lens, times, buf[pos:pos + n])
+                    pos += 8 * count
+                    bag.write_run(group.cids, group.record_lengths, times,
+                                  group.records(times, buf[pos:pos + n]))
                     pos += n
                     continue
                 data = buf[pos:pos + n]
                 pos += n
-                if kind == _SINGLE:
-                    bag.write_raw(ids[key], t_ns, data)
+                if kind == _SINGLE:  # count is the time
+                    bag.write_raw(ids[key], count, data)
                     continue
                 what, args = pickle.loads(data)
                 if what == 'channel':
@@ -90,9 +132,8 @@ def _child(stream, path, custom_data, metadata):
                     if ids[local_id] != local_id + 1:
                         raise RuntimeError('recorder channel ids out of step')
                 elif what == 'group':
-                    gid, members = args
-                    groups[gid] = ([ids[m] for m in members],
-                                   struct.Struct(f'<{len(members)}I'))
+                    gid, members, lengths = args
+                    groups[gid] = _Group([ids[m] for m in members], lengths)
             bag.maybe_flush()
     finally:
         bag.close()
@@ -155,12 +196,18 @@ class AsyncRecorder:
                                                                    qos))))
         return cid
 
-    def group(self, cids):
-        """Register a fixed list of channels written together; return the group id."""
+    def group(self, cids, lengths):
+        """
+        Register channels written together with fixed payload lengths; return the group id.
+
+        The per-sample path (:meth:`write_group`) only keeps references: the payload lengths
+        of a group never change (the node's state packer has a layout fixed at start-up), and
+        a run whose bytes do not add up is refused when it is sent.
+        """
         gid = len(self._groups)
-        # MCAP channel ids are assigned in registration order from 1: local id + 1
-        self._groups.append([c + 1 for c in cids])
-        self._append(_CONTROL, 0, 0, pickle.dumps(('group', (gid, list(cids)))))
+        self._groups.append(sum(lengths))
+        self._append(_CONTROL, 0, 0, pickle.dumps(('group', (gid, list(cids),
+                                                             list(lengths)))))
         return gid
 
     def _append(self, kind, key, t_ns, data):
@@ -177,30 +224,18 @@ class AsyncRecorder:
 
     def write_group(self, gid, datas, t_ns):
         """
-        Queue one message per channel of a group, all at ``t_ns`` (the per-sample path).
+        Queue one payload per channel of a group, all at ``t_ns`` (the per-sample path).
 
-        The complete MCAP Message records are built here, so that the writing process only
-        appends and indexes them: a cached prefix (opcode, length, channel, sequence 0, which
-        MCAP allows: the field is an optional publisher counter) and the log/publish times.
-        Consecutive samples of a group with unchanged lengths form one run, sent as a block.
+        Consecutive samples of a group form one run: the payloads are only referenced here
+        (joined once per pipe write); the writing process makes the MCAP records.
         """
         run = self._run
-        if run is None or run[0] != gid or run[5] != sum(map(len, datas)):
-            # a new run (the state packer's lengths are fixed, so the total is enough to see a
-            # change; a different layout starts a new run)
+        if run is None or run[0] != gid:
             self._close_run()
-            lens = tuple(map(len, datas))
-            mcap_ids = self._groups[gid]
-            pres = tuple(_PREFIX.pack(Opcode.MESSAGE, MESSAGE_FIXED + n, cid, 0)
-                         for cid, n in zip(mcap_ids, lens))
-            run = self._run = (gid, lens, pres, array('Q'), [], sum(lens),
-                               sum(lens) + 40 * len(lens))
-        times = _TIMES.pack(t_ns, t_ns)
-        run[3].append(t_ns)
-        parts = run[4]
-        for pre, d in zip(run[2], datas):
-            parts += (pre, times, d)
-        self._size += run[6]
+            run = self._run = (gid, [], array('Q'), self._groups[gid])
+        run[1].extend(datas)
+        run[2].append(t_ns)
+        self._size += run[3]
         if self._size >= self._batch_bytes:
             self.send()
 
@@ -209,13 +244,14 @@ class AsyncRecorder:
         if run is None:
             return
         self._run = None
-        gid, lens, _, times, parts, _, _ = run
-        records = b''.join(parts)
+        gid, parts, times, stride = run
+        payloads = b''.join(parts)
+        if len(payloads) != stride * len(times):
+            raise ValueError(f'recorder group {gid}: payload lengths changed within a run')
         if sys.byteorder != 'little':
             times.byteswap()
-        self._batch.append(_HEAD.pack(_RUN, gid, len(times), len(records))
-                           + struct.pack(f'<{len(lens)}I', *lens) + times.tobytes())
-        self._batch.append(records)
+        self._batch.append(_HEAD.pack(_RUN, gid, len(times), len(payloads)) + times.tobytes())
+        self._batch.append(payloads)
 
     def _write_frame(self, payload):
         view = memoryview(_FRAME.pack(len(payload)) + payload)
