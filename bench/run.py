@@ -48,11 +48,15 @@ def node_cmd(*params, params_file=LEO):
     return cmd
 
 
-def wall(cmd, env=None):
-    """Whole-process wall time of a command (s)."""
+def _one_cpu():
+    os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
+
+
+def wall(cmd, env=None, one_cpu=False):
+    """Whole-process wall time of a command (s); ``one_cpu``: it and its children on one CPU."""
     t0 = time.perf_counter()
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                   env=env)
+                   env=env, preexec_fn=_one_cpu if one_cpu else None)
     return time.perf_counter() - t0
 
 
@@ -278,12 +282,15 @@ def recorder(tmp, repeats):
             a.write_group(gid, [data] * 8, i)
         a.close()
         parent.append(n / (time.perf_counter() - t0))
-    with_rec, without = [], []
-    for k in range(repeats):  # A B A B
-        without.append(wall(node_cmd()))
-        with_rec.append(wall(node_cmd(f'record.path:={os.path.join(tmp, f"cost_{k}")}')))
-    return {'direct': direct, 'async_end_to_end': parent, 'node_without': without,
-            'node_with': with_rec}
+    res = {'direct': direct, 'async_end_to_end': parent}
+    for key, one_cpu, n in (('', False, repeats + 2), ('_one_cpu', True, repeats)):
+        with_rec, without = [], []
+        for k in range(n):  # A B A B: alternating, so that a drift of the machine is shared
+            without.append(wall(node_cmd(), one_cpu=one_cpu))
+            bag = os.path.join(tmp, f'cost{key}_{k}')
+            with_rec.append(wall(node_cmd(f'record.path:={bag}'), one_cpu=one_cpu))
+        res['node_without' + key], res['node_with' + key] = without, with_rec
+    return res
 
 
 # --- (f) batch ----------------------------------------------------------------------------------
@@ -404,11 +411,18 @@ def write_results(path, core_rows, dop, peer_res, rt, ls, rec, bt, quick):
     direct, e2e = rec['direct'], rec['async_end_to_end']
     without, withrec = rec['node_without'], rec['node_with']
     cost = [100 * (a / c - 1) for a, c in zip(withrec, without)]
+    without1, withrec1 = rec['node_without_one_cpu'], rec['node_with_one_cpu']
+    cost1 = [100 * (a / c - 1) for a, c in zip(withrec1, without1)]
     L += [f'BagRecorder.write_raw (lean MCAP writer): {fmt([x / 1e3 for x in direct], "k", 0)} '
           'messages/s; node side to finished file through the writing process: '
           f'{fmt([x / 1e3 for x in e2e], "k", 0)} messages/s.', '',
           'Cost on the node: one orbit at 10 Hz as fast as possible, without recording '
-          f'{fmt(without, " s")}, with {fmt(withrec, " s")}: {fmt(cost, " %", 0)} slower.', '',
+          f'{fmt(without, " s")}, with {fmt(withrec, " s")}: {fmt(cost, " %", 0)} slower '
+          '(whole processes, alternating runs: start-up, the writing process and the finish '
+          'included). With the node and its writing process pinned to one CPU (a machine '
+          'where the writer cannot run beside the node): without '
+          f'{fmt(without1, " s")}, with {fmt(withrec1, " s")}: {fmt(cost1, " %", 0)} slower.',
+          '',
           '## (f) Batch integrator', '',
           'Vectorised RK4 (BatchRigid, gravity gradient), M = 10,000: '
           f'{fmt([x / 1e6 for x in bt], "M", 2)} spacecraft-steps/s.', '']
@@ -430,6 +444,9 @@ def write_results(path, core_rows, dop, peer_res, rt, ls, rec, bt, quick):
               f'{_ok(abs(per_min) <= 1.0)} |',
               f'| 1 kHz: CPU <= 50 % of a core | {cpu:.1f} % | {_ok(cpu <= 50.0)} |']
     sps = ls['steps_per_s']
+    c10 = 100 * (med(withrec) / med(without) - 1)
+    L += [f'| recording slows the node by <= 30 % at 10 Hz | {c10:.0f} % (one CPU: '
+          f'{100 * (med(withrec1) / med(without1) - 1):.0f} %) | {_ok(c10 <= 30.0)} |']
     L += [f'| lockstep across processes >= 1500 steps/s | {sps:.0f} | {_ok(sps >= 1500)} |',
           f'| recorder >= 50,000 messages/s | {med(direct):,.0f} | '
           f'{_ok(med(direct) >= 50000)} |',

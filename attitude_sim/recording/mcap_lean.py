@@ -7,10 +7,11 @@ An MCAP writer for the recorder's hot path: messages appended as pre-packed byte
 by field writes, statistics); at eight state messages a sample that alone is as much as the
 node's whole loop. This writer keeps the open chunk as one ``bytearray`` and packs each Message
 record with a single ``struct`` call (0.4 us). Everything else, the header, schemas, channels,
-chunks, message indexes, chunk indexes, metadata, statistics, summary offsets and footer, is
-written with the ``mcap`` library's own record classes, in the same layout as its Writer
-(chunked, indexed, uncompressed, summary with CRC), except the MessageIndex records, packed
-in one ``struct``/``array`` call each. Tests read the result with three readers.
+message indexes, chunk indexes, metadata, statistics, summary offsets and footer, is written
+with the ``mcap`` library's own record classes, in the same layout as its Writer (chunked,
+indexed, uncompressed, summary with CRC), except the MessageIndex records, packed in one
+``struct``/``array`` call each, and the Chunk record's fixed fields, packed around the chunk's
+buffer (no copy). Tests read the result with three readers.
 """
 
 from array import array
@@ -21,12 +22,16 @@ import zlib
 
 from mcap.data_stream import RecordBuilder
 from mcap.opcode import Opcode
-from mcap.records import (Channel, Chunk, ChunkIndex, DataEnd, Footer, Header, Metadata,
+from mcap.records import (Channel, ChunkIndex, DataEnd, Footer, Header, Metadata,
                           MetadataIndex, Schema, Statistics, SummaryOffset)
 
 MAGIC = b'\x89MCAP0\r\n'
 MESSAGE_HEADER = struct.Struct('<BQHIQQ')  # opcode, record length, channel, sequence, log, pub
 MESSAGE_FIXED = 2 + 4 + 8 + 8
+# Chunk record: opcode, record length, message start/end time, uncompressed size, uncompressed
+# CRC, compression (a string: u32 length, here 0) and the records (u64 length, then the bytes)
+_CHUNK_HEAD = struct.Struct('<BQQQQIIQ')
+_CHUNK_FIXED = _CHUNK_HEAD.size - 9
 _MSG, _MSG_FIXED = MESSAGE_HEADER, MESSAGE_FIXED
 
 
@@ -163,15 +168,19 @@ class LeanWriter:
         """Close the open chunk: Chunk record, its MessageIndex records, a ChunkIndex."""
         if not self._chunk:
             return
-        data = bytes(self._chunk)
+        data = self._chunk
         t0 = self._t0 if self._chunk_messages else 0
         t1 = self._t1 if self._chunk_messages else 0
-        chunk = Chunk(message_start_time=t0, message_end_time=t1, uncompressed_size=len(data),
-                      uncompressed_crc=zlib.crc32(data), compression='', data=data)
-        start = self._s.tell()
-        chunk.write(self._rb)
-        length = self._rb.count
         self._flush_records()
+        start = self._s.tell()
+        # the Chunk record (opcode, length, start and end time, uncompressed size and CRC,
+        # compression '' and the records' length), written around the open chunk's buffer
+        # without copying it (mcap's Chunk.write copies it twice)
+        head = _CHUNK_HEAD.pack(Opcode.CHUNK, _CHUNK_FIXED + len(data), t0, t1, len(data),
+                                zlib.crc32(data), 0, len(data))
+        self._s.write(head)
+        self._s.write(data)
+        length = len(head) + len(data)
         index_start = self._s.tell()
         offsets = {}
         records = []

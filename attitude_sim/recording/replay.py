@@ -16,10 +16,14 @@ import time
 from attitude_sim.node.messages import clock_message
 from attitude_sim.recording import reader
 import rclpy
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import QoSProfile
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
+
+
+FINAL_ACK_TIMEOUT = Duration(seconds=10.0)  # waited at most for the readers at the end
 
 
 class ReplayNode(Node):
@@ -32,8 +36,11 @@ class ReplayNode(Node):
         self.events = sorted(((t, i, topic, m) for topic in wanted
                               for i, (t, m) in enumerate(rec.messages[topic])),
                              key=lambda e: (e[0], wanted.index(e[2]), e[1]))
-        self.pubs = {topic: self.create_publisher(type(rec.messages[topic][0][1]), topic,
-                                                  QoSProfile(depth=100))
+        # reliable, keep all: what a matched reader has not acknowledged is kept, never
+        # overwritten (keep last 100 lost messages to a reader when replaying as fast as possible)
+        qos = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE,
+                         depth=0)
+        self.pubs = {topic: self.create_publisher(type(rec.messages[topic][0][1]), topic, qos)
                      for topic in wanted if rec.messages[topic]}
         self.clock_pub = None
         if '/clock' not in rec.messages:
@@ -92,7 +99,12 @@ def main(argv=None):
         node.play_once()
         while args.loop and rclpy.ok():
             node.play_once()
-        time.sleep(0.5)  # let the last reliable messages go out before the publishers close
+        # the publishers are reliable, keep all: before they close, wait until every matched
+        # reader has acknowledged everything (a burst lost in transport is only resent on the
+        # writer's next heartbeat, which can take seconds)
+        for pub in list(node.pubs.values()) + [node.clock_pub]:
+            if pub is not None:
+                pub.wait_for_all_acked(FINAL_ACK_TIMEOUT)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
