@@ -162,6 +162,15 @@ def attitude_difference(npz, bag):
     return worst, n
 
 
+def samples_recorded(bag):
+    """Return the samples published in a recorded run (/attitude count of metadata.yaml)."""
+    import yaml
+    with open(os.path.join(bag, 'metadata.yaml')) as f:
+        info = yaml.safe_load(f)['rosbag2_bagfile_information']
+    return next(t['message_count'] for t in info['topics_with_message_count']
+                if t['topic_metadata']['name'] == '/attitude')
+
+
 def peer(tmp, repeats):
     """Basilisk vs attitude_sim_node, one orbit, whole processes, A B A B."""
     case = os.path.join(tmp, 'bsk.json')
@@ -174,6 +183,13 @@ def peer(tmp, repeats):
         for rate, key in ((1.0, 'node_1hz'), (10.0, 'node_10hz')):
             bag = os.path.join(tmp, f'peer_{key}_{k}')
             res[key].append(wall(node_cmd(f'publish_rate:={rate}', f'record.path:={bag}')))
+    stages = [json.loads(subprocess.run(
+        [PY, str(ROOT / 'bench' / 'per_sample.py'), str(LEO), '20000'], check=True,
+        capture_output=True, text=True).stdout) for _ in range(repeats)]
+    res['stages'] = {k: statistics.median(s[k] for s in stages) for k in stages[0]}
+    res['stages']['topics'] = stages[0]['topics']
+    for key in ('node_1hz', 'node_10hz'):
+        res[key + '_samples'] = samples_recorded(os.path.join(tmp, f'peer_{key}_0'))
     diff, n = attitude_difference(out, os.path.join(tmp, 'peer_node_1hz_0'))
     res['attitude_difference'] = diff
     res['compared_samples'] = n
@@ -431,9 +447,9 @@ def write_results(path, core_rows, dop, peer_res, rt, ls, rec, bt, quick):
     L += ['## Targets', '', '| target | measured | |', '| --- | --- | --- |',
           f'| RK4 step, gyrostat 3 wheels + gravity gradient <= 10 us | {full_gyro:.2f} us '
           f'(full J), {fused_gyro:.2f} us (principal J) | {_ok(full_gyro <= 10.0)} |',
-          f'| one orbit at 1 Hz with recording <= 0.5 x Basilisk | {med(r1):.2f} x | '
+          f'| one orbit at 1 Hz with recording <= 0.5 x Basilisk | {med(r1):.3f} x | '
           f'{_ok(med(r1) <= 0.5)} |',
-          f'| one orbit at 10 Hz with recording <= 1.0 x Basilisk | {med(r10):.2f} x | '
+          f'| one orbit at 10 Hz with recording <= 1.0 x Basilisk | {med(r10):.3f} x | '
           f'{_ok(med(r10) <= 1.0)} |']
     k = rt.get(1000)
     if k:
@@ -444,34 +460,42 @@ def write_results(path, core_rows, dop, peer_res, rt, ls, rec, bt, quick):
               f'{_ok(abs(per_min) <= 1.0)} |',
               f'| 1 kHz: CPU <= 50 % of a core | {cpu:.1f} % | {_ok(cpu <= 50.0)} |']
     sps = ls['steps_per_s']
-    c10 = 100 * (med(withrec) / med(without) - 1)
+    c10 = med(cost)  # the median over alternating pairs, as in (e)
     L += [f'| recording slows the node by <= 30 % at 10 Hz | {c10:.0f} % (one CPU: '
-          f'{100 * (med(withrec1) / med(without1) - 1):.0f} %) | {_ok(c10 <= 30.0)} |']
+          f'{med(cost1):.0f} %) | {_ok(c10 <= 30.0)} |']
     L += [f'| lockstep across processes >= 1500 steps/s | {sps:.0f} | {_ok(sps >= 1500)} |',
           f'| recorder >= 50,000 messages/s | {med(direct):,.0f} | '
           f'{_ok(med(direct) >= 50000)} |',
           f'| batch >= 1,000,000 spacecraft-steps/s at M = 10,000 | {med(bt):,.0f} | '
-          f'{_ok(med(bt) >= 1e6)} |', '',
-          '## Why the Basilisk ratios are missed', '',
+          f'{_ok(med(bt) >= 1e6)} |', '']
+    st = peer_res['stages']
+    n10, n1 = peer_res['node_10hz_samples'], peer_res['node_1hz_samples']
+    per_sample = (med(b['node_10hz']) - med(b['node_1hz'])) / (n10 - n1)
+    L += ['## Where the time of the Basilisk comparison goes', '',
           'Basilisk integrates in C++ and, in this comparison, only logs to memory. '
-          'attitude_sim_node is a ROS 2 node: every sample is 8 DDS publications (plus their '
-          'recording), and a whole process pays Python start-up, rclpy and DDS initialisation '
-          'and the recorder process start (about 0.6 s before the first step). The per-sample '
-          'cost left after the fast paths above is about 60 us (building the sample in Python '
-          '~35 us, eight rclpy publish_raw calls ~20 us, packing and queueing ~5 us) on top of '
-          'the RK4 steps (about 7 us each). At 1 Hz an orbit is 56,770 steps and 5,678 samples, '
-          'at 10 Hz 56,770 samples: the 10 Hz run is dominated by publishing, which Basilisk '
-          'does not do. Closing the gap needs publishing outside Python (a C extension or '
-          'rclcpp), which this project has not done.', '',
-          '## Why the real-time and lockstep targets are missed', '',
-          'Real time: the pacing uses absolute deadlines, so the drift does not accumulate, but '
-          'an rclpy node in Python is stalled now and then for tens of milliseconds (event '
-          'processing, the diagnostics timer, the interpreter); the p99 period error and the '
-          'final lateness show those stalls, and at 1 kHz each stall costs tens of missed '
-          'deadlines (the overruns column) that are then caught up as fast as possible. '
-          'Lockstep: each period is a round trip between two Python processes through DDS '
-          '(eight publications, three subscription callbacks in the controller, one command '
-          'back), about 1.3-2 ms with rclpy executors, so 500-800 periods/s instead of 1500.', '']
+          'attitude_sim_node is a ROS 2 node: every sample is '
+          f"{st['topics']} DDS publications plus their recording, and a whole process pays "
+          'Python start-up, rclpy and DDS initialisation and the writing process start. '
+          f'From the two node rows: one more published sample costs {1e6 * per_sample:.0f} us '
+          f'(the 10 Hz run publishes {n10:,} samples, the 1 Hz run {n1:,}). Measured in '
+          'process (bench/per_sample.py, medians): a '
+          f"period of one RK4 step {st['advance_period']:.1f} us, building the Sample "
+          f"{st['sample']:.1f} us, CDR packing {st['pack']:.1f} us, {st['topics']} rclpy "
+          f"publications {st['publish']:.1f} us (no subscriber). At 10 Hz the run is dominated "
+          'by building and publishing samples, which Basilisk does not do; closing that gap '
+          'needs publishing outside Python (a C extension or rclcpp), which this project has '
+          'not done.', '']
+    if not (k and k['p99'] <= 0.5 and sps >= 1500):
+        L += ['## Why a real-time or lockstep target is missed', '',
+              'Real time: the pacing uses absolute deadlines, so the drift does not accumulate, '
+              'but an rclpy node in Python is stalled now and then for milliseconds (event '
+              'processing, the diagnostics timer, the interpreter); the p99 period error and '
+              'the final lateness show those stalls, and at 1 kHz each stall costs missed '
+              'deadlines (the overruns column) that are then caught up as fast as possible. '
+              'Lockstep: each period is a round trip between two Python processes through DDS '
+              '(the state publications, the subscription callbacks in the controller, one '
+              'command back), so its rate is bounded by rclpy executors on both sides. Both '
+              'depend on the machine: the same code met them on a faster one.', '']
     open(path, 'w').write('\n'.join(L))
 
 
