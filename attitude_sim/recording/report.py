@@ -107,52 +107,97 @@ def plot_epicycloid(ctx, out_dir):
     return _save(fig, out_dir, 'epicycloid.png')
 
 
+def _phase_plane_theta(ctx, ax, x):
+    """Fig. 6.6 (Section 6.9.2): trajectories of (6.120), separatrices (6.125), the record."""
+    theta = 2.0 * np.unwrap(np.arctan2(x[:, 2], x[:, 1]))
+    xx = 2.0 * x[:, 0]
+    a2 = x[0, 1] ** 2 + x[0, 2] ** 2  # A^2 of (6.118)
+    lo, hi = min(-10.0, theta.min() - 1.0), max(20.0, theta.max() + 1.0)
+    top = max(10.0, 1.2 * np.abs(xx).max())
+    th, xg = np.meshgrid(np.linspace(lo, hi, 900), np.linspace(-top, top, 500))
+    energy = 0.5 * xg ** 2 + a2 * np.cos(th) - 2.0 * th  # (6.120): constant on a trajectory
+    ax.contour(th, xg, energy, levels=24, colors='0.75', linewidths=0.5,
+               linestyles='solid')
+    if a2 > 2.0:  # case 3 of Section 6.9.2: equilibria on the theta axis, (6.124)
+        base = math.asin(-2.0 / a2)
+        saddles = [base + 2.0 * math.pi * k for k in range(-3, 6)
+                   if lo <= base + 2.0 * math.pi * k <= hi]
+        centres = [math.pi - base + 2.0 * math.pi * k for k in range(-3, 6)
+                   if lo <= math.pi - base + 2.0 * math.pi * k <= hi]
+        levels = sorted({a2 * math.cos(t) - 2.0 * t for t in saddles})  # E* of (6.125)
+        ax.contour(th, xg, energy, levels=levels, colors='r', linewidths=1.0,
+                   linestyles='solid')
+        ax.plot(saddles, [0.0] * len(saddles), 'rx', label='unstable equilibria theta*')
+        ax.plot(centres, [0.0] * len(centres), 'o', color='tab:blue', markersize=4,
+                label='stable equilibria')
+    ax.plot(theta, xx, 'k', linewidth=1.5, label='recorded')
+    ax.plot(theta[:1], xx[:1], 'ko', markersize=5)
+    ax.set_xlim(lo, hi)
+    ax.set_xlabel('theta = 2 (theta1 + phi)')
+    ax.set_ylabel('x = 2 x1')
+    ax.set_title(f'Fig. 6.6: (theta, x) plane, A^2 = {a2:.3g}; red: separatrices (6.125)')
+    ax.legend(loc='lower right', fontsize=8)
+
+
+def _phase_plane_hyperbola(ctx, ax, x):
+    """Section 6.9.3: (6.131) hyperbolas in the (x1, x3) plane; separatrices |x1| = |x3|."""
+    top = 1.2 * max(np.abs(x[:, 0]).max(), np.abs(x[:, 2]).max(), 1.0)
+    x1, x3 = np.meshgrid(np.linspace(-top, top, 500), np.linspace(-top, top, 500))
+    ax.contour(x1, x3, x1 ** 2 - x3 ** 2, levels=16, colors='0.75', linewidths=0.5,
+               linestyles='solid')
+    ax.plot([-top, top], [-top, top], 'r', linewidth=1.0,
+            label='separatrices x3 = +-x1 (Section 6.9.3)')
+    ax.plot([-top, top], [top, -top], 'r', linewidth=1.0)
+    ax.plot(x[:, 0], x[:, 2], 'k', linewidth=1.5, label='recorded')
+    ax.plot(x[:1, 0], x[:1, 2], 'ko', markersize=5)
+    ax.set_aspect('equal')
+    ax.set_xlabel('x1')
+    ax.set_ylabel('x3')
+    ax.set_title('(6.131): x1^2 - x3^2 constant (grey: other values)')
+    ax.legend(loc='lower right', fontsize=8)
+
+
 def plot_phase_plane(ctx, out_dir, axis):
-    """Fig. 6.6: the (theta, x) phase plane with the separatrices through theta*."""
+    """Fig. 6.6 for a torque on the major axis (1); the (6.131) hyperbolas for axis 2."""
     plt = _plt()
     J = tuple(np.diag(ctx.J))
     _, scale, _ = cf.nondimensional_scale(J, ctx.config.body_torque[axis - 1], axis)
     x = ctx.s.omega / np.array(scale)
-    fig, ax = plt.subplots(figsize=(7, 5))
+    fig, ax = plt.subplots(figsize=(8, 5) if axis == 1 else (6, 6))
     if axis == 1:
-        theta = 2.0 * np.unwrap(np.arctan2(x[:, 2], x[:, 1]))
-        ax.plot(theta, 2.0 * x[:, 0], 'k', label='recorded')
-        a2 = x[0, 1] ** 2 + x[0, 2] ** 2
-        if a2 > 2.0:
-            grid = np.linspace(theta.min() - 2, theta.max() + 2, 800)
-            for k in range(-2, 4):
-                ts = math.asin(-2.0 / a2) + 2 * math.pi * k
-                e_star = a2 * math.cos(ts) - 2 * ts
-                xx2 = 2.0 * (e_star - a2 * np.cos(grid) + 2 * grid)
-                ok = xx2 >= 0
-                ax.plot(grid[ok], np.sqrt(xx2[ok]), 'r', linewidth=0.6)
-                ax.plot(grid[ok], -np.sqrt(xx2[ok]), 'r', linewidth=0.6)
-        ax.set_xlabel('theta = 2 (theta1 + phi)')
-        ax.set_ylabel('x = 2 x1')
-        ax.set_title('Fig. 6.6 phase plane (red: separatrices (6.125))')
+        _phase_plane_theta(ctx, ax, x)
     else:
-        ax.plot(x[:, 0], x[:, 2], 'k')
-        ax.set_xlabel('x1')
-        ax.set_ylabel('x3')
-        ax.set_title('(6.131) hyperbola in the (x1, x3) plane')
-    ax.set_ylim(max(ax.get_ylim()[0], -12), min(ax.get_ylim()[1], 12))
+        _phase_plane_hyperbola(ctx, ax, x)
     return _save(fig, out_dir, 'phase_plane.png')
 
 
 def plot_stability(ctx, out_dir):
-    """Fig. 6.9: the (k1, k3) plane, analytic regions, and the scenario's point."""
+    """Fig. 6.9: the (k1, k3) plane, the regions of (6.163)/(6.168), the scenario's point."""
     plt = _plt()
-    k1s, k3s = np.meshgrid(np.linspace(-1, 1, 301), np.linspace(-1, 1, 301))
-    region = np.vectorize(lambda a, b: {'lagrange': 2, 'debra_delp': 1}.get(cf.gg_region(a, b), 0))
+    k1s, k3s = np.meshgrid(np.linspace(-1, 1, 801), np.linspace(-1, 1, 801))
+    b = 1.0 + 3.0 * k1s + k1s * k3s
+    pitch = k1s > k3s                                                    # (6.163)
+    roll_yaw = (k1s * k3s > 0.0) & (b > 0.0) & (b * b - 16.0 * k1s * k3s > 0.0)  # (6.168)
+    region = np.where(pitch & roll_yaw, np.where(k3s > 0.0, 2, 1), 0)
     fig, ax = plt.subplots(figsize=(6, 6))
-    ax.contourf(k1s, k3s, region(k1s, k3s), levels=[-0.5, 0.5, 1.5, 2.5],
+    ax.contourf(k1s, k3s, region, levels=[-0.5, 0.5, 1.5, 2.5],
                 colors=['white', 'tab:green', 'tab:blue'], alpha=0.5)
+    for f, style in ((k1s - k3s, '-'), (b * b - 16.0 * k1s * k3s, '--'), (b, ':')):
+        ax.contour(k1s, k3s, f, levels=[0.0], colors='0.3', linewidths=0.8, linestyles=style)
+    ax.axhline(0.0, color='0.3', linewidth=0.8)
+    ax.axvline(0.0, color='0.3', linewidth=0.8)
     k1, k3 = cf.gg_k(tuple(np.diag(ctx.J)))
-    ax.plot([k1], [k3], 'r*', markersize=15, label=f'scenario ({k1:.3f}, {k3:.3f})')
+    ax.plot([k1], [k3], 'r*', markersize=15, label=f'scenario ({k1:.3f}, {k3:.3f}): '
+            f'{cf.gg_region(k1, k3)}')
+    ax.plot([], [], '-', color='0.3', label='k1 = k3 (6.163)')
+    ax.plot([], [], '--', color='0.3', label='(1 + 3k1 + k1k3)^2 = 16 k1k3 (6.168)')
+    ax.plot([], [], ':', color='0.3', label='1 + 3k1 + k1k3 = 0 (6.168)')
+    ax.set_xlim(-1, 1)
+    ax.set_ylim(-1, 1)
     ax.set_xlabel('k1 = (J2 - J3)/J1')
     ax.set_ylabel('k3 = (J2 - J1)/J3')
-    ax.set_title('Fig. 6.9: Lagrange (blue), DeBra-Delp (green)')
-    ax.legend()
+    ax.set_title('Fig. 6.9: Lagrange region (blue), DeBra-Delp region (green)')
+    ax.legend(loc='lower right', fontsize=7)
     return _save(fig, out_dir, 'stability.png')
 
 
