@@ -5,6 +5,7 @@
 import json
 import os
 import pathlib
+import re
 import shutil
 import signal
 import struct
@@ -251,6 +252,43 @@ def test_sigkill_leaves_a_file_readable_to_the_last_second(ros_init, tmp_path):
     code, outtext = run_check(out)
     assert 'unfinished' in outtext
     assert code == 0, outtext
+
+
+def test_a_dead_writer_is_a_clear_error_not_a_crash(tmp_path):
+    """
+    The writing process killed mid-run: the node logs it, keeps simulating, and exits 1.
+
+    The bag holds what was written before (the checker reads it as unfinished).
+    """
+    out = tmp_path / 'writer_killed'
+    cmd = [sys.executable, '-m', 'attitude_sim.node.sim_node', '--ros-args', '--params-file',
+           str(SCENARIOS / 'leo_gyrostat.yaml'), '-p', 'stop_after:=4000.0',
+           '-p', 'rate_factor:=500.0', '-p', f'record.path:={out}']
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # the writer is the node's child interpreter running writer_process
+    t0 = time.monotonic()
+    writer = None
+    while writer is None and time.monotonic() - t0 < 30:
+        for pid in pathlib.Path(f'/proc/{proc.pid}/task/{proc.pid}/children').read_text().split():
+            cmdline = pathlib.Path(f'/proc/{pid}/cmdline').read_bytes()
+            if b'attitude_sim.recording.writer_process' in cmdline:
+                writer = int(pid)
+        time.sleep(0.05)
+    assert writer is not None
+    time.sleep(2.0)  # about 1000 s simulated, a few flushes
+    os.kill(writer, signal.SIGKILL)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 1, err
+    assert 'recording failed: the writing process exited with code -9' in err
+    assert 'Traceback' not in err
+    rec = reader.read(str(out))
+    assert not rec.complete
+    assert rec.messages['/attitude']
+    # the simulation went on after the writer died: its progress log passes the recorded end
+    # by far more than the one wall second (500 s simulated) a kill may lose
+    recorded_end = rec.messages['/attitude'][-1][0] * 1e-9
+    logged = max(float(v) for v in re.findall(r'simulated ([0-9.]+) s', err))
+    assert logged > recorded_end + 1000.0, (logged, recorded_end)
 
 
 def test_checker_reads_a_truncated_file(tmp_path):

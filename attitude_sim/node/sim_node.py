@@ -113,6 +113,8 @@ class AttitudeSimNode(Node):
         self.published = 0
         self.finished = False
         self.recorder = None
+        self._recording_failed = None
+        self._recording_error_logged = False
         self._last_publish = time.monotonic()
         self._pace_times = collections.deque(maxlen=200000)
         # state messages are packed straight to CDR (fastcdr) and published as bytes
@@ -280,6 +282,8 @@ class AttitudeSimNode(Node):
             level, summary = msgs.WARN, 'warning'
         if drift > 1e-3:
             level, summary = msgs.ERROR, 'invariant drift above 1e-3'
+        if self.recording_error is not None:
+            level, summary = msgs.ERROR, 'recording failed'
         values = [('sim_time', f'{self.sim.t:.6f}'),
                   ('real_time_factor', f'{self.real_time_factor:.3f}'),
                   ('overruns', self.overruns),
@@ -289,10 +293,22 @@ class AttitudeSimNode(Node):
                   ('invariant', self.sim.invariant_name()),
                   ('invariant_relative_drift', f'{drift:.3e}'),
                   ('resets', self.sim.resets),
-                  ('paused', self.paused)]
+                  ('paused', self.paused),
+                  ('recording', self.recording_status())]
         m = msgs.diagnostics_message(self.sim.t, self.get_fully_qualified_name(), level,
                                      summary, values)
         self._emit({'/diagnostics': m}, self.sim.t)
+
+    @property
+    def recording_error(self):
+        """Why the recording stopped (a sentence), or None."""
+        return None if self.recorder is None else self.recorder.error
+
+    def recording_status(self):
+        """``off``, ``ok`` or ``failed: ...`` (the diagnostics value)."""
+        if self.recorder is None:
+            return 'off' if not self._recording_failed else f'failed: {self._recording_failed}'
+        return 'ok' if self.recorder.error is None else f'failed: {self.recorder.error}'
 
     def _emit(self, out, t):
         """Publish messages objects; when recording, serialize once, publish and record."""
@@ -340,6 +356,9 @@ class AttitudeSimNode(Node):
         executor.spin_once(timeout_sec=timeout)
         if self.recorder is not None:  # at least every 0.25 s: bounds what a kill loses
             self.recorder.maybe_send()
+            if self.recorder.error is not None and not self._recording_error_logged:
+                self._recording_error_logged = True
+                self.get_logger().error(f'recording failed: {self.recorder.error}')
         return time.monotonic()
 
     def _log_progress(self):
@@ -375,10 +394,12 @@ class AttitudeSimNode(Node):
                 'overruns': self.overruns}
 
     def finish(self):
-        """Flush and close the recording (idempotent)."""
+        """Flush and close the recording (idempotent); return its error or None."""
         if self.recorder is not None:
             self.recorder.close()
+            self._recording_failed = self.recorder.error
             self.recorder = None
+        return self._recording_failed
 
 
 class _NodeRecorder:
@@ -428,6 +449,11 @@ class _NodeRecorder:
     def maybe_send(self):
         self.bag.maybe_send()
 
+    @property
+    def error(self):
+        """Why the recording stopped, or None."""
+        return self.bag.error
+
     def close(self):
         self.bag.close()
 
@@ -446,7 +472,12 @@ def make_executor():
 
 
 def main(args=None):
-    """Console script ``attitude_sim_node``: exit 0 on stop_after, SIGINT or SIGTERM."""
+    """
+    Console script ``attitude_sim_node``: exit 0 on stop_after, SIGINT or SIGTERM.
+
+    Exit 2: invalid parameters (nothing started). Exit 1: the run went on but its recording
+    failed (the writing process died; the bag holds what it wrote before).
+    """
     rclpy.init(args=args)
     try:
         node = AttitudeSimNode()
@@ -471,10 +502,13 @@ def main(args=None):
                       max_ms=pacing['max'] * 1e3, drift_ms=pacing['drift'] * 1e3,
                       worst_ms=pacing['worst_offset'] * 1e3, **pacing),
                   file=sys.stderr, flush=True)
-        node.finish()
+        failed = node.finish()
         executor.remove_node(node)
         node.destroy_node()
         rclpy.try_shutdown()
+    if failed is not None:
+        print(f'attitude_sim: recording failed: {failed}', file=sys.stderr)
+        return 1
     return 0
 
 

@@ -190,6 +190,7 @@ class AsyncRecorder:
             [sys.executable, '-m', 'attitude_sim.recording.writer_process'],
             stdin=subprocess.PIPE, bufsize=0, close_fds=False, env=_child_env())
         self._fd = self._proc.stdin.fileno()
+        self.error = None  # set (a sentence) when the writing process can no longer be fed
         _enlarge_pipe(self._fd)
         self._write_frame(json.dumps({'path': path, 'custom_data': custom_data or {},
                                       'metadata': metadata or {}}).encode())
@@ -269,10 +270,18 @@ class AsyncRecorder:
         self._batch.append(payloads)
 
     def _write_frame(self, payload):
+        if self.error is not None:
+            return  # the writer is gone: what is queued now is dropped, never fatal
         view = memoryview(_FRAME.pack(len(payload)) + payload)
-        while view:
-            n = os.write(self._fd, view)
-            view = view[n:]
+        try:
+            while view:
+                n = os.write(self._fd, view)
+                view = view[n:]
+        except OSError as e:
+            rc = self._proc.poll()
+            why = f'exited with code {rc}' if rc is not None else 'stopped reading'
+            self.error = (f'the writing process {why} ({e.strerror}); the bag holds what it '
+                          'wrote before, later messages are not recorded')
 
     def send(self):
         """Hand the queued messages to the writing process (one pipe write)."""
@@ -294,7 +303,10 @@ class AsyncRecorder:
             return
         self.closed = True
         self.send()
-        self._proc.stdin.close()
+        try:
+            self._proc.stdin.close()
+        except OSError:
+            pass  # a dead writer: the error is already recorded
         try:
             self._proc.wait(timeout)
         except subprocess.TimeoutExpired:
