@@ -206,13 +206,19 @@ def cpu_seconds(pid):
 
 
 def realtime(tmp, seconds):
-    """Real time at 100 Hz and 1 kHz: CPU, period error and drift as measured by the node."""
+    """
+    Real time at 100 Hz and 1 kHz, and 1 kHz recording: CPU, period error, drift (the node's).
+
+    The CPU is the node process's own (with recording, the writing process is not counted).
+    """
     import re
     out = {}
-    for hz in (100.0, 1000.0):
+    for hz, record in ((100.0, False), (1000.0, False), (1000.0, True)):
         dt = min(0.01, 1.0 / hz)
+        extra = [f'record.path:={os.path.join(tmp, f"rt_{hz:.0f}")}'] if record else []
         node = subprocess.Popen(node_cmd('rate_factor:=1.0', f'publish_rate:={hz}',
-                                         f'integrator.dt:={dt}', f'stop_after:={seconds}'),
+                                         f'integrator.dt:={dt}', f'stop_after:={seconds}',
+                                         *extra),
                                 stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         time.sleep(1.5)
         c0, w0 = cpu_seconds(node.pid), time.monotonic()
@@ -222,11 +228,12 @@ def realtime(tmp, seconds):
         m = re.search(r'(\d+) periods, period error p50 ([\d.]+) ms, p99 ([\d.]+) ms, max '
                       r'([\d.]+) ms, drift \(simulated minus wall\) ([-+\d.]+) ms, worst '
                       r'([-+\d.]+) ms in the last second, (\d+) overruns', err)
-        out[int(hz)] = {'cpu': 100.0 * (c1 - c0) / (w1 - w0), 'p50': float(m.group(2)),
-                        'p99': float(m.group(3)), 'max': float(m.group(4)),
-                        'drift_ms': float(m.group(5)), 'worst_ms': float(m.group(6)),
-                        'overruns': int(m.group(7)),
-                        'span_s': seconds, 'samples': int(m.group(1))}
+        label = f'{hz:.0f} Hz' + (', recording' if record else '')
+        out[label] = {'cpu': 100.0 * (c1 - c0) / (w1 - w0), 'p50': float(m.group(2)),
+                      'p99': float(m.group(3)), 'max': float(m.group(4)),
+                      'drift_ms': float(m.group(5)), 'worst_ms': float(m.group(6)),
+                      'overruns': int(m.group(7)),
+                      'span_s': seconds, 'samples': int(m.group(1))}
     return out
 
 
@@ -415,8 +422,8 @@ def write_results(path, core_rows, dop, peer_res, rt, ls, rec, bt, quick):
           'by the node between publish starts) | drift after the run: median offset, simulated '
           'minus wall, over its last second (worst offset in that second) (ms) | overruns |',
           '| --- | --- | --- | --- | --- |']
-    for hz, x in rt.items():
-        L.append(f"| {hz} Hz | {x['cpu']:.1f} | {x['p50']:.3f} / {x['p99']:.3f} / "
+    for label, x in rt.items():
+        L.append(f"| {label} | {x['cpu']:.1f} | {x['p50']:.3f} / {x['p99']:.3f} / "
                  f"{x['max']:.3f} | {x['drift_ms']:+.3f} ({x['worst_ms']:+.3f}) after "
                  f"{x['span_s']:.0f} s | {x['overruns']} |")
     L += ['', '## (d) Lockstep closed loop (example controller in another process)', '',
@@ -451,7 +458,7 @@ def write_results(path, core_rows, dop, peer_res, rt, ls, rec, bt, quick):
           f'{_ok(med(r1) <= 0.5)} |',
           f'| one orbit at 10 Hz with recording <= 1.0 x Basilisk | {med(r10):.3f} x | '
           f'{_ok(med(r10) <= 1.0)} |']
-    k = rt.get(1000)
+    k = rt.get('1000 Hz')
     if k:
         p99, cpu = k['p99'], k['cpu']
         per_min = k['drift_ms'] * 60 / k['span_s']
