@@ -12,6 +12,23 @@ import numpy as np
 J_LEO = [[120.0, 2.0, -1.5], [2.0, 100.0, 0.8], [-1.5, 0.8, 80.0]]
 
 
+def params_file(path):
+    """Return a ROS params file's ``/**`` parameters flattened to dotted names."""
+    import yaml
+    with open(path) as f:
+        nested = yaml.safe_load(f)['/**']['ros__parameters']
+    flat = {}
+
+    def walk(prefix, d):
+        for k, v in d.items():
+            if isinstance(v, dict):
+                walk(prefix + k + '.', v)
+            else:
+                flat[prefix + k] = v
+    walk('', nested)
+    return flat
+
+
 def cases():
     """Return (name, rhs, y0, args, model) of the benchmarked models."""
     orbit = CircularOrbit.from_altitude(500e3)

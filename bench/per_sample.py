@@ -16,26 +16,18 @@ import time
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
 
 from attitude_sim.node.sim_node import AttitudeSimNode  # noqa: E402
+import bench_core  # noqa: E402
 import rclpy  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
-import yaml  # noqa: E402
-
-
-def _flat(d, prefix=''):
-    for k, v in d.items():
-        if isinstance(v, dict):
-            yield from _flat(v, prefix + k + '.')
-        else:
-            yield prefix + k, v
 
 
 def main(path, n):
     """Measure the stages; return microseconds per call."""
-    params = yaml.safe_load(open(path))['/**']['ros__parameters']
+    params = bench_core.params_file(path)
     rclpy.init()
     try:
         node = AttitudeSimNode(parameter_overrides=[Parameter(k, value=v)
-                                                    for k, v in _flat(params)])
+                                                    for k, v in params.items()])
         sim, packer, pubs = node.sim, node._packer, node._pubs
         t0 = time.perf_counter()
         for _ in range(n):

@@ -117,20 +117,10 @@ def core(repeats):
 
 def basilisk_case(path):
     """Write the Basilisk case JSON of leo_gyrostat.yaml (same initial state)."""
-    import yaml
     from attitude_sim import config as cfg
     from attitude_sim.engine import Simulator
-    p = yaml.safe_load(open(LEO))['/**']['ros__parameters']
-    flat = {}
-
-    def walk(prefix, d):
-        for k, v in d.items():
-            if isinstance(v, dict):
-                walk(prefix + k + '.', v)
-            else:
-                flat[prefix + k] = v
-    walk('', p)
-    c = cfg.build_config(flat)
+    p = bench_core.params_file(LEO)
+    c = cfg.build_config(p)
     sim = Simulator(c)
     y = sim.y
     w = y[3]
