@@ -307,8 +307,9 @@ class AttitudeSimNode(Node):
     def recording_status(self):
         """``off``, ``ok`` or ``failed: ...`` (the diagnostics value)."""
         if self.recorder is None:
-            return 'off' if not self._recording_failed else f'failed: {self._recording_failed}'
-        return 'ok' if self.recorder.error is None else f'failed: {self.recorder.error}'
+            return 'off'
+        error = self.recorder.error
+        return 'ok' if error is None else f'failed: {error}'
 
     def _emit(self, out, t):
         """Publish messages objects; when recording, serialize once, publish and record."""

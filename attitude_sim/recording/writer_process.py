@@ -80,9 +80,7 @@ class _Group:
         sample's time, then the payload. Assembled column by column with numpy.
         """
         import numpy as np
-        n = len(times)
-        if len(blob) != n * self.stride:
-            raise ValueError(f'run of {n} samples of {self.stride} bytes: got {len(blob)}')
+        n = len(times)  # the node refuses a run whose bytes do not add up (_close_run)
         src = np.frombuffer(blob, np.uint8).reshape(n, self.stride)
         stamp = np.frombuffer(times.tobytes(), np.uint8).reshape(n, 8)
         out = np.empty((n, sum(self.record_lengths)), np.uint8)
