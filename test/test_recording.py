@@ -103,7 +103,7 @@ def test_mcap_profile_schemas_and_metadata(principal_bag):
         qs = [s for s in summary.schemas.values()
               if s.name == 'geometry_msgs/msg/QuaternionStamped'][0]
         text = qs.data.decode()
-        assert 'MSG: std_msgs/msg/Header' in text and 'MSG: builtin_interfaces/msg/Time' in text
+        assert 'MSG: std_msgs/Header' in text and 'MSG: builtin_interfaces/Time' in text
         meta = {m.name: m.metadata for m in r.iter_metadata()}
     params = json.loads(meta['attitude_sim']['parameters'])
     assert params['inertia'] == [1500.0, 0.0, -1000.0, 0.0, 2700.0, 0.0, -1000.0, 0.0, 3000.0]
