@@ -9,7 +9,13 @@
   <maintainer email="attitude-sim@example.com">attitude_sim maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <!-- every key is a Jazzy package (jazzy/distribution.yaml) or a rosdep key (rosdep/base.yaml,
+       rosdep/python.yaml) of ros/rosdistro: test/test_package_xml.py checks them against
+       test/fixtures/rosdistro_jazzy_keys.yaml -->
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
+  <exec_depend>rosidl_parser</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
@@ -20,14 +26,14 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <exec_depend>python3-mcap</exec_depend>
-  <exec_depend>python3-mcap-ros2-support</exec_depend>
+  <!-- the Python `mcap` library has no rosdep key of its own; the pip key mcap-ros2-support
+       installs it as its dependency (the mcap_ros2 decoder itself is used by the tests only) -->
+  <exec_depend>mcap-ros2-support</exec_depend>
 
-  <test_depend>ament_copyright</test_depend>
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
-  <test_depend>ament_xmllint</test_depend>
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-rosbags-pip</test_depend>
 
   <export>
     <build_type>ament_python</build_type>
