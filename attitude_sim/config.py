@@ -9,6 +9,7 @@ stored in a recording. Every rule violated raises :class:`ConfigError` naming th
 """
 
 from dataclasses import dataclass
+import difflib
 import math
 
 from attitude_sim.dynamics import inertia as inertia_mod
@@ -198,6 +199,29 @@ class SimConfig:
 def defaults():
     """Return every parameter's default (None for required ones)."""
     return {p.name: p.default for p in PARAMETERS}
+
+
+def check_known(given, declared):
+    """
+    Refuse a parameter that is given (override, params-file entry) but never declared.
+
+    ``given``: the names set for this node; ``declared``: the names the node declared (this
+    table and rclpy's own, such as ``use_sim_time``). Names under ``qos_overrides.`` belong to
+    rclpy's QoS-override mechanism and are left to it. Raises :class:`ConfigError` for the first
+    unknown name (sorted), naming the closest declared name (difflib) and any other unknown.
+    """
+    declared = sorted(declared)
+    unknown = sorted(n for n in given if n not in declared and not n.startswith('qos_overrides.'))
+    if not unknown:
+        return
+
+    def closest(name):
+        return difflib.get_close_matches(name, declared, n=1, cutoff=0.0)[0]
+    rule = f"no such parameter; closest declared name: '{closest(unknown[0])}'"
+    if len(unknown) > 1:
+        rule += '; also unknown: ' + ', '.join(f"'{n}' (closest '{closest(n)}')"
+                                               for n in unknown[1:])
+    raise ConfigError(unknown[0], rule)
 
 
 def _finite(name, values):

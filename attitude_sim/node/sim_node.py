@@ -101,6 +101,9 @@ class AttitudeSimNode(Node):
     def __init__(self, **kwargs):
         super().__init__('attitude_sim', **kwargs)
         self.param_values = declare_parameters(self)
+        # a misspelled override or params-file entry must not be silently ignored (rclpy keeps
+        # every override for this node in _parameter_overrides, declared or not)
+        cfg.check_known(self._parameter_overrides, self._parameters)
         self.config = cfg.build_config(self.param_values)
         self.sim = Simulator(self.config)
         self.rate_factor = self.config.rate_factor
