@@ -11,8 +11,10 @@ from dataclasses import dataclass
 import math
 
 from attitude_sim.dynamics import codegen, integrators, invariants, models, torques
+from attitude_sim.dynamics.integrators import IntegrationError
 from attitude_sim.kinematics import euler
 from attitude_sim.kinematics import quaternion as quat
+import numpy as np
 
 
 @dataclass(frozen=True)
@@ -37,6 +39,23 @@ _ZERO3 = (0.0, 0.0, 0.0)
 
 class CommandRejected(ValueError):
     """A command that cannot be applied; the state is unchanged."""
+
+
+MAX_ROTATION_PER_STEP = 0.5
+"""
+rad: the largest rotation per RK4 step that commands may drive the motion to.
+
+The resolved-rate bound is omega_max = MAX_ROTATION_PER_STEP / dt, applied to |omega^{B/N}|
+and to |H| / J_min: the body rate and the fastest nutation the total angular momentum H
+(wheels, slug, rotor included) can drive (RK4 is stable up to about 2.8 rad per step
+on a rotation, accurate far below). J_min: the smallest principal moment of ``inertia``, kg m^2.
+Plausibility limits derived from it: a body torque command with |tau| > J_min omega_max / dt,
+and a wheel command |u_i| above the same bound on a wheel without ``wheels.max_torque`` (its
+reaction on the body), is rejected on arrival: applied for one step from rest it would already
+spin the body past omega_max.
+"""
+
+_STEP_FAILURES = (IntegrationError, OverflowError, ValueError, ZeroDivisionError)
 
 
 def _check_finite(values, n, what):
@@ -90,6 +109,12 @@ class Simulator:
         self.y = self.initial_state(0.0)
         self._inv0 = self._invariant_value()
         self._inv_scale = self._invariant_scale()
+        # plausibility limits (MAX_ROTATION_PER_STEP) and the periods undone because of them
+        self.omega_max = MAX_ROTATION_PER_STEP / config.dt
+        self._j_min = _smallest_principal_moment(config.inertia)
+        self.command_torque_limit = self._j_min * self.omega_max / config.dt
+        self.rejected_periods = 0
+        self.last_rejection = ''
 
     @property
     def t(self):
@@ -136,14 +161,40 @@ class Simulator:
     # --- commands ------------------------------------------------------------------------
 
     def set_wheel_command(self, values):
-        """Hold a new motor-torque command (N m per wheel); CommandRejected if invalid."""
-        self.u_cmd = _check_finite(values, self.n_wheels, 'wheel_torque_cmd')
+        """
+        Hold a new motor-torque command (N m per wheel); CommandRejected if invalid.
+
+        Invalid: wrong length, not finite, or above :attr:`command_torque_limit` on a wheel
+        without ``max_torque`` (a wheel with one clamps the command instead).
+        """
+        u = _check_finite(values, self.n_wheels, 'wheel_torque_cmd')
+        lim = self.command_torque_limit
+        for x, w in zip(u, self.config.wheels):
+            if not w.max_torque > 0.0 and abs(x) > lim:
+                raise CommandRejected(
+                    f'wheel_torque_cmd {w.name} = {x:.6g} N m exceeds the plausibility limit '
+                    f'{lim:.6g} N m (J_min {MAX_ROTATION_PER_STEP} rad / dt^2; no max_torque)')
+        self.u_cmd = u
         self.u_cmd_time = self.t
 
     def set_body_torque_command(self, values):
         """Hold a new external torque (N m, body axes); CommandRejected if invalid."""
-        self.tau_cmd = _check_finite(values, 3, 'body_torque_cmd')
+        tau = _check_finite(values, 3, 'body_torque_cmd')
+        lim = self.command_torque_limit
+        if math.hypot(*tau) > lim:
+            raise CommandRejected(
+                f'body_torque_cmd |tau| = {math.hypot(*tau):.6g} N m exceeds the plausibility '
+                f'limit {lim:.6g} N m (J_min {MAX_ROTATION_PER_STEP} rad / dt^2)')
+        self.tau_cmd = tau
         self.tau_cmd_time = self.t
+
+    def _commands_in_force(self):
+        out = []
+        if any(self._held(self.u_cmd, self.u_cmd_time, self._zero_u)):
+            out.append('wheel_torque_cmd')
+        if any(self._held(self.tau_cmd, self.tau_cmd_time, _ZERO3)):
+            out.append('body_torque_cmd')
+        return out
 
     def _held(self, cmd, stamp, zero):
         timeout = self.config.command_timeout
@@ -193,7 +244,70 @@ class Simulator:
         self.steps += 1
 
     def advance_period(self):
-        """Advance one publish period (``steps_per_publish`` RK4 steps, or one DOP853 leg)."""
+        """
+        Advance one publish period; return the names of the held commands it had to reject.
+
+        A period whose result is not finite, or that leaves ``|omega|`` or
+        :meth:`momentum_rate` above :attr:`omega_max` and higher than before while a command is
+        in force, is undone (state,
+        time and outputs as before), the commands in force are dropped (their names returned,
+        :attr:`rejected_periods` counted) and the period is run again without them. If it
+        fails without any command in force, the model itself failed: IntegrationError.
+        """
+        # the steppers return new lists: the old state list is never modified, keep it as is
+        before = (self.y, self.steps, self.u_applied, self.saturated,
+                  self._externally_driven, self._wheels_driven)
+        culprits = (self._commands_in_force()
+                    if self.u_cmd_time is not None or self.tau_cmd_time is not None else ())
+        try:
+            self._advance_period()
+            if self._plausible(before[0], culprits):
+                return ()
+            why = (f'|omega| or |H|/J_min would exceed {self.omega_max:.6g} rad/s '
+                   f'({MAX_ROTATION_PER_STEP} rad per step)')
+        except _STEP_FAILURES as e:
+            why = f'{type(e).__name__}: {e}'
+        (y, self.steps, self.u_applied, self.saturated, self._externally_driven,
+         self._wheels_driven) = before
+        self.y = y
+        if not culprits:
+            raise IntegrationError(f'no command in force and the period failed ({why})')
+        self.rejected_periods += 1
+        self.last_rejection = why
+        if 'wheel_torque_cmd' in culprits:
+            self.u_cmd, self.u_cmd_time = self._zero_u, None
+        if 'body_torque_cmd' in culprits:
+            self.tau_cmd, self.tau_cmd_time = _ZERO3, None
+        self._advance_period()
+        if not all(map(math.isfinite, self.y)):
+            raise IntegrationError(f'state is no longer finite without commands: {self.y[:7]}')
+        return tuple(culprits)
+
+    def _plausible(self, y0, culprits):
+        y = self.y
+        # one sum instead of a test per entry: NaN and +-Inf propagate into it (a finite sum
+        # beyond 1.8e308 also counts, from a state that is garbage anyway)
+        if not math.isfinite(sum(y)):
+            return False
+        if not culprits:
+            return True
+        w_max = self.omega_max
+        w = math.hypot(y[4], y[5], y[6])
+        if w > w_max and w > math.hypot(y0[4], y0[5], y0[6]):
+            return False
+        # wheel torques are internal: only an external torque changes H
+        if 'body_torque_cmd' in culprits:
+            h = self.momentum_rate(y)
+            if h > w_max and h > self.momentum_rate(y0):
+                return False
+        return True
+
+    def momentum_rate(self, y=None):
+        """``|H| / J_min``, rad/s: the fastest nutation the total angular momentum can drive."""
+        h = self.model.angular_momentum_B(self.y if y is None else y)
+        return math.hypot(h[0], h[1], h[2]) / self._j_min
+
+    def _advance_period(self):
         k = self.config.steps_per_publish
         if self.config.method == 'dop853':
             period = k * self.config.dt
@@ -280,3 +394,7 @@ class Simulator:
 
 def _matrix(flat):
     return [list(flat[0:3]), list(flat[3:6]), list(flat[6:9])]
+
+
+def _smallest_principal_moment(flat):
+    return float(np.linalg.eigvalsh(np.array(flat, dtype=float).reshape(3, 3))[0])

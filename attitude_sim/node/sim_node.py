@@ -112,6 +112,8 @@ class AttitudeSimNode(Node):
         self.pending_steps = 0
         self.rejected_commands = 0
         self.received_commands = 0
+        self._held_msgs = {}        # the last valid command message of each kind
+        self._diag_rejected_periods = 0
         self.overruns = 0
         self.published = 0
         self.finished = False
@@ -147,7 +149,8 @@ class AttitudeSimNode(Node):
     # --- callbacks -----------------------------------------------------------------------
 
     def _reject(self, what, err, msg):
-        self._record_command(what, msg, True)
+        if msg is not None:
+            self._record_command(what, msg, True)
         self.rejected_commands += 1
         self.get_logger().warning(f'rejected {what}: {err} ({self.rejected_commands} so far)',
                                   throttle_duration_sec=1.0)
@@ -160,6 +163,7 @@ class AttitudeSimNode(Node):
             self._reject('wheel_torque_cmd', e, msg)
             return
         self._record_command('wheel_torque_cmd', msg, False)
+        self._held_msgs['wheel_torque_cmd'] = msg
         if self.config.lockstep:
             self.pending_steps += 1
 
@@ -172,6 +176,7 @@ class AttitudeSimNode(Node):
             self._reject('body_torque_cmd', e, msg)
             return
         self._record_command('body_torque_cmd', msg, False)
+        self._held_msgs['body_torque_cmd'] = msg
 
     def _record_command(self, name, msg, rejected):
         if self.recorder is not None:
@@ -250,7 +255,10 @@ class AttitudeSimNode(Node):
         return max(0.0, due_next - time.monotonic())
 
     def _advance(self):
-        self.sim.advance_period()
+        for name in self.sim.advance_period():
+            # the period was undone: the held command would have made the state non-finite or
+            # unresolved (engine.MAX_ROTATION_PER_STEP); rejected like a NaN command
+            self._reject(name, self.sim.last_rejection, self._held_msgs.get(name))
         self.publish_sample()
         stop = self.config.stop_after
         if stop > 0.0 and self.sim.t >= stop - 1e-9 * max(1.0, stop):
@@ -285,6 +293,9 @@ class AttitudeSimNode(Node):
             level, summary = msgs.WARN, 'warning'
         if drift > 1e-3:
             level, summary = msgs.ERROR, 'invariant drift above 1e-3'
+        if self.sim.rejected_periods > self._diag_rejected_periods:
+            level, summary = msgs.ERROR, 'a held command was rejected: ' + self.sim.last_rejection
+            self._diag_rejected_periods = self.sim.rejected_periods
         if self.recording_error is not None:
             level, summary = msgs.ERROR, 'recording failed'
         values = [('sim_time', f'{self.sim.t:.6f}'),
@@ -292,6 +303,7 @@ class AttitudeSimNode(Node):
                   ('overruns', self.overruns),
                   ('received_commands', self.received_commands),
                   ('rejected_commands', self.rejected_commands),
+                  ('rejected_periods', self.sim.rejected_periods),
                   ('saturated_wheels', ','.join(sat)),
                   ('invariant', self.sim.invariant_name()),
                   ('invariant_relative_drift', f'{drift:.3e}'),
