@@ -30,6 +30,8 @@ class Sample:
     u_applied: tuple
     H_N: tuple
     saturated: tuple
+    # omega^{B/A}, body axes: omega^{B/N} - R(q_AB)^T omega^{A/N}_A (rad/s)
+    omega_BA_B: tuple = (0.0, 0.0, 0.0)
 
 
 _ZERO3 = (0.0, 0.0, 0.0)
@@ -272,10 +274,13 @@ class Simulator:
             spd = tuple(self.model.wheel_speeds(y))
         else:
             h = ang = spd = ()
+        w = tuple(y[4:7])
+        w_AN_B = quat.rotate_inverse(q_AB, self.orbit.omega_AN_A())
         return Sample(t=self.t, q_NB=q_NB, q_AB=q_AB, rpy=euler.roll_pitch_yaw(q_AB),
-                      omega_BN_B=tuple(y[4:7]), h=h, wheel_angle=ang, wheel_speed=spd,
+                      omega_BN_B=w, h=h, wheel_angle=ang, wheel_speed=spd,
                       u_applied=self.u_applied, H_N=invariants.angular_momentum_N(self.model, y),
-                      saturated=self.saturated)
+                      saturated=self.saturated,
+                      omega_BA_B=(w[0] - w_AN_B[0], w[1] - w_AN_B[1], w[2] - w_AN_B[2]))
 
 
 def _matrix(flat):

@@ -7,8 +7,8 @@ import math
 from attitude_sim import config as cfg
 from attitude_sim.dynamics import invariants
 from attitude_sim.kinematics import quaternion as quat
-from attitude_sim.node.messages import STATE_TOPICS
-from attitude_sim.node.sim_node import AttitudeSimNode
+from attitude_sim.node.messages import LATCHED_TOPICS, STATE_TOPICS
+from attitude_sim.node.sim_node import AttitudeSimNode, LATCHED_QOS
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Vector3Stamped
 import numpy as np
@@ -63,6 +63,9 @@ class Harness:
                                             QoSProfile(depth=1000))
         self.client.create_subscription(Clock, '/clock', self.received['/clock'].append,
                                         QoSProfile(depth=1000))
+        for name, t in LATCHED_TOPICS.items():
+            self.received[name] = []
+            self.client.create_subscription(t, name, self.received[name].append, LATCHED_QOS)
         self.client.create_subscription(DiagnosticArray, '/diagnostics',
                                         self.received['/diagnostics'].append,
                                         QoSProfile(depth=100))
@@ -427,6 +430,7 @@ def test_fast_cdr_packing_equals_rclpy_messages(names):
     n = len(names)
     s = Sample(t=12.3456789, q_NB=(0.1, 0.2, 0.3, 0.9), q_AB=(0.01, -0.02, 0.03, 0.99),
                rpy=(0.1, 0.2, 0.3), omega_BN_B=(1e-3, -2e-3, 3e-3),
+               omega_BA_B=(2e-3, -1e-3, 4e-3),
                h=tuple(0.1 * i for i in range(n)), wheel_angle=tuple(1.0 + i for i in range(n)),
                wheel_speed=tuple(2.0 + i for i in range(n)),
                u_applied=tuple(0.01 * i for i in range(n)), H_N=(4.0, 5.0, 6.0),
@@ -438,3 +442,109 @@ def test_fast_cdr_packing_equals_rclpy_messages(names):
     for name, msg in expected.items():
         assert deserialize_message(packed[name], type(msg)) == msg, name
         assert len(packed[name]) == payload_length(msg), name
+
+
+def _kv(status):
+    return {v.key: v.value for v in status.values}
+
+
+def test_body_rate_lvlh_is_omega_BA_in_body_axes(ros):
+    """body_rate_lvlh = omega^{B/N} - C^{B/A} (0, -n, 0) (6.138), from the same-stamp topics."""
+    h = Harness(**{'initial.quaternion': [0.3, -0.2, 0.1, 0.9],
+                   'initial.body_rate': [0.01, -0.02, 0.005], 'initial.rate_frame': 'lvlh'})
+    try:
+        for _ in range(20):
+            h.command([0.02, -0.01, 0.03])
+        h.wait_current(['attitude', 'body_rate', 'body_rate_lvlh'])
+        n = h.node.config.orbit.rate
+        by_stamp = {}
+        for name in ('attitude', 'body_rate', 'body_rate_lvlh'):
+            for m in h.received[name]:
+                by_stamp.setdefault((m.header.stamp.sec, m.header.stamp.nanosec), {})[name] = m
+        checked = 0
+        for key, group in by_stamp.items():
+            if len(group) < 3:
+                continue
+            assert group['body_rate_lvlh'].header.frame_id == 'body'
+            q = group['attitude'].quaternion
+            x, y, z, w = q.x, q.y, q.z, q.w
+            # C^{B/A} = R(q_AB)^T written out (independent of the quaternion module)
+            r = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                          [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                          [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+            v = group['body_rate'].vector
+            expected = np.array([v.x, v.y, v.z]) - r.T @ np.array([0.0, -n, 0.0])
+            got = group['body_rate_lvlh'].vector
+            # 1e-15 rad/s: a few roundings of rates of 2e-2 rad/s (unit-norm q to 1e-12)
+            assert np.max(np.abs(np.array([got.x, got.y, got.z]) - expected)) < 1e-15
+            checked += 1
+        assert checked >= 10
+    finally:
+        h.close()
+    # at t = 0 an lvlh initial rate comes back as given (to rounding)
+    h0 = Harness(**{'initial.body_rate': [0.01, -0.02, 0.005], 'initial.rate_frame': 'lvlh'})
+    try:
+        s = h0.node.sim.sample()
+        assert s.omega_BA_B == pytest.approx((0.01, -0.02, 0.005), abs=1e-17)
+    finally:
+        h0.close()
+
+
+def test_latched_orbit_and_wheel_set_reach_a_late_subscriber(ros):
+    """The orbit and wheel_set descriptions are latched: a late subscriber gets them, exact."""
+    h = Harness(**{'wheels.axes': [2.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 3.0],
+                   'orbit.altitude': 700000.0, 'orbit.inclination': 0.9,
+                   'orbit.raan': 0.3, 'orbit.arg_latitude': -1.2})
+    try:
+        for _ in range(5):
+            h.command([0.01, 0.0, 0.0])
+        late = {name: [] for name in LATCHED_TOPICS}
+        for name, t in LATCHED_TOPICS.items():
+            h.client.create_subscription(t, name, late[name].append, LATCHED_QOS)
+        h.wait_for(lambda: all(late.values()))
+        h.spin(20)
+        assert [len(v) for v in late.values()] == [1, 1]
+        orbit = late['orbit'][0]
+        assert orbit.header.frame_id == 'eci' and orbit.header.stamp.sec == 0
+        st = orbit.status[0]
+        assert st.name == 'orbit' and 'a3 toward the Earth' in st.message
+        kv = {k: float(v) for k, v in _kv(st).items()}
+        r = 6378137.0 + 700000.0
+        assert kv['radius'] == r
+        assert kv['rate'] == math.sqrt(3.986004418e14 / r ** 3)  # exact: repr round-trips
+        assert kv['period'] == 2 * math.pi / kv['rate']
+        assert (kv['inclination'], kv['raan'], kv['arg_latitude']) == (0.9, 0.3, -1.2)
+        ws = late['wheel_set'][0]
+        assert ws.header.frame_id == 'body'
+        assert [s.name for s in ws.status] == ['wx', 'wy', 'wz']
+        axes = [[float(_kv(s)[k]) for k in ('axis_x', 'axis_y', 'axis_z')] for s in ws.status]
+        assert axes == [[1.0, 0.0, 0.0], [0.0, 1 / math.sqrt(2.0), 1 / math.sqrt(2.0)],
+                        [0.0, 0.0, 1.0]]
+        assert [float(_kv(s)['spin_inertia']) for s in ws.status] == [0.05] * 3
+        assert [float(_kv(s)['max_torque']) for s in ws.status] == [0.2] * 3
+        assert [float(_kv(s)['max_momentum']) for s in ws.status] == [1.0] * 3
+        assert [int(_kv(s)['index']) for s in ws.status] == [0, 1, 2]
+    finally:
+        h.close()
+
+
+def test_wheel_momentum_follows_from_stamped_topics_and_wheel_set(harness):
+    """h_i = Js_i (Omega_i + g_i . omega) from wheel_state, body_rate, wheel_set: exact."""
+    h = harness
+    for _ in range(10):
+        h.command([0.05, -0.03, 0.02])
+    h.wait_current(['wheel_state', 'body_rate'])
+    h.wait_for(lambda: h.received['wheel_set'] and len(h.received['wheel_momentum']) >= 10)
+    ws = h.received['wheel_set'][0]
+    g = np.array([[float(_kv(s)[k]) for k in ('axis_x', 'axis_y', 'axis_z')] for s in ws.status])
+    js = np.array([float(_kv(s)['spin_inertia']) for s in ws.status])
+    rates = {(m.header.stamp.sec, m.header.stamp.nanosec): m.vector
+             for m in h.received['body_rate']}
+    # wheel_momentum (unstamped) is published right after wheel_state of the same sample
+    states = h.received['wheel_state'][-10:]
+    momenta = h.received['wheel_momentum'][-10:]
+    for st, hm in zip(states, momenta):
+        v = rates[(st.header.stamp.sec, st.header.stamp.nanosec)]
+        derived = js * (np.array(st.velocity) + g @ np.array([v.x, v.y, v.z]))
+        # 1e-15 N m s: h ~ 0.05, one rounding of Omega = h/Js - g.omega and back
+        assert np.max(np.abs(derived - np.array(hm.data))) < 1e-15

@@ -172,8 +172,16 @@ def test_published_equals_recorded_in_process(tmp_path):
     rec = reader.read(str(out))
     assert rec.complete
     assert published == 501
-    for topic in ('/attitude', '/imu', '/wheel_state', '/angular_momentum'):
+    for topic in ('/attitude', '/imu', '/wheel_state', '/angular_momentum', '/body_rate_lvlh'):
         assert len(rec.messages[topic]) == published
+    # the latched descriptions are written once, at t = 0, with their transient-local QoS
+    assert [t for t, _ in rec.messages['/orbit']] == [0]
+    assert [t for t, _ in rec.messages['/wheel_set']] == [0]
+    assert rec.messages['/orbit'][0][1].status[0].name == 'orbit'
+    meta = yaml.safe_load((out / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    qos = {t['topic_metadata']['name']: t['topic_metadata']['offered_qos_profiles']
+           for t in meta['topics_with_message_count']}
+    assert 'transient_local' in str(qos['/orbit']) and 'volatile' in str(qos['/attitude'])
 
 
 def test_commands_recorded_as_received_rejected_on_their_own_topic(tmp_path):

@@ -143,6 +143,7 @@ class StatePacker:
             'attitude_inertial': self.attitude_inertial((sec, nsec) + tuple(s.q_NB)),
             'attitude_rpy': self.rpy((sec, nsec) + tuple(s.rpy)),
             'body_rate': self.body_rate((sec, nsec) + tuple(s.omega_BN_B)),
+            'body_rate_lvlh': self.body_rate((sec, nsec) + tuple(s.omega_BA_B)),
             'wheel_momentum': self.wheel_momentum(tuple(s.h)),
             'wheel_state': self.wheel_state((sec, nsec) + tuple(s.wheel_angle)
                                             + tuple(s.wheel_speed) + tuple(s.u_applied)),

@@ -15,11 +15,25 @@ STATE_TOPICS = {
     'attitude_inertial': QuaternionStamped,
     'attitude_rpy': Vector3Stamped,
     'body_rate': Vector3Stamped,
+    'body_rate_lvlh': Vector3Stamped,
     'wheel_momentum': Float64MultiArray,
     'wheel_state': JointState,
     'angular_momentum': Vector3Stamped,
     'imu': Imu,
 }
+
+
+# latched descriptions (reliable, transient local, depth 1), published once at start
+LATCHED_TOPICS = {
+    'orbit': DiagnosticArray,
+    'wheel_set': DiagnosticArray,
+}
+
+LVLH_DEFINITION = (
+    'lvlh = Wie frame A: a1 along the orbital velocity, a2 = -orbit normal, a3 toward the '
+    'Earth (nadir); omega^{A/N} = -rate a2 (6.138); r_eci = R3(-raan) R1(-inclination) '
+    '[radius cos u, radius sin u, 0], u = arg_latitude + rate t; attitude = q_AB, '
+    'body_rate_lvlh = omega^{B/A} in body axes')
 
 
 def stamp(t):
@@ -50,8 +64,8 @@ class StateMessages:
     """
 
     FRAMES = {'attitude': 'lvlh', 'attitude_inertial': 'eci', 'attitude_rpy': 'lvlh',
-              'body_rate': 'body', 'wheel_state': 'body', 'angular_momentum': 'eci',
-              'imu': 'body'}
+              'body_rate': 'body', 'body_rate_lvlh': 'body', 'wheel_state': 'body',
+              'angular_momentum': 'eci', 'imu': 'body'}
 
     def __init__(self, wheel_names):
         self.msgs = {name: cls() for name, cls in STATE_TOPICS.items()}
@@ -72,6 +86,7 @@ class StateMessages:
         _quat(m['attitude_inertial'].quaternion, sample.q_NB)
         _vec(m['attitude_rpy'].vector, sample.rpy)
         _vec(m['body_rate'].vector, sample.omega_BN_B)
+        _vec(m['body_rate_lvlh'].vector, sample.omega_BA_B)
         m['wheel_momentum'].data = sample.h
         js = m['wheel_state']
         js.position = sample.wheel_angle
@@ -99,6 +114,61 @@ def diagnostics_message(t, node_name, level, summary, values):
     arr = DiagnosticArray()
     arr.header.stamp = stamp(t)
     arr.status = [status]
+    return arr
+
+
+def _number(x):
+    """Text of a double that parses back to the same double (Python repr, C strtod)."""
+    return repr(float(x))
+
+
+def orbit_message(orbit, node_name, r_earth, mu):
+    """
+    Latched description of the circular orbit and of LVLH (topic ``orbit``).
+
+    One DiagnosticStatus named ``orbit``: ``message`` is :data:`LVLH_DEFINITION`, ``values``
+    are ``rate`` (n, rad/s), ``radius`` (m), ``altitude`` (radius - r_earth, m), ``period``
+    (s), ``inclination``, ``raan``, ``arg_latitude`` (u at t = 0) in rad, ``r_earth`` (m),
+    ``mu`` (m^3/s^2), each as the shortest text that parses back to the same double. Header:
+    stamp 0 (the epoch of ``arg_latitude``), frame_id ``eci``.
+    """
+    values = [('rate', orbit.rate), ('radius', orbit.radius),
+              ('altitude', orbit.radius - r_earth), ('period', orbit.period),
+              ('inclination', orbit.inclination), ('raan', orbit.raan),
+              ('arg_latitude', orbit.arg_latitude), ('r_earth', r_earth), ('mu', mu)]
+    status = DiagnosticStatus(level=DiagnosticStatus.OK, name='orbit',
+                              message=LVLH_DEFINITION, hardware_id=node_name)
+    status.values = [KeyValue(key=k, value=_number(v)) for k, v in values]
+    arr = DiagnosticArray(status=[status])
+    arr.header.stamp = stamp(0.0)
+    arr.header.frame_id = 'eci'
+    return arr
+
+
+def wheel_set_message(wheels, node_name):
+    """
+    Latched description of the wheel set (topic ``wheel_set``), one status per wheel.
+
+    Status i (in ``wheels.names`` order, the order of every wheel array on the other topics):
+    ``name`` = the wheel's name, ``message`` = ``wheel i of N``, ``values`` = ``index``,
+    ``axis_x``, ``axis_y``, ``axis_z`` (unit spin axis g_i, body axes), ``spin_inertia``
+    (Js_i, kg m^2), ``max_torque`` (N m), ``max_momentum`` (N m s; for both 0 = no limit),
+    ``initial_momentum`` (N m s). No wheels: an empty status list. Header: stamp 0,
+    frame_id ``body``.
+    """
+    arr = DiagnosticArray()
+    arr.header.stamp = stamp(0.0)
+    arr.header.frame_id = 'body'
+    n = len(wheels)
+    for i, w in enumerate(wheels):
+        status = DiagnosticStatus(level=DiagnosticStatus.OK, name=w.name,
+                                  message=f'wheel {i} of {n}', hardware_id=node_name)
+        values = [('axis_x', w.axis[0]), ('axis_y', w.axis[1]), ('axis_z', w.axis[2]),
+                  ('spin_inertia', w.spin_inertia), ('max_torque', w.max_torque),
+                  ('max_momentum', w.max_momentum), ('initial_momentum', w.initial_momentum)]
+        status.values = [KeyValue(key='index', value=str(i))] + [
+            KeyValue(key=k, value=_number(v)) for k, v in values]
+        arr.status.append(status)
     return arr
 
 

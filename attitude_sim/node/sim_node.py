@@ -19,6 +19,7 @@ from attitude_sim import config as cfg
 from attitude_sim.engine import CommandRejected, Simulator
 from attitude_sim.node import messages as msgs
 from attitude_sim.node.fastcdr import StatePacker
+from attitude_sim.orbit.circular import MU_EARTH, R_EARTH
 from attitude_sim.recording import bag as bagmod
 from attitude_sim.recording import cdr, msgdefs
 from attitude_sim.recording.writer_process import AsyncRecorder
@@ -32,7 +33,7 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import qos_profile_sensor_data, QoSProfile
+from rclpy.qos import DurabilityPolicy, qos_profile_sensor_data, QoSProfile
 from rclpy.serialization import serialize_message
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray
@@ -57,6 +58,8 @@ STATE_QOS = QoSProfile(depth=10)
 COMMAND_QOS = QoSProfile(depth=10, reliability=qos_profile_sensor_data.reliability,
                          durability=qos_profile_sensor_data.durability)
 """Command subscriptions: best effort, so that both reliable and sensor-data publishers match."""
+LATCHED_QOS = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+"""Descriptions published once (orbit, wheel_set): reliable, transient local, keep last 1."""
 
 
 def declare_parameters(node):
@@ -125,6 +128,8 @@ class AttitudeSimNode(Node):
             self._pubs['/clock'] = self.create_publisher(Clock, '/clock', STATE_QOS)
         self._pubs['/diagnostics'] = self.create_publisher(msgs.DiagnosticArray, '/diagnostics',
                                                            STATE_QOS)
+        for name, t in msgs.LATCHED_TOPICS.items():
+            self._pubs[name] = self.create_publisher(t, name, LATCHED_QOS)
         self.create_subscription(Float64MultiArray, 'wheel_torque_cmd', self._on_wheel_cmd,
                                  COMMAND_QOS)
         self.create_subscription(Vector3Stamped, 'body_torque_cmd', self._on_body_cmd,
@@ -139,6 +144,7 @@ class AttitudeSimNode(Node):
         self._anchor()
         self._rtf_window = (time.monotonic(), 0.0)
         self.real_time_factor = float('nan')
+        self.publish_descriptions()
         self.publish_sample()
 
     # --- callbacks -----------------------------------------------------------------------
@@ -265,6 +271,12 @@ class AttitudeSimNode(Node):
         self.published += 1
         self._last_publish = time.monotonic()
         return s
+
+    def publish_descriptions(self):
+        """Publish (and record) the latched orbit and wheel-set descriptions, stamp 0."""
+        name = self.get_fully_qualified_name()
+        self._emit({'orbit': msgs.orbit_message(self.config.orbit, name, R_EARTH, MU_EARTH),
+                    'wheel_set': msgs.wheel_set_message(self.config.wheels, name)}, 0.0)
 
     # --- diagnostics ---------------------------------------------------------------------
 
@@ -416,11 +428,13 @@ class _NodeRecorder:
         except bagmod.BagError as e:
             raise cfg.ConfigError('record.path', str(e)) from None
         state_qos = bagmod.qos_dict('reliable', STATE_QOS.depth)
+        latched_qos = bagmod.qos_dict('reliable', LATCHED_QOS.depth, 'transient_local')
         cmd_qos = bagmod.qos_dict('best_effort', COMMAND_QOS.depth)
         self.channels = {}
         self._gid = None
         for name, pub in node._pubs.items():
-            self._add(name, pub.topic_name, pub.msg_type, state_qos)
+            self._add(name, pub.topic_name, pub.msg_type,
+                      latched_qos if name in msgs.LATCHED_TOPICS else state_qos)
         ns = node.get_namespace().rstrip('/')
         for name, t in (('wheel_torque_cmd', Float64MultiArray),
                         ('body_torque_cmd', Vector3Stamped)):
