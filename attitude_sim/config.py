@@ -105,6 +105,9 @@ PARAMETERS = (
        'possible', low=0.0, high=1e9, read_only=False),
     _P('lockstep', 'bool', False, 'advance one publish period per received wheel_torque_cmd '
        '(or ~/step call)'),
+    _P('lockstep_timeout', 'double', 0.0, 'lockstep: wall seconds to wait for a '
+       'wheel_torque_cmd after publishing a sample; then advance anyway with the held command '
+       '(for FSWs on sim-time timers); 0 = wait forever', low=0.0, high=1e6),
     _P('start_paused', 'bool', False, 'wait for ~/pause false or ~/step before advancing'),
     _P('stop_after', 'double', 0.0, 'simulated seconds after which the node finishes and exits '
        '0; 0 = never', low=0.0, high=1e12),
@@ -174,6 +177,7 @@ class SimConfig:
     publish_rate: float
     rate_factor: float
     lockstep: bool
+    lockstep_timeout: float
     start_paused: bool
     stop_after: float
     publish_clock: bool
@@ -355,6 +359,7 @@ def build_config(values):
         initial_rate_frame=rate_frame, initial_body_rate=rate, wheels=tuple(wheels),
         body_torque=body_torque, fuel_slug=slug, dual_spin=dual, method=method, dt=dt,
         publish_rate=v['publish_rate'], rate_factor=v['rate_factor'], lockstep=v['lockstep'],
-        start_paused=v['start_paused'], stop_after=v['stop_after'],
+        lockstep_timeout=v['lockstep_timeout'], start_paused=v['start_paused'],
+        stop_after=v['stop_after'],
         publish_clock=v['publish_clock'], command_timeout=v['command_timeout'],
         record_path=v['record.path'])

@@ -548,3 +548,92 @@ def test_wheel_momentum_follows_from_stamped_topics_and_wheel_set(harness):
         derived = js * (np.array(st.velocity) + g @ np.array([v.x, v.y, v.z]))
         # 1e-15 N m s: h ~ 0.05, one rounding of Omega = h/Js - g.omega and back
         assert np.max(np.abs(derived - np.array(hm.data))) < 1e-15
+
+
+def test_two_commands_before_an_update_each_drive_their_own_period(harness):
+    """Lockstep: one period per command, with that command, even if both arrive together."""
+    h = harness
+    h.cmd.publish(Float64MultiArray(data=[0.1, 0.0, 0.0]))
+    h.cmd.publish(Float64MultiArray(data=[0.0, 0.0, -0.05]))
+    import time
+    t0 = time.monotonic()
+    while h.node.received_commands < 2:   # no node.update() in between
+        h.ex.spin_once(timeout_sec=0.01)
+        assert time.monotonic() - t0 < 10.0
+    assert h.node.sim.steps == 2
+    # exact: RK4 integrates the constant torque of each 0.1 s period exactly
+    assert h.node.sim.y[7] == pytest.approx(0.1 * 0.1, abs=1e-15)
+    assert h.node.sim.y[9] == pytest.approx(-0.05 * 0.1, abs=1e-15)
+
+
+def test_lockstep_heartbeat_is_published_but_not_recorded(ros, tmp_path, monkeypatch):
+    """A controller joining late: the t = 0 sample is republished, yet recorded only once."""
+    import time
+    from attitude_sim.node import sim_node
+    from attitude_sim.recording import reader
+    monkeypatch.setattr(sim_node, 'LOCKSTEP_HEARTBEAT', 0.05)
+    h = Harness(**{'record.path': str(tmp_path / 'late')})
+    try:
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 0.8:  # nobody answers: ~15 heartbeats of t = 0
+            h.spin(1)
+        assert h.node.heartbeats >= 5
+        h.wait_for(lambda: len([m for m in h.received['attitude']
+                                if m.header.stamp.nanosec == 0]) >= 5)
+        for _ in range(5):  # the controller joins
+            h.command([0.01, 0.0, 0.0])
+        h.spin(5)
+        assert h.node.sim.steps == 5
+    finally:
+        h.node.finish()
+        h.close()
+    rec = reader.read(str(tmp_path / 'late'))
+    for topic in ('/attitude', '/body_rate', '/clock', '/wheel_state'):
+        stamps = [t for t, _ in rec.messages[topic]]
+        assert stamps == [int(round(k * 1e8)) for k in range(6)], topic
+
+
+def _sim_time_fsw(period):
+    """Make an FSW on sim time: a create_timer answers with a wheel command every period."""
+    fsw = rclpy.create_node('timer_fsw', parameter_overrides=[
+        Parameter('use_sim_time', value=True)])
+    pub = fsw.create_publisher(Float64MultiArray, 'wheel_torque_cmd', QoSProfile(depth=10))
+    fsw.sent = []
+
+    def tick():
+        fsw.sent.append(fsw.get_clock().now().nanoseconds)
+        pub.publish(Float64MultiArray(data=[0.001, 0.0, 0.0]))
+    fsw.create_timer(period, tick)
+    return fsw, pub
+
+
+@pytest.mark.parametrize('timeout', [0.0, 0.3])
+def test_lockstep_timeout_unblocks_an_fsw_on_sim_time_timers(ros, timeout):
+    """Timer-driven FSW with use_sim_time: deadlock at lockstep_timeout 0, runs with 0.3 s."""
+    import time
+    h = Harness(lockstep_timeout=timeout)
+    fsw, pub = _sim_time_fsw(0.1)
+    h.ex.add_node(fsw)
+    try:
+        h.wait_for(lambda: pub.get_subscription_count() > 0)
+        t0 = time.monotonic()
+        limit = 2.0 if timeout == 0.0 else 30.0
+        while time.monotonic() - t0 < limit and h.node.sim.t < 3.0 - 1e-9:
+            h.spin(1)
+        print(f'lockstep_timeout {timeout}: t = {h.node.sim.t:.1f} s after '
+              f'{time.monotonic() - t0:.2f} s wall, {len(fsw.sent)} FSW commands, '
+              f'{h.node.lockstep_timeouts} timeouts')
+        if timeout == 0.0:
+            # the FSW's timer waits for /clock to reach 0.1 s, the node for a command
+            assert fsw.sent == [] and h.node.sim.t == 0.0
+        else:
+            assert h.node.sim.t == pytest.approx(3.0)
+            # after the first timeout the FSW's timer answers every sample (a few more
+            # timeouts only if a load spike delays an answer past 0.3 s)
+            assert h.node.lockstep_timeouts <= 3
+            assert len(fsw.sent) >= 30 - 3
+            assert h.node.received_commands == len(fsw.sent)
+    finally:
+        h.ex.remove_node(fsw)
+        fsw.destroy_node()
+        h.close()

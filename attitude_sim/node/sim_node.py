@@ -114,6 +114,8 @@ class AttitudeSimNode(Node):
         self.received_commands = 0
         self.overruns = 0
         self.published = 0
+        self.heartbeats = 0
+        self.lockstep_timeouts = 0
         self.finished = False
         self.recorder = None
         self._recording_failed = None
@@ -146,6 +148,7 @@ class AttitudeSimNode(Node):
         self.real_time_factor = float('nan')
         self.publish_descriptions()
         self.publish_sample()
+        self._last_sample_wall = self._last_publish
 
     # --- callbacks -----------------------------------------------------------------------
 
@@ -157,14 +160,21 @@ class AttitudeSimNode(Node):
 
     def _on_wheel_cmd(self, msg):
         self.received_commands += 1
+        lockstep = self.config.lockstep
+        if lockstep:
+            # steps asked for before this command (~/step) run with the command held before it
+            self._run_pending_steps()
         try:
             self.sim.set_wheel_command(msg.data)
         except CommandRejected as e:
             self._reject('wheel_torque_cmd', e, msg)
             return
         self._record_command('wheel_torque_cmd', msg, False)
-        if self.config.lockstep:
+        if lockstep:
+            # one period per command, with this command: advanced here, so that two commands
+            # arriving before the next update() each drive their own period
             self.pending_steps += 1
+            self._run_pending_steps()
 
     def _on_body_cmd(self, msg):
         self.received_commands += 1
@@ -229,14 +239,27 @@ class AttitudeSimNode(Node):
         if self.finished:
             return 0.0
         if self.paused or self.config.lockstep:
-            while self.pending_steps > 0 and not self.finished:
-                self.pending_steps -= 1
-                self._advance()
-            idle = time.monotonic() - self._last_publish
-            if self.config.lockstep and idle > LOCKSTEP_HEARTBEAT:
+            self._run_pending_steps()
+            if not self.config.lockstep or self.finished:
+                return 0.1
+            now = time.monotonic()
+            timeout = self.config.lockstep_timeout
+            if timeout > 0.0 and not self.paused:
+                left = self._last_sample_wall + timeout - now
+                if left <= 0.0:
+                    # no answer within lockstep_timeout: advance with the held command, so
+                    # that an FSW whose timers run on /clock sees time move
+                    self.lockstep_timeouts += 1
+                    self._advance()
+                    return min(timeout, 0.1)
+            if now - self._last_publish > LOCKSTEP_HEARTBEAT:
                 # nobody answered the last sample (a controller that joined late, a lost
-                # message): publish it again, same stamp, so that the loop can start
-                self.publish_sample()
+                # message): publish it again, same stamp, so that the loop can start; not
+                # recorded again (the bag holds each sample once)
+                self.heartbeats += 1
+                self.publish_sample(record=False)
+            if timeout > 0.0 and not self.paused:
+                return max(0.0, min(0.1, self._last_sample_wall + timeout - time.monotonic()))
             return 0.1
         if self.rate_factor <= 0.0:
             self._advance()
@@ -252,21 +275,27 @@ class AttitudeSimNode(Node):
         due_next = self._wall0 + (self.sim.t + self.period - self._sim0) / self.rate_factor
         return max(0.0, due_next - time.monotonic())
 
+    def _run_pending_steps(self):
+        while self.pending_steps > 0 and not self.finished:
+            self.pending_steps -= 1
+            self._advance()
+
     def _advance(self):
         self.sim.advance_period()
         self.publish_sample()
+        self._last_sample_wall = self._last_publish
         stop = self.config.stop_after
         if stop > 0.0 and self.sim.t >= stop - 1e-9 * max(1.0, stop):
             self.finished = True
 
-    def publish_sample(self):
-        """Publish (and record) every state topic, and /clock, at the current time."""
+    def publish_sample(self, record=True):
+        """Publish (and record, unless a repeat) every state topic, and /clock, now."""
         s = self.sim.sample()
         out = self._packer.pack(s, clock='/clock' in self._pubs)
         pubs = self._pubs
         for name, data in out.items():
             pubs[name].publish(data)
-        if self.recorder is not None:
+        if record and self.recorder is not None:
             self.recorder.write_sample(out, msgs.stamp_ns(s.t))
         self.published += 1
         self._last_publish = time.monotonic()
@@ -306,6 +335,8 @@ class AttitudeSimNode(Node):
                   ('invariant_relative_drift', f'{drift:.3e}'),
                   ('resets', self.sim.resets),
                   ('paused', self.paused),
+                  ('lockstep_heartbeats', self.heartbeats),
+                  ('lockstep_timeouts', self.lockstep_timeouts),
                   ('recording', self.recording_status())]
         m = msgs.diagnostics_message(self.sim.t, self.get_fully_qualified_name(), level,
                                      summary, values)
