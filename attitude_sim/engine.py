@@ -118,12 +118,16 @@ class Simulator:
             return self.model.initial_state(q_NB, w, d.rotor_rate, d.initial_z, d.initial_zdot)
         return self.model.initial_state(q_NB, w, [wh.initial_momentum for wh in c.wheels])
 
-    def reset(self):
+    def reset(self, config=None):
         """
         Back to the initial state (attitude relative to LVLH at the current time).
 
         Simulated time keeps running (a ROS clock must not jump back); commands are cleared.
+        ``config``: a configuration that differs from the current one in ``initial_*`` only
+        (run-time ``initial.*`` parameters); its initial state is applied and kept.
         """
+        if config is not None:
+            self.config = config
         self.y = self.initial_state(self.t)
         self.u_cmd = (0.0,) * self.n_wheels
         self.u_cmd_time = None

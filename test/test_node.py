@@ -360,12 +360,14 @@ def test_jacobi_invariant_in_diagnostics(ros):
         h.close()
 
 
-def test_rate_factor_is_the_only_writable_parameter(ros):
+def test_physical_parameters_read_only_rate_factor_writable(ros):
     """Physical parameters are read-only; rate_factor can change and is validated."""
     h = Harness(lockstep=False, start_paused=True)
     try:
-        res = h.node.set_parameters([Parameter('orbit.altitude', value=600000.0)])
-        assert not res[0].successful
+        for name, value in (('orbit.altitude', 600000.0), ('inertia', [1.0] * 9),
+                            ('wheels.initial_momentum', [0.1, 0.0, 0.0]), ('lockstep', False)):
+            res = h.node.set_parameters([Parameter(name, value=value)])
+            assert not res[0].successful, name
         res = h.node.set_parameters([Parameter('rate_factor', value=-1.0)])
         assert not res[0].successful
         res = h.node.set_parameters([Parameter('rate_factor', value=5.0)])
@@ -637,3 +639,73 @@ def test_lockstep_timeout_unblocks_an_fsw_on_sim_time_timers(ros, timeout):
         h.ex.remove_node(fsw)
         fsw.destroy_node()
         h.close()
+
+
+def _q(m):
+    return np.array([m.x, m.y, m.z, m.w])
+
+
+def _v(m):
+    return np.array([m.x, m.y, m.z])
+
+
+def test_initial_conditions_set_at_run_time_applied_by_reset(harness):
+    """Several initial conditions without a restart: set initial.*, call ~/reset, check."""
+    h = harness
+    cases = [
+        # frame, quaternion, rate frame, rate
+        ('lvlh', [0.1, -0.2, 0.3, 0.9], 'lvlh', [0.01, -0.002, 0.003]),
+        ('eci', [0.5, 0.5, -0.5, 0.5], 'eci', [0.0, 0.02, -0.01]),
+        ('lvlh', [0.0, 0.0, 0.0, -1.0], 'eci', [0.0, 0.0, 0.0]),
+    ]
+    for frame, q, rate_frame, rate in cases:
+        for _ in range(3):
+            h.command([0.02, 0.0, -0.01])
+        y_before = list(h.node.sim.y)
+        res = h.node.set_parameters([Parameter('initial.frame', value=frame),
+                                     Parameter('initial.quaternion', value=q),
+                                     Parameter('initial.rate_frame', value=rate_frame),
+                                     Parameter('initial.body_rate', value=rate)])
+        assert all(r.successful for r in res)
+        assert h.node.sim.y == y_before  # applied by ~/reset only
+        t = h.node.sim.t
+        assert h.call(Trigger, 'attitude_sim/reset', Trigger.Request()).success
+        assert h.node.sim.t == t  # time keeps running
+        h.wait_current(['attitude', 'attitude_inertial', 'body_rate', 'body_rate_lvlh'])
+        qn = np.array(q) / np.linalg.norm(q)
+        qn = qn if qn[3] >= 0 else -qn
+        got_q = _q(h.received['attitude' if frame == 'lvlh' else 'attitude_inertial'][-1]
+                   .quaternion)
+        # 1e-12: the quaternion product with q_NA(t) and back, unit norm to 1e-12
+        assert np.max(np.abs(got_q - qn)) < 1e-12
+        got_w = _v(h.received['body_rate_lvlh' if rate_frame == 'lvlh' else 'body_rate'][-1]
+                   .vector)
+        # 1e-15 rad/s: omega^{A/N} (n ~ 1e-3) added at reset and subtracted when published,
+        # a few roundings of rates <= 2e-2 rad/s
+        assert np.max(np.abs(got_w - np.array(rate))) < 1e-15
+        assert list(h.node.sim.y[7:10]) == [0.0, 0.0, 0.0] and h.node.sim.u_cmd == (0.0, 0.0, 0.0)
+
+
+@pytest.mark.parametrize('name,value,rule', [
+    ('initial.quaternion', [0.0, 0.0, 0.0, 0.0], 'non-zero norm'),
+    ('initial.quaternion', [0.0, 0.0, 1.0], 'must have 4 elements'),
+    ('initial.quaternion', [0.0, 0.0, float('nan'), 1.0], 'finite'),
+    ('initial.frame', 'ecef', "'lvlh' or 'eci'"),
+    ('initial.rate_frame', 'body', "'lvlh' or 'eci'"),
+    ('initial.body_rate', [0.1, 0.0], 'must have 3 elements'),
+    ('initial.body_rate', [0.1, float('inf'), 0.0], 'finite'),
+])
+def test_invalid_initial_conditions_rejected_with_reason(harness, name, value, rule):
+    """An invalid initial.* is refused with the rule; the value and the next reset keep."""
+    h = harness
+    before = h.node.get_parameter(name).value
+    res = h.node.set_parameters([Parameter(name, value=value)])
+    assert not res[0].successful
+    assert f"'{name}'" in res[0].reason and rule in res[0].reason
+    after = h.node.get_parameter(name).value
+    assert list(after) == list(before) if isinstance(before, (list, tuple)) or hasattr(
+        before, 'tolist') else after == before
+    h.command([0.05, 0.0, 0.0])
+    assert h.call(Trigger, 'attitude_sim/reset', Trigger.Request()).success
+    assert h.node.sim.y == h.node.sim.initial_state(h.node.sim.t)
+    assert h.node.sim.y[4:7] == pytest.approx([0.0, -h.node.config.orbit.rate, 0.0], abs=1e-18)

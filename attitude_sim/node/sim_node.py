@@ -95,6 +95,13 @@ def declare_parameters(node):
             for k, v in values.items()}
 
 
+def _plain(value):
+    """A parameter value as Python scalars and lists (rclpy gives array.array for arrays)."""
+    if isinstance(value, (list, tuple)) or hasattr(value, 'tolist'):
+        return list(value)
+    return value
+
+
 RCLError = _rclpy.RCLError
 
 
@@ -191,7 +198,7 @@ class AttitudeSimNode(Node):
             self.recorder.record_command(name, msg, self.sim.t, rejected)
 
     def _on_reset(self, request, response):
-        self.sim.reset()
+        self.sim.reset(self.config)
         self._anchor()
         self.publish_sample()
         response.success = True
@@ -216,11 +223,25 @@ class AttitudeSimNode(Node):
         return response
 
     def _on_set_parameters(self, params):
+        """
+        Validate run-time changes (rate_factor, initial.*) as a whole; refuse with the reason.
+
+        ``initial.*`` changes take effect at the next ``~/reset``.
+        """
         for p in params:
             if p.name == 'rate_factor':
                 if not (isinstance(p.value, float) and math.isfinite(p.value) and p.value >= 0):
                     return SetParametersResult(successful=False,
                                                reason='rate_factor must be a double >= 0')
+        initial = {p.name: _plain(p.value) for p in params if p.name.startswith('initial.')}
+        if initial:
+            values = dict(self.param_values, **initial)
+            try:
+                new = cfg.build_config(values)
+            except cfg.ConfigError as e:
+                return SetParametersResult(successful=False, reason=str(e))
+            self.param_values = values
+            self.config = new
         for p in params:
             if p.name == 'rate_factor':
                 self.rate_factor = p.value
