@@ -96,7 +96,7 @@ def declare_parameters(node):
 
 
 def _plain(value):
-    """A parameter value as Python scalars and lists (rclpy gives array.array for arrays)."""
+    """Return a parameter value as Python scalars and lists (rclpy gives array.array)."""
     if isinstance(value, (list, tuple)) or hasattr(value, 'tolist'):
         return list(value)
     return value
