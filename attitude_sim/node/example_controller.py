@@ -112,7 +112,14 @@ class ExampleController(Node):
 
 
 def main(args=None):
-    """Console script ``attitude_sim_example_controller``."""
+    """Console script ``attitude_sim_example_controller``; ``--help`` starts nothing."""
+    argv = sys.argv if args is None else args
+    if any(a in ('-h', '--help') for a in rclpy.utilities.remove_ros_args(list(argv))[1:]):
+        print('usage: attitude_sim_example_controller [-h] [--ros-args [-p NAME:=VALUE ...] '
+              '[-r __ns:=/NAMESPACE]]\n\n' + __doc__.strip() + '\n\nIts parameters (with '
+              'descriptions) are listed by `ros2 param describe /attitude_controller ...` once '
+              'it runs; set them with -p NAME:=VALUE.')
+        return 0
     rclpy.init(args=args)
     node = ExampleController()
     try:

@@ -13,6 +13,7 @@ import collections
 import math
 import os
 import sys
+import textwrap
 import time
 
 from attitude_sim import config as cfg
@@ -538,13 +539,46 @@ def make_executor():
     return SingleThreadedExecutor()
 
 
+USAGE = """usage: attitude_sim_node [-h] [--ros-args [--params-file FILE] [-p NAME:=VALUE ...]
+                         [-r __ns:=/NAMESPACE]]
+
+The attitude_sim simulator node (node name attitude_sim): a rigid body or gyrostat in a
+circular orbit on ROS 2 topics. Exit 0 on stop_after, SIGINT or SIGTERM; 2 on invalid
+parameters (one line naming the parameter and the rule); 1 if the recording failed.
+
+example:
+  attitude_sim_node --ros-args --params-file config/scenarios/leo_gyrostat.yaml \\
+      -p stop_after:=600.0 -p record.path:=out/leo
+
+parameters (SPEC section 3; * = writable at run time):
+"""
+
+
+def usage():
+    """Return the ``--help`` text: usage and the table of :data:`config.PARAMETERS`."""
+    lines = [USAGE]
+    for p in cfg.PARAMETERS:
+        default = 'required' if p.default is None else repr(p.default)
+        rng = '' if p.low is None else f' Range [{p.low:g}, {p.high:g}].'
+        star = '' if p.read_only else ' *'
+        lines.append(f'  {p.name}{star} ({p.type}, default {default})')
+        lines.append(textwrap.fill(f'{p.description}.{rng}', 95, initial_indent=' ' * 6,
+                                   subsequent_indent=' ' * 6))
+    return '\n'.join(lines) + '\n'
+
+
 def main(args=None):
     """
     Console script ``attitude_sim_node``: exit 0 on stop_after, SIGINT or SIGTERM.
 
     Exit 2: invalid parameters (nothing started). Exit 1: the run went on but its recording
-    failed (the writing process died; the bag holds what it wrote before).
+    failed (the writing process died; the bag holds what it wrote before). ``-h``/``--help``
+    (outside ``--ros-args``): print the usage and the parameter table, exit 0, start nothing.
     """
+    argv = sys.argv if args is None else args
+    if any(a in ('-h', '--help') for a in rclpy.utilities.remove_ros_args(list(argv))[1:]):
+        sys.stdout.write(usage())
+        return 0
     rclpy.init(args=args)
     try:
         node = AttitudeSimNode()
