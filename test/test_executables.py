@@ -16,7 +16,7 @@ SCRIPTS = re.findall(r"'(\w+) = ([\w.]+):(\w+)'", (ROOT / 'setup.py').read_text(
 
 # rclpy.init (and so any node, DDS participant or wait) is replaced by an error: a script that
 # starts ROS for --help fails with exit 3 instead of hanging or printing
-_RUN = '''
+_RUN = """
 import sys
 import rclpy
 
@@ -28,7 +28,7 @@ rclpy.init = _refuse
 from {module} import {func}
 sys.argv = [{name!r}, {flag!r}]
 sys.exit({func}())
-'''
+"""
 
 
 def test_setup_declares_the_spec_executables():
