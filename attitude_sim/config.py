@@ -60,12 +60,14 @@ PARAMETERS = (
     _P('orbit.arg_latitude', 'double', 0.0, 'argument of latitude at t = 0, rad',
        low=-2 * math.pi, high=2 * math.pi),
     _P('gravity_gradient', 'bool', True, 'gravity-gradient torque (Wie 6.146) on/off'),
-    _P('initial.frame', 'string', 'lvlh', "frame of initial.quaternion: 'lvlh' or 'eci'"),
+    _P('initial.frame', 'string', 'lvlh', "frame of initial.quaternion: 'lvlh' or 'eci'",
+       read_only=False),
     _P('initial.quaternion', 'double[]', [0.0, 0.0, 0.0, 1.0],
-       'x, y, z, w of the body in initial.frame (normalised on load)'),
+       'x, y, z, w of the body in initial.frame (normalised on load)', read_only=False),
     _P('initial.rate_frame', 'string', 'lvlh', "'eci': initial.body_rate is omega^{B/N}; "
-       "'lvlh': it is omega^{B/A}"),
-    _P('initial.body_rate', 'double[]', [0.0, 0.0, 0.0], 'initial body rate, rad/s, body axes'),
+       "'lvlh': it is omega^{B/A}", read_only=False),
+    _P('initial.body_rate', 'double[]', [0.0, 0.0, 0.0], 'initial body rate, rad/s, body axes',
+       read_only=False),
     _P('wheels.names', 'string[]', [], 'one name per wheel (empty: a plain rigid body)'),
     _P('wheels.axes', 'double[]', [], 'spin axes in body axes, 3 per wheel, normalised on load'),
     _P('wheels.spin_inertia', 'double[]', [], 'wheel spin inertias, kg m^2'),
@@ -106,6 +108,9 @@ PARAMETERS = (
        'possible', low=0.0, high=1e9, read_only=False),
     _P('lockstep', 'bool', False, 'advance one publish period per received wheel_torque_cmd '
        '(or ~/step call)'),
+    _P('lockstep_timeout', 'double', 0.0, 'lockstep: wall seconds to wait for a '
+       'wheel_torque_cmd after publishing a sample; then advance anyway with the held command '
+       '(for FSWs on sim-time timers); 0 = wait forever', low=0.0, high=1e6),
     _P('start_paused', 'bool', False, 'wait for ~/pause false or ~/step before advancing'),
     _P('stop_after', 'double', 0.0, 'simulated seconds after which the node finishes and exits '
        '0; 0 = never', low=0.0, high=1e12),
@@ -175,6 +180,7 @@ class SimConfig:
     publish_rate: float
     rate_factor: float
     lockstep: bool
+    lockstep_timeout: float
     start_paused: bool
     stop_after: float
     publish_clock: bool
@@ -379,6 +385,7 @@ def build_config(values):
         initial_rate_frame=rate_frame, initial_body_rate=rate, wheels=tuple(wheels),
         body_torque=body_torque, fuel_slug=slug, dual_spin=dual, method=method, dt=dt,
         publish_rate=v['publish_rate'], rate_factor=v['rate_factor'], lockstep=v['lockstep'],
-        start_paused=v['start_paused'], stop_after=v['stop_after'],
+        lockstep_timeout=v['lockstep_timeout'], start_paused=v['start_paused'],
+        stop_after=v['stop_after'],
         publish_clock=v['publish_clock'], command_timeout=v['command_timeout'],
         record_path=v['record.path'])

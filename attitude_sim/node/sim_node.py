@@ -13,12 +13,14 @@ import collections
 import math
 import os
 import sys
+import textwrap
 import time
 
 from attitude_sim import config as cfg
 from attitude_sim.engine import CommandRejected, Simulator
 from attitude_sim.node import messages as msgs
 from attitude_sim.node.fastcdr import StatePacker
+from attitude_sim.orbit.circular import MU_EARTH, R_EARTH
 from attitude_sim.recording import bag as bagmod
 from attitude_sim.recording import cdr, msgdefs
 from attitude_sim.recording.writer_process import AsyncRecorder
@@ -32,7 +34,7 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import qos_profile_sensor_data, QoSProfile
+from rclpy.qos import DurabilityPolicy, qos_profile_sensor_data, QoSProfile
 from rclpy.serialization import serialize_message
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray
@@ -57,6 +59,8 @@ STATE_QOS = QoSProfile(depth=10)
 COMMAND_QOS = QoSProfile(depth=10, reliability=qos_profile_sensor_data.reliability,
                          durability=qos_profile_sensor_data.durability)
 """Command subscriptions: best effort, so that both reliable and sensor-data publishers match."""
+LATCHED_QOS = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+"""Descriptions published once (orbit, wheel_set): reliable, transient local, keep last 1."""
 
 
 def declare_parameters(node):
@@ -92,6 +96,13 @@ def declare_parameters(node):
             for k, v in values.items()}
 
 
+def _plain(value):
+    """Return a parameter value as Python scalars and lists (rclpy gives array.array)."""
+    if isinstance(value, (list, tuple)) or hasattr(value, 'tolist'):
+        return list(value)
+    return value
+
+
 RCLError = _rclpy.RCLError
 
 
@@ -116,6 +127,8 @@ class AttitudeSimNode(Node):
         self._diag_rejected_periods = 0
         self.overruns = 0
         self.published = 0
+        self.heartbeats = 0
+        self.lockstep_timeouts = 0
         self.finished = False
         self.recorder = None
         self._recording_failed = None
@@ -130,6 +143,8 @@ class AttitudeSimNode(Node):
             self._pubs['/clock'] = self.create_publisher(Clock, '/clock', STATE_QOS)
         self._pubs['/diagnostics'] = self.create_publisher(msgs.DiagnosticArray, '/diagnostics',
                                                            STATE_QOS)
+        for name, t in msgs.LATCHED_TOPICS.items():
+            self._pubs[name] = self.create_publisher(t, name, LATCHED_QOS)
         self.create_subscription(Float64MultiArray, 'wheel_torque_cmd', self._on_wheel_cmd,
                                  COMMAND_QOS)
         self.create_subscription(Vector3Stamped, 'body_torque_cmd', self._on_body_cmd,
@@ -144,7 +159,9 @@ class AttitudeSimNode(Node):
         self._anchor()
         self._rtf_window = (time.monotonic(), 0.0)
         self.real_time_factor = float('nan')
+        self.publish_descriptions()
         self.publish_sample()
+        self._last_sample_wall = self._last_publish
 
     # --- callbacks -----------------------------------------------------------------------
 
@@ -157,6 +174,10 @@ class AttitudeSimNode(Node):
 
     def _on_wheel_cmd(self, msg):
         self.received_commands += 1
+        lockstep = self.config.lockstep
+        if lockstep:
+            # steps asked for before this command (~/step) run with the command held before it
+            self._run_pending_steps()
         try:
             self.sim.set_wheel_command(msg.data)
         except CommandRejected as e:
@@ -164,8 +185,11 @@ class AttitudeSimNode(Node):
             return
         self._record_command('wheel_torque_cmd', msg, False)
         self._held_msgs['wheel_torque_cmd'] = msg
-        if self.config.lockstep:
+        if lockstep:
+            # one period per command, with this command: advanced here, so that two commands
+            # arriving before the next update() each drive their own period
             self.pending_steps += 1
+            self._run_pending_steps()
 
     def _on_body_cmd(self, msg):
         self.received_commands += 1
@@ -183,7 +207,7 @@ class AttitudeSimNode(Node):
             self.recorder.record_command(name, msg, self.sim.t, rejected)
 
     def _on_reset(self, request, response):
-        self.sim.reset()
+        self.sim.reset(self.config)
         self._anchor()
         self.publish_sample()
         response.success = True
@@ -208,11 +232,25 @@ class AttitudeSimNode(Node):
         return response
 
     def _on_set_parameters(self, params):
+        """
+        Validate run-time changes (rate_factor, initial.*) as a whole; refuse with the reason.
+
+        ``initial.*`` changes take effect at the next ``~/reset``.
+        """
         for p in params:
             if p.name == 'rate_factor':
                 if not (isinstance(p.value, float) and math.isfinite(p.value) and p.value >= 0):
                     return SetParametersResult(successful=False,
                                                reason='rate_factor must be a double >= 0')
+        initial = {p.name: _plain(p.value) for p in params if p.name.startswith('initial.')}
+        if initial:
+            values = dict(self.param_values, **initial)
+            try:
+                new = cfg.build_config(values)
+            except cfg.ConfigError as e:
+                return SetParametersResult(successful=False, reason=str(e))
+            self.param_values = values
+            self.config = new
         for p in params:
             if p.name == 'rate_factor':
                 self.rate_factor = p.value
@@ -231,14 +269,27 @@ class AttitudeSimNode(Node):
         if self.finished:
             return 0.0
         if self.paused or self.config.lockstep:
-            while self.pending_steps > 0 and not self.finished:
-                self.pending_steps -= 1
-                self._advance()
-            idle = time.monotonic() - self._last_publish
-            if self.config.lockstep and idle > LOCKSTEP_HEARTBEAT:
+            self._run_pending_steps()
+            if not self.config.lockstep or self.finished:
+                return 0.1
+            now = time.monotonic()
+            timeout = self.config.lockstep_timeout
+            if timeout > 0.0 and not self.paused:
+                left = self._last_sample_wall + timeout - now
+                if left <= 0.0:
+                    # no answer within lockstep_timeout: advance with the held command, so
+                    # that an FSW whose timers run on /clock sees time move
+                    self.lockstep_timeouts += 1
+                    self._advance()
+                    return min(timeout, 0.1)
+            if now - self._last_publish > LOCKSTEP_HEARTBEAT:
                 # nobody answered the last sample (a controller that joined late, a lost
-                # message): publish it again, same stamp, so that the loop can start
-                self.publish_sample()
+                # message): publish it again, same stamp, so that the loop can start; not
+                # recorded again (the bag holds each sample once)
+                self.heartbeats += 1
+                self.publish_sample(record=False)
+            if timeout > 0.0 and not self.paused:
+                return max(0.0, min(0.1, self._last_sample_wall + timeout - time.monotonic()))
             return 0.1
         if self.rate_factor <= 0.0:
             self._advance()
@@ -254,28 +305,40 @@ class AttitudeSimNode(Node):
         due_next = self._wall0 + (self.sim.t + self.period - self._sim0) / self.rate_factor
         return max(0.0, due_next - time.monotonic())
 
+    def _run_pending_steps(self):
+        while self.pending_steps > 0 and not self.finished:
+            self.pending_steps -= 1
+            self._advance()
+
     def _advance(self):
         for name in self.sim.advance_period():
             # the period was undone: the held command would have made the state non-finite or
             # unresolved (engine.MAX_ROTATION_PER_STEP); rejected like a NaN command
             self._reject(name, self.sim.last_rejection, self._held_msgs.get(name))
         self.publish_sample()
+        self._last_sample_wall = self._last_publish
         stop = self.config.stop_after
         if stop > 0.0 and self.sim.t >= stop - 1e-9 * max(1.0, stop):
             self.finished = True
 
-    def publish_sample(self):
-        """Publish (and record) every state topic, and /clock, at the current time."""
+    def publish_sample(self, record=True):
+        """Publish (and record, unless a repeat) every state topic, and /clock, now."""
         s = self.sim.sample()
         out = self._packer.pack(s, clock='/clock' in self._pubs)
         pubs = self._pubs
         for name, data in out.items():
             pubs[name].publish(data)
-        if self.recorder is not None:
+        if record and self.recorder is not None:
             self.recorder.write_sample(out, msgs.stamp_ns(s.t))
         self.published += 1
         self._last_publish = time.monotonic()
         return s
+
+    def publish_descriptions(self):
+        """Publish (and record) the latched orbit and wheel-set descriptions, stamp 0."""
+        name = self.get_fully_qualified_name()
+        self._emit({'orbit': msgs.orbit_message(self.config.orbit, name, R_EARTH, MU_EARTH),
+                    'wheel_set': msgs.wheel_set_message(self.config.wheels, name)}, 0.0)
 
     # --- diagnostics ---------------------------------------------------------------------
 
@@ -309,6 +372,8 @@ class AttitudeSimNode(Node):
                   ('invariant_relative_drift', f'{drift:.3e}'),
                   ('resets', self.sim.resets),
                   ('paused', self.paused),
+                  ('lockstep_heartbeats', self.heartbeats),
+                  ('lockstep_timeouts', self.lockstep_timeouts),
                   ('recording', self.recording_status())]
         m = msgs.diagnostics_message(self.sim.t, self.get_fully_qualified_name(), level,
                                      summary, values)
@@ -431,11 +496,13 @@ class _NodeRecorder:
         except bagmod.BagError as e:
             raise cfg.ConfigError('record.path', str(e)) from None
         state_qos = bagmod.qos_dict('reliable', STATE_QOS.depth)
+        latched_qos = bagmod.qos_dict('reliable', LATCHED_QOS.depth, 'transient_local')
         cmd_qos = bagmod.qos_dict('best_effort', COMMAND_QOS.depth)
         self.channels = {}
         self._gid = None
         for name, pub in node._pubs.items():
-            self._add(name, pub.topic_name, pub.msg_type, state_qos)
+            self._add(name, pub.topic_name, pub.msg_type,
+                      latched_qos if name in msgs.LATCHED_TOPICS else state_qos)
         ns = node.get_namespace().rstrip('/')
         for name, t in (('wheel_torque_cmd', Float64MultiArray),
                         ('body_torque_cmd', Vector3Stamped)):
@@ -487,13 +554,46 @@ def make_executor():
     return SingleThreadedExecutor()
 
 
+USAGE = """usage: attitude_sim_node [-h] [--ros-args [--params-file FILE] [-p NAME:=VALUE ...]
+                         [-r __ns:=/NAMESPACE]]
+
+The attitude_sim simulator node (node name attitude_sim): a rigid body or gyrostat in a
+circular orbit on ROS 2 topics. Exit 0 on stop_after, SIGINT or SIGTERM; 2 on invalid
+parameters (one line naming the parameter and the rule); 1 if the recording failed.
+
+example:
+  attitude_sim_node --ros-args --params-file config/scenarios/leo_gyrostat.yaml \\
+      -p stop_after:=600.0 -p record.path:=out/leo
+
+parameters (SPEC section 3; * = writable at run time):
+"""
+
+
+def usage():
+    """Return the ``--help`` text: usage and the table of :data:`config.PARAMETERS`."""
+    lines = [USAGE]
+    for p in cfg.PARAMETERS:
+        default = 'required' if p.default is None else repr(p.default)
+        rng = '' if p.low is None else f' Range [{p.low:g}, {p.high:g}].'
+        star = '' if p.read_only else ' *'
+        lines.append(f'  {p.name}{star} ({p.type}, default {default})')
+        lines.append(textwrap.fill(f'{p.description}.{rng}', 95, initial_indent=' ' * 6,
+                                   subsequent_indent=' ' * 6))
+    return '\n'.join(lines) + '\n'
+
+
 def main(args=None):
     """
     Console script ``attitude_sim_node``: exit 0 on stop_after, SIGINT or SIGTERM.
 
     Exit 2: invalid parameters (nothing started). Exit 1: the run went on but its recording
-    failed (the writing process died; the bag holds what it wrote before).
+    failed (the writing process died; the bag holds what it wrote before). ``-h``/``--help``
+    (outside ``--ros-args``): print the usage and the parameter table, exit 0, start nothing.
     """
+    argv = sys.argv if args is None else args
+    if any(a in ('-h', '--help') for a in rclpy.utilities.remove_ros_args(list(argv))[1:]):
+        sys.stdout.write(usage())
+        return 0
     rclpy.init(args=args)
     try:
         node = AttitudeSimNode()
