@@ -25,7 +25,7 @@ from attitude_sim.dynamics import invariants
 from attitude_sim.engine import Simulator
 from attitude_sim.kinematics import euler
 from attitude_sim.kinematics import quaternion as quat
-from attitude_sim.recording import reader
+from attitude_sim.recording import laws, reader
 import numpy as np
 
 
@@ -118,6 +118,8 @@ def universal(ctx, invariant_tol):
     for topic, msgs in ctx.rec.messages.items():
         times = [t for t, _ in msgs]
         bad_order += sum(1 for a, b in zip(times, times[1:]) if b < a)
+        if '_cmd' in topic.rsplit('/', 2)[-1] or topic.endswith('_cmd/rejected'):
+            continue  # commands are recorded as received: their stamps are the sender's
         for t, m in msgs:
             if hasattr(m, 'header'):
                 bad_stamp = max(bad_stamp, abs(t * 1e-9 - reader.stamp_s(m.header)))
@@ -138,8 +140,8 @@ def invariant_checks(ctx, tol):
     """Check the conserved quantity of the active model, if one holds in the run."""
     s = ctx.s
     if ctx.externally_driven:
-        return [holds('invariant', 'SPEC 6', 'none applies (torques acted)', 'n/a', True,
-                      'universal')]
+        return [holds('invariant', 'SPEC 6', 'none (torques acted): see the law checks', 'n/a',
+                      True, 'universal')]
     if ctx.sim.kind == 'gyrostat' and ctx.model.gravity_gradient:
         e = np.array([invariants.jacobi_energy(ctx.model, ctx.orbit, t, ctx.state(i))
                       for i, t in enumerate(s.t)])
@@ -437,17 +439,39 @@ SCENARIOS = {
 
 
 def run_checks(rec):
-    """All checks for a recording: universal + the scenario's book checks."""
+    """
+    All checks for a recording: universal, the laws (every session), the scenario's book checks.
+
+    A scenario without book checks is not a failure: ``ctx.notes`` says so in one line.
+    """
     ctx = Context(rec)
+    ctx.notes = []
     scenario = rec.scenario
     fn, tol = SCENARIOS.get(scenario, (None, 1e-9))
     out = universal(ctx, tol)
+    out.extend(laws.law_checks(ctx))
     if fn is None:
-        out.append(holds('scenario has book checks', 'SPEC 6', 'known scenario', scenario,
-                         scenario in SCENARIOS or scenario in ('custom', 'default'), 'universal'))
+        ctx.notes.append(f'scenario {scenario!r} has no book checks: universal and law checks '
+                         'only')
     else:
         out.extend(fn(ctx))
     return ctx, out
+
+
+def check_recording(path, reference=None):
+    """
+    Read and check a recording; return ``(ctx, checks)`` (the table ``main`` prints).
+
+    ``reference``: re-integrate with DOP853; None = for every commanded session (the default).
+    """
+    rec = reader.read(str(path))
+    ctx, checks = run_checks(rec)
+    checks = count_checks(str(path), rec) + checks
+    if reference is None:
+        reference = laws.commanded(rec)
+    if reference:
+        checks += reference_checks(ctx)
+    return ctx, checks
 
 
 def count_checks(path, rec):
@@ -473,8 +497,9 @@ def reference_checks(ctx):
     model = ctx.model
     y = ctx.state(0) if ctx.sim.kind == 'gyrostat' else list(ctx.sim.initial_state(s.t[0]))
     worst_att = worst_rate = worst_h = 0.0
-    tau = tuple(ctx.config.body_torque)
+    inputs = getattr(ctx, 'inputs', None) or laws.Inputs(ctx)
     for i in range(len(s.t) - 1):
+        tau = tuple(inputs.tau_B[i])
         if ctx.sim.kind == 'gyrostat':
             args = (tuple(s.effort[i + 1]), tau)
         elif ctx.sim.kind == 'dual_spin':
@@ -513,8 +538,11 @@ def main(argv=None):
     ap.add_argument('path', help='bag directory or .mcap file')
     ap.add_argument('--report', metavar='DIR', help='write a Markdown report with PNG plots')
     ap.add_argument('--json', metavar='FILE', help='write the results as JSON')
-    ap.add_argument('--reference', action='store_true',
-                    help='re-integrate independently (DOP853) and report the deviation')
+    ap.add_argument('--reference', action='store_true', default=None,
+                    help='re-integrate independently (DOP853) and report the deviation '
+                    '(default for commanded sessions)')
+    ap.add_argument('--no-reference', dest='reference', action='store_false',
+                    help='skip the DOP853 re-integration also for a commanded session')
     args = ap.parse_args(argv)
     try:
         rec = reader.read(args.path)
@@ -531,11 +559,14 @@ def main(argv=None):
         print(f'attitude_sim_check: recorded parameters are invalid: {e}', file=sys.stderr)
         return 1
     checks = count_checks(args.path, rec) + checks
-    if args.reference:
+    reference = laws.commanded(rec) if args.reference is None else args.reference
+    if reference:
         checks += reference_checks(ctx)
     state = 'complete' if rec.complete else f'unfinished ({rec.error or "no footer"})'
     print(f'{args.path}: scenario {rec.scenario!r}, {rec.count()} messages, '
           f'{ctx.s.t[-1] - ctx.s.t[0]:.1f} s simulated, file {state}')
+    for note in ctx.notes:
+        print(note)
     print(format_table(checks))
     passed = all(c.passed for c in checks)
     print(f'{sum(c.passed for c in checks)} passed, {sum(not c.passed for c in checks)} failed')
