@@ -18,7 +18,7 @@ $(STAMP): requirements.txt setup.py package.xml
 venv: $(STAMP)
 
 test: $(STAMP)
-	$(PY) -m pytest -q test
+	$(PY) -m pytest -q test examples
 
 demo: $(STAMP)
 	$(PY) -m attitude_sim.demo

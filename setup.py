@@ -44,5 +44,8 @@ setup(
             'attitude_sim_sweep = attitude_sim.sweep:main',
             'attitude_sim_demo = attitude_sim.demo:main',
         ],
+        'pytest11': [
+            'attitude_sim = attitude_sim.pytest_plugin',
+        ],
     },
 )

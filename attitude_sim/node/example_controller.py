@@ -3,16 +3,18 @@
 """
 Example flight-software prototype: quaternion-feedback PD control of the LVLH attitude.
 
-Subscribes ``attitude`` (q_AB, body in LVLH), ``body_rate`` (omega^{B/N}) and
-``wheel_momentum``; publishes one ``wheel_torque_cmd`` per sample, once the attitude and the rate
-of the same stamp have both arrived (so that it also drives a ``lockstep`` simulator).
-Control law (body axes, target q_AB = identity):
+Subscribes ``attitude`` (q_AB, body in LVLH), ``body_rate`` (omega^{B/N}),
+``attitude_inertial`` (q_NB) and ``angular_momentum`` (H in ECI); publishes exactly one
+``wheel_torque_cmd`` per sample, once all four of the same stamp have arrived (so that it
+drives a ``lockstep`` simulator, and its commands depend on nothing but the samples: runs are
+reproducible bit for bit). Control law (body axes, target q_AB = identity, LVLH hold):
 
-    T_B = -2 kp sign(w) q_v - kd omega^{B/A} + omega x (J omega + sum h g)   (gyroscopic FF)
-    u = -pinv(G) T_B      (the wheels' reaction on the body is -G u)
+    T_B = -2 kp sign(w) q_v - kd omega^{B/A} + omega x H_B     (gyroscopic feed-forward)
+    u = -pinv(G) T_B      (the wheels' reaction on the body is -G u), clipped to max_torque
 
-with ``kp = J wn^2``, ``kd = 2 zeta wn J`` per axis. It needs the wheel axes and the orbit rate,
-as a flight computer would be configured.
+with ``kp = J wn^2``, ``kd = 2 zeta wn J`` per axis and ``H_B = R(q_NB)^T H_N`` the total
+momentum (body and wheels). It needs the inertia, the wheel axes and the orbit rate, as a flight
+computer would be configured: :func:`parameters_for` derives them from a simulator config.
 """
 
 import math
@@ -27,8 +29,33 @@ from rcl_interfaces.msg import ParameterDescriptor
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
 from std_msgs.msg import Float64MultiArray
+
+TOPICS = ('attitude', 'body_rate', 'attitude_inertial', 'angular_momentum')
+"""The stamped state topics one command is computed from."""
+
+
+def parameters_for(config, bandwidth=None, damping_ratio=None):
+    """
+    Return the controller's parameters (rclpy ``Parameter`` list) for a simulator config.
+
+    ``config`` is an :class:`attitude_sim.config.Config` (e.g. ``Simulation.config``): inertia,
+    wheel axes, the smallest wheel torque limit and the orbit rate are taken from it.
+    """
+    wheels = config.wheels
+    limits = [w.max_torque for w in wheels if w.max_torque > 0.0]
+    values = {'inertia': [float(x) for x in config.inertia],
+              'wheel_axes': [float(a) for w in wheels for a in w.axis],
+              'orbit_rate': float(config.orbit.rate)}
+    if limits:
+        values['max_torque'] = float(min(limits))
+    if bandwidth is not None:
+        values['bandwidth'] = float(bandwidth)
+    if damping_ratio is not None:
+        values['damping_ratio'] = float(damping_ratio)
+    return [Parameter(k, value=v) for k, v in values.items()]
 
 
 class ExampleController(Node):
@@ -55,53 +82,51 @@ class ExampleController(Node):
         self.n = CircularOrbit.from_altitude(altitude, rate).rate
         self.kp = np.diag(self.inertia) * wn * wn
         self.kd = 2.0 * zeta * wn * np.diag(self.inertia)
-        self.h = np.zeros(self.G.shape[1])
-        self._rate = None
-        self._att = None
+        self._latest = dict.fromkeys(TOPICS)
         self._done_stamp = None
         self._done_wall = 0.0
         self.commands = 0
         self.last_error_deg = float('nan')
         qos = QoSProfile(depth=10)
         self._pub = self.create_publisher(Float64MultiArray, 'wheel_torque_cmd', qos)
-        self.create_subscription(Vector3Stamped, 'body_rate', self._on_rate, qos)
-        self.create_subscription(QuaternionStamped, 'attitude', self._on_attitude, qos)
-        self.create_subscription(Float64MultiArray, 'wheel_momentum', self._on_h, qos)
+        for name, msg_type in (('attitude', QuaternionStamped), ('body_rate', Vector3Stamped),
+                               ('attitude_inertial', QuaternionStamped),
+                               ('angular_momentum', Vector3Stamped)):
+            self.create_subscription(msg_type, name, self._on_sample(name), qos)
 
-    @staticmethod
-    def _key(header):
-        return (header.stamp.sec, header.stamp.nanosec)
-
-    def _on_h(self, msg):
-        if len(msg.data) == self.h.size:
-            self.h = np.array(msg.data)
-
-    def _on_rate(self, msg):
-        self._rate = (self._key(msg.header), (msg.vector.x, msg.vector.y, msg.vector.z))
-        self._try_command()
-
-    def _on_attitude(self, msg):
-        q = msg.quaternion
-        self._att = (self._key(msg.header), (q.x, q.y, q.z, q.w))
-        self._try_command()
+    def _on_sample(self, name):
+        def callback(msg):
+            stamp = (msg.header.stamp.sec, msg.header.stamp.nanosec)
+            if hasattr(msg, 'quaternion'):
+                q = msg.quaternion
+                value = (q.x, q.y, q.z, q.w)
+            else:
+                value = (msg.vector.x, msg.vector.y, msg.vector.z)
+            self._latest[name] = (stamp, value)
+            self._try_command()
+        return callback
 
     def _try_command(self):
-        if self._rate is None or self._att is None or self._rate[0] != self._att[0]:
+        got = self._latest
+        if any(v is None for v in got.values()):
             return
+        stamp = got['attitude'][0]
+        if any(v[0] != stamp for v in got.values()):
+            return  # wait until the four topics of one sample have arrived
         now = time.monotonic()
-        if self._att[0] == self._done_stamp and now - self._done_wall < 0.5:
+        if stamp == self._done_stamp and now - self._done_wall < 0.5:
             return  # answered already; a repeat after 0.5 s is a lockstep heartbeat
-        self._done_stamp = self._att[0]
+        self._done_stamp = stamp
         self._done_wall = now
-        self.omega = self._rate[1]
-        q_AB = self._att[1]
+        self.omega = got['body_rate'][1]
+        q_AB = got['attitude'][1]
         self.last_error_deg = math.degrees(quat.angle_between(q_AB, quat.IDENTITY))
         w_AN_B = quat.rotate_inverse(q_AB, (0.0, -self.n, 0.0))
         w_BA = np.array(self.omega) - np.array(w_AN_B)
         sign = 1.0 if q_AB[3] >= 0.0 else -1.0
         qv = sign * np.array(q_AB[:3])
         w = np.array(self.omega)
-        H = self.inertia @ w + self.G @ self.h
+        H = np.array(quat.rotate_inverse(got['attitude_inertial'][1], got['angular_momentum'][1]))
         torque = -2.0 * self.kp * qv - self.kd * w_BA + np.cross(w, H)
         u = -self.G_pinv @ torque
         u = np.clip(u, -self.max_torque, self.max_torque)

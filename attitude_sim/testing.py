@@ -1,0 +1,705 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Launch-free tests of flight software (FSW) against attitude_sim.
+
+::
+
+    from attitude_sim.testing import Simulation
+
+    with Simulation('leo_slew', overrides={'stop_after': 0.0}) as sim:
+        sim.add_node(lambda context: MyFsw(context=context))
+        sim.run_until(lambda s: s.latest('attitude') is not None and ..., timeout=60.0)
+        assert sim.check().passed
+
+A :class:`Simulation` starts the simulator node in this process on its own rclpy ``Context``
+initialised with its own ROS domain id (reserved with an exclusive lock file, see
+:func:`reserve_domain`), so that concurrent simulations, in this process or in others on the
+machine, never hear each other (``/clock`` and ``/diagnostics`` are absolute names: a
+namespace alone would not isolate them). It runs in lockstep by default: one publish period per
+``wheel_torque_cmd`` received. Several simulations may run one after another or side by side
+in one process, also from a worker thread (no signal handlers are installed).
+
+The pytest plugin (:mod:`attitude_sim.pytest_plugin`, entry point ``pytest11``) provides the
+fixture ``attitude_sim``, a factory of simulations closed at the end of the test.
+"""
+
+import collections
+import fcntl
+import os
+import pathlib
+import random
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+DOMAINS_ENV = 'ATTITUDE_SIM_DOMAINS'
+"""Environment variable: the ROS domain ids simulations may take, ``LO-HI`` (inclusive)."""
+DEFAULT_DOMAINS = (102, 166)
+"""
+Default domain range. Above the ids people pick by hand (0-101, the range ROS documents as
+safe with any ephemeral-port setting) and below 167: Fast DDS uses ports 7400 + 250 id + ..,
+and Linux's default ephemeral range starts at 32768, which id 102 already reaches (32900);
+the machine's ``net.ipv4.ip_local_port_range`` decides whether a collision is possible. Set
+``ATTITUDE_SIM_DOMAINS`` (e.g. ``60-99``) where this matters.
+"""
+LOCK_DIR_ENV = 'ATTITUDE_SIM_LOCK_DIR'
+"""Environment variable: directory of the domain lock files (default: tmp/attitude_sim_domains)."""
+
+
+class SimulationError(RuntimeError):
+    """The simulation cannot do what was asked (finished, closed, timed out, no recording)."""
+
+
+class SimulationTimeout(SimulationError):
+    """``run_until`` did not reach its goal within the wall-clock timeout."""
+
+
+SaturationEvent = collections.namedtuple('SaturationEvent', 'wheel t limit')
+SaturationEvent.__doc__ = ('A wheel limit starting to act: wheel name, simulated time (s), '
+                           "``'max_torque'`` or ``'max_momentum'``.")
+
+
+class DomainLease:
+    """An exclusively locked ROS domain id; released by :meth:`release` or process exit."""
+
+    def __init__(self, domain_id, fd, path):
+        self.domain_id = domain_id
+        self._fd = fd
+        self.path = path
+
+    def release(self):
+        """Unlock the domain id (idempotent)."""
+        if self._fd is not None:
+            os.close(self._fd)
+            self._fd = None
+
+
+def domain_range():
+    """Return the (lo, hi) domain ids from ``ATTITUDE_SIM_DOMAINS`` or the default."""
+    text = os.environ.get(DOMAINS_ENV, '').strip()
+    if not text:
+        return DEFAULT_DOMAINS
+    try:
+        lo, _, hi = text.partition('-')
+        lo, hi = int(lo), int(hi or lo)
+    except ValueError:
+        raise SimulationError(f'{DOMAINS_ENV}={text!r}: expected LO-HI, e.g. 102-166') from None
+    if not 0 <= lo <= hi <= 232:
+        raise SimulationError(f'{DOMAINS_ENV}={text!r}: ids must satisfy 0 <= LO <= HI <= 232')
+    return lo, hi
+
+
+def reserve_domain():
+    """
+    Reserve a free ROS domain id from :func:`domain_range` with an exclusive lock file.
+
+    Lock files live in ``ATTITUDE_SIM_LOCK_DIR`` (default ``<tmp>/attitude_sim_domains``);
+    ``flock`` locks are per open file, so two simulations of one process get two ids, and a
+    crashed process frees its id. Raises :class:`SimulationError` when every id is taken.
+    """
+    lo, hi = domain_range()
+    lock_dir = os.environ.get(LOCK_DIR_ENV) or os.path.join(tempfile.gettempdir(),
+                                                            'attitude_sim_domains')
+    os.makedirs(lock_dir, exist_ok=True)
+    ids = list(range(lo, hi + 1))
+    start = random.SystemRandom().randrange(len(ids))  # spread concurrent starters
+    for domain_id in ids[start:] + ids[:start]:
+        path = os.path.join(lock_dir, f'{domain_id}.lock')
+        fd = os.open(path, os.O_CREAT | os.O_RDWR, 0o666)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            os.close(fd)
+            continue
+        return DomainLease(domain_id, fd, path)
+    raise SimulationError(f'every ROS domain id {lo}-{hi} is taken by a running simulation '
+                          f'(lock files in {lock_dir}); set {DOMAINS_ENV} to a wider range')
+
+
+def scenario_path(scenario):
+    """
+    Return the params file of a scenario: a path, or a name in ``config/scenarios/``.
+
+    Names are looked up in the source tree, then in the installed ``share/attitude_sim``.
+    """
+    p = pathlib.Path(scenario)
+    if p.suffix in ('.yaml', '.yml') or os.sep in str(scenario):
+        if not p.exists():
+            raise FileNotFoundError(f'scenario file {scenario} does not exist')
+        return p
+    candidates = [pathlib.Path(__file__).resolve().parents[1] / 'config' / 'scenarios',
+                  pathlib.Path(sys.prefix) / 'share' / 'attitude_sim' / 'config' / 'scenarios']
+    for d in candidates:
+        f = d / f'{scenario}.yaml'
+        if f.exists():
+            return f
+    known = sorted({f.stem for d in candidates if d.is_dir() for f in d.glob('*.yaml')})
+    raise FileNotFoundError(f'no scenario {scenario!r}; known: {", ".join(known)}')
+
+
+def load_params(path):
+    """Return a ROS params file's ``/**`` (or ``attitude_sim``) parameters, dotted names."""
+    import yaml
+    with open(path) as f:
+        doc = yaml.safe_load(f) or {}
+    section = doc.get('/**') or doc.get('attitude_sim') or doc.get('/attitude_sim') or {}
+    flat = {}
+
+    def walk(prefix, d):
+        for k, v in d.items():
+            if isinstance(v, dict):
+                walk(prefix + k + '.', v)
+            else:
+                flat[prefix + k] = v
+    walk('', section.get('ros__parameters', {}))
+    return flat
+
+
+_FIELDS = {
+    # topic -> (field, Sample attribute) beside 't'
+    'attitude': (('q', 'q_AB'),),
+    'attitude_inertial': (('q', 'q_NB'),),
+    'attitude_rpy': (('rpy', 'rpy'),),
+    'body_rate': (('omega', 'omega_BN_B'),),
+    'wheel_momentum': (('h', 'h'),),
+    'wheel_state': (('angle', 'wheel_angle'), ('speed', 'wheel_speed'),
+                    ('u_applied', 'u_applied')),
+    'angular_momentum': (('H', 'H_N'),),
+    'imu': (('q', 'q_NB'), ('omega', 'omega_BN_B')),
+    'state': (('q_NB', 'q_NB'), ('q_AB', 'q_AB'), ('rpy', 'rpy'), ('omega', 'omega_BN_B'),
+              ('h', 'h'), ('wheel_angle', 'wheel_angle'), ('wheel_speed', 'wheel_speed'),
+              ('u_applied', 'u_applied'), ('H', 'H_N'), ('saturated', 'saturated')),
+}
+
+
+class CheckResult:
+    """The offline checker's verdict on a session: ``passed``, ``checks`` (rows), ``notes``."""
+
+    def __init__(self, path, checks, notes):
+        self.path = str(path)
+        self.checks = list(checks)
+        self.notes = list(notes)
+        self.passed = all(c.passed for c in self.checks)
+
+    @property
+    def failed(self):
+        """Return the rows that failed."""
+        return [c for c in self.checks if not c.passed]
+
+    def row(self, name_part):
+        """Return the first row whose name contains ``name_part`` (KeyError if none)."""
+        for c in self.checks:
+            if name_part in c.name:
+                return c
+        raise KeyError(name_part)
+
+    def __str__(self):
+        from attitude_sim.recording.checker import format_table
+        return '\n'.join(self.notes + [format_table(self.checks)])
+
+    __repr__ = __str__
+
+
+class Simulation:
+    """
+    One simulated spacecraft on its own rclpy Context and ROS domain, for tests.
+
+    ``scenario``: a name in ``config/scenarios/`` or a params file path. ``overrides``: parameter
+    values (dict) on top of it; the simulation sets ``lockstep: true``, ``rate_factor: 0.0``
+    and ``publish_clock: true`` unless overridden. ``record``: the bag directory to keep; None
+    records to a temporary directory (removed at close) so that :meth:`check` works.
+    ``namespace``: ROS namespace of every node of the simulation (``-r __ns:=...`` on its
+    context and on spawned processes). Invalid parameters raise
+    :class:`attitude_sim.config.ConfigError` naming the parameter and the rule.
+    """
+
+    def __init__(self, scenario, overrides=None, record=None, namespace=None):
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.parameter import Parameter
+        from rclpy.signals import SignalHandlerOptions
+
+        self.scenario_file = scenario_path(scenario)
+        params = load_params(self.scenario_file)
+        params.setdefault('scenario', pathlib.Path(self.scenario_file).stem)
+        params.update({'lockstep': True, 'rate_factor': 0.0, 'publish_clock': True})
+        params.update(overrides or {})
+        self._tmp = None
+        if record is None:
+            self._tmp = tempfile.mkdtemp(prefix='attitude_sim_')
+            record = os.path.join(self._tmp, 'session')
+        self.record_path = str(record)
+        params['record.path'] = self.record_path
+        self.parameters = params
+        self.namespace = namespace
+        self._closed = False
+        self._finished = False
+        self._fsw = []
+        self._procs = []
+        self._samples = []
+        self._commands = {'wheel_torque_cmd': [], 'body_torque_cmd': []}
+        self._events = []
+        self._sat_state = {}
+        self._cmd_pub = None
+        self._body_pub = None
+        self._test_node = None
+        self.node = None
+        self.executor = None
+        self._lease = reserve_domain()
+        self.domain_id = self._lease.domain_id
+        os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+        self.context = rclpy.Context()
+        args = ['attitude_sim.testing']
+        if namespace:
+            args += ['--ros-args', '-r', f'__ns:={namespace}']
+        try:
+            rclpy.init(args=args, context=self.context, domain_id=self.domain_id,
+                       signal_handler_options=SignalHandlerOptions.NO)
+            self.node = _ObservedNode(self, context=self.context, parameter_overrides=[
+                Parameter(k, value=_param_value(k, v)) for k, v in params.items()])
+            self.config = self.node.config
+            self._test_node = rclpy.create_node('attitude_sim_testing', context=self.context)
+            self.executor = SingleThreadedExecutor(context=self.context)
+            self.executor.add_node(self.node)
+            self.executor.add_node(self._test_node)
+        except BaseException:
+            self.close()
+            raise
+
+    # --- context manager -----------------------------------------------------------------
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, exc_type, exc, tb):
+        self.close()
+        return False
+
+    # --- FSW -----------------------------------------------------------------------------
+
+    def add_node(self, node_factory):
+        """
+        Run an FSW node in this simulation's executor: ``node_factory(context)`` -> Node.
+
+        The node must be created on the given ``context`` (``MyNode(context=context)``); the
+        simulation's namespace, if any, applies to it. Returns the node.
+        """
+        self._require_open()
+        fsw = node_factory(self.context)
+        self.executor.add_node(fsw)
+        self._fsw.append(fsw)
+        return fsw
+
+    def child_env(self):
+        """Return the environment that places a process in this simulation's ROS graph."""
+        env = dict(os.environ)
+        env['ROS_DOMAIN_ID'] = str(self.domain_id)
+        env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+        env.pop('ROS_STATIC_PEERS', None)
+        return env
+
+    def spawn(self, argv, **popen_kwargs):
+        """
+        Run an FSW executable in another process that reaches this simulation.
+
+        The child gets ``ROS_DOMAIN_ID`` of this simulation, ``ROS_AUTOMATIC_DISCOVERY_RANGE=
+        LOCALHOST`` and, with a namespace, ``--ros-args -r __ns:=NS`` appended to ``argv``. It
+        is stopped (SIGINT, then SIGKILL after 5 s) at close. Returns the ``Popen``.
+        """
+        self._require_open()
+        argv = [str(a) for a in argv]
+        if self.namespace:
+            argv += ['--ros-args', '-r', f'__ns:={self.namespace}']
+        proc = subprocess.Popen(argv, env=self.child_env(), **popen_kwargs)
+        self._procs.append(proc)
+        return proc
+
+    # --- running -------------------------------------------------------------------------
+
+    @property
+    def t(self):
+        """Return the simulated time, s."""
+        return self.node.sim.t
+
+    @property
+    def finished(self):
+        """Tell whether the simulation has ended (``stop_after`` reached or :meth:`check`)."""
+        return self._finished or (self.node is not None and self.node.finished)
+
+    def _require_open(self):
+        if self._closed:
+            raise SimulationError('the simulation is closed')
+
+    def _require_running(self):
+        self._require_open()
+        if self.finished:
+            raise SimulationError(f'the simulation has ended at t = {self.t:g} s '
+                                  '(stop_after reached or check() called)')
+
+    def _spin(self, timeout):
+        self.executor.spin_once(timeout_sec=timeout)
+        self.node.update()
+
+    def _drain(self, rounds=50):
+        """Process what is ready (deliveries to the FSW and to the simulator), no waiting."""
+        for _ in range(rounds):
+            self._spin(0.0)
+
+    def step(self, n=1):
+        """Advance ``n`` publish periods with the held commands; return the simulated time."""
+        self._require_running()
+        for _ in range(int(n)):
+            if self.node.finished:
+                break
+            self.node._advance()
+            self._drain(5)
+        return self.t
+
+    def _command_publisher(self, attr, msg_type, topic):
+        from attitude_sim.node.sim_node import COMMAND_QOS
+        pub = getattr(self, attr)
+        if pub is None:
+            pub = self._test_node.create_publisher(msg_type, topic, COMMAND_QOS)
+            setattr(self, attr, pub)
+            deadline = time.monotonic() + 10.0
+            while pub.get_subscription_count() == 0:
+                if time.monotonic() > deadline:
+                    raise SimulationError(f'the simulator did not subscribe to {topic} within '
+                                          '10 s')
+                self._spin(0.01)
+        return pub
+
+    def command_wheels(self, u, timeout=10.0):
+        """
+        Send one ``wheel_torque_cmd`` (N m per wheel) as an FSW would, and wait until handled.
+
+        In lockstep this advances one publish period with ``u``; otherwise ``u`` is held from
+        now on. A rejected command (wrong length, NaN) is counted and changes nothing.
+        """
+        from std_msgs.msg import Float64MultiArray
+        self._require_running()
+        pub = self._command_publisher('_cmd_pub', Float64MultiArray, 'wheel_torque_cmd')
+        before = self.node.received_commands
+        pub.publish(Float64MultiArray(data=[float(x) for x in u]))
+        self._wait(lambda: self.node.received_commands > before and self.node.pending_steps == 0,
+                   timeout, 'the simulator to receive the wheel_torque_cmd')
+        self._drain(5)
+        return self.t
+
+    def command_body_torque(self, torque, timeout=10.0):
+        """Send one ``body_torque_cmd`` (N m, body axes) and wait until it is handled."""
+        from geometry_msgs.msg import Vector3Stamped
+        self._require_running()
+        pub = self._command_publisher('_body_pub', Vector3Stamped, 'body_torque_cmd')
+        before = self.node.received_commands
+        m = Vector3Stamped()
+        m.header.stamp.sec = int(self.t)
+        m.header.stamp.nanosec = int(round((self.t - int(self.t)) * 1e9)) % 1000000000
+        m.vector.x, m.vector.y, m.vector.z = (float(x) for x in torque)
+        pub.publish(m)
+        self._wait(lambda: self.node.received_commands > before, timeout,
+                   'the simulator to receive the body_torque_cmd')
+        return self.t
+
+    def _wait(self, cond, timeout, what):
+        deadline = time.monotonic() + timeout
+        while not cond():
+            if time.monotonic() > deadline:
+                raise SimulationTimeout(f'timed out after {timeout:g} s (wall) waiting for '
+                                        f'{what} (simulated time {self.t:g} s)')
+            self._spin(0.01)
+
+    def _kick(self, deadline):
+        """
+        Start a lockstep loop with an FSW that joined after the first sample was published.
+
+        Waits until the FSW's command publisher is matched, then republishes the current sample
+        (to the topics only: the recording has it already). The node's own heartbeat (1 s of
+        wall time without a command) republishes it again if the FSW still missed it.
+        """
+        ns = self.node.get_namespace().rstrip('/')
+        own = 1 if self._cmd_pub is not None else 0
+        while self.node.count_publishers(f'{ns}/wheel_torque_cmd') <= own:
+            if time.monotonic() > deadline:
+                return
+            self._spin(0.01)
+        pubs = self.node._pubs
+        while not all(pubs[n].get_subscription_count() > 0 for n in ('attitude', 'body_rate')
+                      if n in pubs):
+            if time.monotonic() > deadline:
+                return
+            self._spin(0.01)
+        self._drain(5)
+        s = self.node.sim.sample()
+        out = self.node._packer.pack(s, clock='/clock' in pubs)
+        for name, data in out.items():
+            pubs[name].publish(data)
+
+    def run_until(self, until, timeout=60.0):
+        """
+        Advance simulated time until ``until`` (s) is reached or ``until(sim)`` is true.
+
+        With an FSW attached (:meth:`add_node`, :meth:`spawn`) in lockstep, its commands drive
+        the periods; without one, the simulation steps itself with the held commands. Raises
+        :class:`SimulationTimeout` after ``timeout`` wall seconds, naming what was awaited and
+        the last command received, and :class:`SimulationError` if ``stop_after`` ends the
+        run first. Returns the simulated time.
+        """
+        self._require_running()
+        if callable(until):
+            pred = until
+            what = f'predicate {getattr(until, "__name__", repr(until))}'
+        else:
+            target = float(until)
+            eps = 1e-9 * max(1.0, abs(target))
+
+            def pred(sim):
+                return sim.t >= target - eps
+            what = f'simulated time {target:g} s'
+        start = time.monotonic()
+        deadline = start + timeout
+        driven = bool(self._fsw or self._procs) and self.config.lockstep
+        kicked = False
+        while not pred(self):
+            if self.node.finished:
+                raise SimulationError(f'stop_after ({self.config.stop_after:g} s) ended the run '
+                                      f'at t = {self.t:g} s before {what}')
+            now = time.monotonic()
+            if now > deadline:
+                raise SimulationTimeout(self._timeout_message(what, timeout))
+            if not driven:
+                self.step()
+                continue
+            if not kicked:
+                kicked = True
+                if not self._commands['wheel_torque_cmd']:
+                    self._kick(deadline)
+            for p in self._procs:
+                if p.poll() is not None:
+                    raise SimulationError(f'FSW process {p.args!r} exited with code '
+                                          f'{p.returncode} at simulated time {self.t:g} s')
+            self._spin(0.05)
+        return self.t
+
+    def _timeout_message(self, what, timeout):
+        cmds = self._commands['wheel_torque_cmd']
+        last = (f'the last wheel_torque_cmd arrived at simulated time {cmds[-1][0]:g} s'
+                if cmds else 'no wheel_torque_cmd has arrived')
+        fsw = [n.get_name() for n in self._fsw]
+        fsw += [' '.join(map(str, p.args)) for p in self._procs]
+        who = f'FSW: {", ".join(fsw)}' if fsw else 'no FSW attached'
+        return (f'timed out after {timeout:g} s (wall) waiting for {what}: simulated time is '
+                f'{self.t:g} s, {last} ({self.node.received_commands} received, '
+                f'{self.node.rejected_commands} rejected; {who}). In lockstep the simulator '
+                'waits for one wheel_torque_cmd per published sample: did the FSW stop '
+                'answering?')
+
+    # --- observations --------------------------------------------------------------------
+
+    def _observe(self, sample, sim):
+        if self._samples and self._samples[-1].t == sample.t:
+            self._samples[-1] = sample   # a republished sample (heartbeat, reset)
+        else:
+            self._samples.append(sample)
+        wheels = self.config.wheels if hasattr(self, 'config') else sim.config.wheels
+        if not wheels or sim.kind != 'gyrostat':
+            return
+        held = sim._held(sim.u_cmd, sim.u_cmd_time, sim._zero_u)
+        for j, w in enumerate(wheels):
+            for limit, on in (('max_torque', w.max_torque > 0.0 and abs(held[j]) > w.max_torque),
+                              ('max_momentum', bool(sample.saturated[j]))):
+                key = (w.name, limit)
+                if on and not self._sat_state.get(key):
+                    self._events.append(SaturationEvent(w.name, sample.t, limit))
+                self._sat_state[key] = on
+
+    def _observe_command(self, name, data):
+        self._commands[name].append((self.node.sim.t, tuple(float(x) for x in data)))
+
+    def history(self, topic):
+        """
+        Return what the simulation published on a state topic, as a numpy structured array.
+
+        Fields: ``t`` (s) and, by topic: ``attitude`` / ``attitude_inertial``: ``q`` (x, y, z,
+        w); ``attitude_rpy``: ``rpy``; ``body_rate``: ``omega``; ``wheel_momentum``: ``h``;
+        ``wheel_state``: ``angle``, ``speed``, ``u_applied``; ``angular_momentum``: ``H``;
+        ``imu``: ``q``, ``omega``; ``state``: all of them (``q_NB``, ``q_AB``, ``rpy``,
+        ``omega``, ``h``, ``wheel_angle``, ``wheel_speed``, ``u_applied``, ``H``,
+        ``saturated``). Commands received (valid ones): ``wheel_torque_cmd``: ``u``;
+        ``body_torque_cmd``: ``torque``, stamped with the simulated time of receipt. One row
+        per simulated instant (a republished sample replaces the earlier one).
+        """
+        name = topic.rsplit('/', 1)[-1] if topic.rsplit('/', 1)[-1] in _FIELDS or \
+            topic.rsplit('/', 1)[-1] in self._commands else topic
+        if name in self._commands:
+            width = 3 if name == 'body_torque_cmd' else len(self.config.wheels)
+            field = 'torque' if name == 'body_torque_cmd' else 'u'
+            rows = self._commands[name]
+            out = np.zeros(len(rows), dtype=[('t', 'f8'), (field, 'f8', (width,))])
+            for i, (t, v) in enumerate(rows):
+                out[i] = (t, v)
+            return out
+        if name not in _FIELDS:
+            raise KeyError(f'no history of {topic!r}; available: '
+                           f'{", ".join(sorted(list(_FIELDS) + list(self._commands)))}')
+        fields = _FIELDS[name]
+        samples = self._samples
+        dtype = [('t', 'f8')]
+        for field, attr in fields:
+            width = len(getattr(samples[0], attr)) if samples else 0
+            dtype.append((field, '?' if attr == 'saturated' else 'f8', (width,)))
+        out = np.zeros(len(samples), dtype=dtype)
+        out['t'] = [s.t for s in samples]
+        for field, attr in fields:
+            out[field] = np.array([getattr(s, attr) for s in samples]).reshape(
+                out[field].shape)
+        return out
+
+    def latest(self, topic):
+        """Return the last row of :meth:`history` (a numpy record), or None before any."""
+        h = self.history(topic)
+        return h[-1] if len(h) else None
+
+    def saturation_events(self):
+        """Return the wheel limits that started to act: [SaturationEvent(wheel, t, limit)]."""
+        return list(self._events)
+
+    # --- verdict and shutdown ------------------------------------------------------------
+
+    def finish(self):
+        """End the session: stop advancing, finish the recording (idempotent)."""
+        if self.node is not None and not self._finished:
+            self._finished = True
+            failed = self.node.finish()
+            if failed is not None:
+                raise SimulationError(f'recording failed: {failed}')
+
+    def check(self, reference=None):
+        """
+        End the session and return the offline checker's verdict on its recording.
+
+        ``result.passed`` is True only if every check passes; ``str(result)`` is the table.
+        ``reference``: the DOP853 re-integration (None: for commanded sessions, the default).
+        """
+        from attitude_sim.recording import checker
+        self._require_open()
+        self.finish()
+        ctx, checks = checker.check_recording(self.record_path, reference=reference)
+        self.check_context = ctx
+        return CheckResult(self.record_path, checks, getattr(ctx, 'notes', []))
+
+    def close(self):
+        """Stop spawned processes, finish the recording, shut the context down (idempotent)."""
+        if self._closed:
+            return
+        self._closed = True
+        errors = []
+        for p in self._procs:
+            _stop(p)
+        try:
+            if self.node is not None and not self._finished:
+                self._finished = True
+                self.node.finish()
+        except Exception as e:  # noqa: B902 - report after the cleanup below
+            errors.append(e)
+        for n in list(self._fsw) + [self._test_node, self.node]:
+            if n is None:
+                continue
+            try:
+                if self.executor is not None:
+                    self.executor.remove_node(n)
+                n.destroy_node()
+            except Exception:  # noqa: B902 - a user's node failing to die must not leak more
+                pass
+        if self.executor is not None:
+            self.executor.shutdown(timeout_sec=1.0)
+        import rclpy
+        if hasattr(self, 'context'):
+            rclpy.try_shutdown(context=self.context)
+        if hasattr(self, '_lease'):
+            self._lease.release()
+        if self._tmp is not None:
+            shutil.rmtree(self._tmp, ignore_errors=True)
+        if errors:
+            raise errors[0]
+
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:  # noqa: B902 - nothing to report to at interpreter exit
+            pass
+
+
+def _stop(proc, grace=5.0):
+    if proc.poll() is not None:
+        return
+    proc.send_signal(signal.SIGINT)
+    try:
+        proc.wait(grace)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+
+
+def _param_value(name, v):
+    """Return ``v`` as rclpy wants it: ints given for double parameters become floats."""
+    from attitude_sim import config as cfg
+    spec = cfg.SPECS.get(name)
+    if isinstance(v, tuple):
+        v = list(v)
+    if spec is not None and spec.type == 'double' and isinstance(v, int) \
+            and not isinstance(v, bool):
+        return float(v)
+    if spec is not None and spec.type == 'double[]' and isinstance(v, list):
+        return [float(x) if isinstance(x, int) and not isinstance(x, bool) else x for x in v]
+    if hasattr(v, 'tolist'):
+        return v.tolist()
+    return v
+
+
+def _observed_node_class():
+    from attitude_sim.node.sim_node import AttitudeSimNode
+
+    class ObservedNode(AttitudeSimNode):
+        """The simulator node, reporting each published sample and each valid command."""
+
+        def __init__(self, owner, **kwargs):
+            self._owner = owner
+            super().__init__(**kwargs)
+
+        def publish_sample(self):
+            s = super().publish_sample()
+            self._owner._observe(s, self.sim)
+            return s
+
+        def _on_wheel_cmd(self, msg):
+            before = self.rejected_commands
+            super()._on_wheel_cmd(msg)
+            if self.rejected_commands == before:
+                self._owner._observe_command('wheel_torque_cmd', msg.data)
+
+        def _on_body_cmd(self, msg):
+            before = self.rejected_commands
+            super()._on_body_cmd(msg)
+            if self.rejected_commands == before:
+                v = msg.vector
+                self._owner._observe_command('body_torque_cmd', (v.x, v.y, v.z))
+    return ObservedNode
+
+
+class _LazyNode:
+    cls = None
+
+    def __call__(self, *args, **kwargs):
+        if _LazyNode.cls is None:
+            _LazyNode.cls = _observed_node_class()
+        return _LazyNode.cls(*args, **kwargs)
+
+
+_ObservedNode = _LazyNode()
