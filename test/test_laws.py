@@ -92,7 +92,13 @@ def internal_bag(tmp_path_factory):
 
 def _checks(path):
     ctx, checks = checker.check_recording(path)
-    return ctx, {c.name.split(' (')[0].split(' |')[0]: c for c in checks}
+    return ctx, {_key(c.name): c for c in checks}
+
+
+def _key(name):
+    # 'angular momentum balance: H_N(t) ... (N m s)' -> 'angular momentum balance'
+    key = name.split(' (')[0]
+    return key if key.startswith('reference') else key.split(':')[0]
 
 
 def test_laws_pass_on_a_commanded_session_with_gravity_gradient(gg_bag):

@@ -234,7 +234,7 @@ def momentum_balance(ctx, inputs):
     floor = _roundoff(scale, ctx, inputs)
     tol = QUADRATURE_SAFETY * quad + floor
     what = 'int R(q)(M_gg + M_body) dt' if mag > 0.0 else '0 (only internal torques)'
-    out = [Check('angular momentum balance |H_N(t) - H_N(0) - int M_N dt| (N m s)',
+    out = [Check('angular momentum balance: H_N(t) - H_N(0) - int M_N dt (N m s)',
                  '(6.7), (6.169)-(6.170)', f'{what}; quadrature err {quad:.2e}',
                  f'{worst:.3e}', worst, tol, bool(worst <= tol), 'law')]
     ctx.law_figures['momentum'] = {'residual': worst, 'quadrature_error': quad,
@@ -303,7 +303,7 @@ def work_energy(ctx, inputs):
     tol = QUADRATURE_SAFETY * quad + _roundoff(scale, ctx, inputs)
     ctx.law_figures['energy'] = {'residual': worst, 'quadrature_error': quad, 'tolerance': tol,
                                  'scale': scale}
-    return [Check('work-energy |T(t) - T(0) - int (w.M + sum u Omega) dt| (J)', '(6.25), (6.169)',
+    return [Check('work-energy: T(t) - T(0) - int (w.M + sum u Omega) dt (J)', '(6.25), (6.169)',
                   f'int P dt; quadrature err {quad:.2e}', f'{worst:.3e}', worst, tol,
                   bool(worst <= tol), 'law')]
 
@@ -337,7 +337,7 @@ def applied_torque(ctx, inputs):
             over_h = max(over_h, (float(np.max(np.abs(s.h[:, j]))) - w.max_momentum)
                          / w.max_momentum)
     # reaching the momentum limit "exactly" leaves the rounding of h + (room / dt) dt
-    out.append(holds('no limit exceeded (|u| - max_torque, |h| / max_momentum - 1)', 'SPEC 1',
+    out.append(holds('no limit exceeded (largest u - max_torque, h / max_momentum - 1)', 'SPEC 1',
                      '<= 0, <= 1e-12', f'{over_u:.3g}, {over_h:.3g}',
                      over_u <= 0.0 and over_h <= 1e-12, 'law'))
     return out

@@ -213,6 +213,42 @@ def plot_fuel_slug(ctx, out_dir):
     return _save(fig, out_dir, 'fuel_slug.png')
 
 
+def plot_closed_loop(ctx, out_dir):
+    """Commanded session: attitude error from LVLH, commanded vs applied torque, wheel momenta."""
+    plt = _plt()
+    from attitude_sim.kinematics import quaternion as quat
+    from attitude_sim.recording import laws
+    s = ctx.s
+    inputs = getattr(ctx, 'inputs', None) or laws.Inputs(ctx)
+    rows = 3 if s.h.size else 1
+    fig, axes = plt.subplots(rows, 1, figsize=(9, 2.6 * rows), sharex=True, squeeze=False)
+    axes = axes[:, 0]
+    err = np.degrees([quat.angle_between(tuple(q), quat.IDENTITY) for q in s.q_AB])
+    axes[0].semilogy(s.t, np.maximum(err, 1e-12))
+    axes[0].set_ylabel('attitude error\nfrom LVLH (deg)')
+    axes[0].grid(True, which='both', alpha=0.3)
+    if s.h.size:
+        names = ctx.sim.wheel_names
+        for k in range(s.h.shape[1]):
+            line, = axes[1].step(s.t[:-1], inputs.u_held[:, k], where='post', linestyle='--',
+                                 linewidth=1.0, label=f'{names[k]} commanded')
+            axes[1].step(s.t[:-1], s.effort[1:, k], where='post', color=line.get_color(),
+                         linewidth=1.6, alpha=0.6, label=f'{names[k]} applied')
+            axes[2].plot(s.t, s.h[:, k], color=line.get_color(), label=names[k])
+        limits = sorted({w.max_momentum for w in ctx.config.wheels if w.max_momentum > 0.0})
+        for lim in limits:
+            for sign in (1.0, -1.0):
+                axes[2].axhline(sign * lim, color='0.4', linestyle=':', linewidth=0.8)
+        axes[1].set_ylabel('wheel torque (N m)')
+        axes[1].legend(loc='upper right', fontsize=6, ncol=2)
+        axes[2].set_ylabel('wheel momentum\nh (N m s)')
+        axes[2].legend(loc='upper right', fontsize=7)
+    axes[-1].set_xlabel('simulated time (s)')
+    axes[0].set_title('closed loop: dashed = commanded (held), solid = applied; '
+                      'dotted = momentum limits')
+    return _save(fig, out_dir, 'closed_loop.png')
+
+
 def write(out_dir, ctx, checks):
     """Write ``report.md`` and its plots into out_dir; return the report's path."""
     os.makedirs(out_dir, exist_ok=True)
@@ -233,11 +269,16 @@ def write(out_dir, ctx, checks):
         plots.append(plot_stability(ctx, out_dir))
     if scen.startswith('fuel_slug'):
         plots.append(plot_fuel_slug(ctx, out_dir))
+    from attitude_sim.recording import laws
+    if laws.commanded(ctx.rec):
+        plots.append(plot_closed_loop(ctx, out_dir))
     passed = all(c.passed for c in checks)
     lines = [f'# attitude_sim check: {scen}', '',
              f'Recording: `{ctx.rec.path}` ({ctx.rec.count()} messages, '
              f'{"complete" if ctx.rec.complete else "unfinished"}).', '',
              f'Result: **{"PASS" if passed else "FAIL"}**', '',
+             *[f'{note}.' for note in getattr(ctx, 'notes', [])],
+             *([''] if getattr(ctx, 'notes', []) else []),
              '| check | equation | expected | measured | error | tolerance | result |',
              '| --- | --- | --- | --- | --- | --- | --- |']
     for c in checks:

@@ -1,0 +1,35 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""make demo's closed loop, shortened: two processes in lockstep, recorded, checked, reported."""
+
+import subprocess
+import sys
+
+from attitude_sim.recording import reader
+import pytest
+
+pytestmark = pytest.mark.ros
+
+
+def test_closed_loop_demo_end_to_end(tmp_path):
+    """Simulator and example controller as two processes: one command per sample, all PASS."""
+    out = tmp_path / 'demo'
+    p = subprocess.run([sys.executable, '-m', 'attitude_sim.demo', '--out', str(out),
+                        '--stop-after', '30.0', '--timeout', '120'],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert 'closed loop on ROS domain' in p.stdout
+    assert "scenario 'leo_slew' has no book checks: universal and law checks only" in p.stdout
+    for row in ('angular momentum balance', 'work-energy', 'applied u = last valid command',
+                'reference DOP853: rate deviation'):
+        line = next(ln for ln in p.stdout.splitlines() if ln.startswith(row))
+        assert line.rstrip().endswith('PASS'), line
+    assert (out / 'report' / 'closed_loop.png').stat().st_size > 10000
+    rec = reader.read(str(out / 'leo_slew'))
+    stamps = {m.header.stamp.sec * 10**9 + m.header.stamp.nanosec
+              for _, m in rec.topic('attitude')}
+    assert len(stamps) == 301
+    # lockstep across processes: the controller answered every sample exactly once (the
+    # answer to the last one arrives as the node stops: recorded as received, never applied)
+    cmd_times = [t for t, _ in rec.topic('wheel_torque_cmd')]
+    assert sorted(cmd_times) == sorted(stamps)
