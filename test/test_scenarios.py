@@ -23,13 +23,18 @@ SPEC_FILES = [
     'gravity_gradient_unstable', 'gyrostat_bias_momentum', 'dual_spinner_damper',
     'leo_gyrostat',
 ]
+CLOSED_LOOP = ['leo_slew']
+"""Scenarios for a flight-software node in lockstep (make demo); no book checks of their own."""
 
 
 def test_catalogue_matches_spec():
-    """Exactly the SPEC 6 files, each naming its scenario, with a stop_after and a citation."""
-    assert sorted(p.stem for p in DIR.glob('*.yaml')) == sorted(SPEC_FILES)
+    """The SPEC 6 files and the closed loop, each naming its scenario, stop_after, citation."""
+    assert sorted(p.stem for p in DIR.glob('*.yaml')) == sorted(SPEC_FILES + CLOSED_LOOP)
     assert sorted(CHECKS) == sorted(SPEC_FILES)
-    for name in SPEC_FILES:
+    for name in CLOSED_LOOP:
+        params = yaml.safe_load((DIR / f'{name}.yaml').read_text())['/**']['ros__parameters']
+        assert params['lockstep'] is True and params['wheels']['names']
+    for name in SPEC_FILES + CLOSED_LOOP:
         text = (DIR / f'{name}.yaml').read_text()
         params = yaml.safe_load(text)['/**']['ros__parameters']
         assert params['scenario'] == name

@@ -1,6 +1,7 @@
-# Closed loop (make demo, examples/test_fsw_slew.py): a 30 deg eigenaxis slew to LVLH hold with
-# gravity gradient on, on a 4-wheel pyramid (axes 54.74 deg from b3, 90 deg apart in azimuth),
-# commanded by a flight-software node in lockstep (one wheel_torque_cmd per published sample).
+# Wie Sections 6.10-6.11 in closed loop (make demo, examples/test_fsw_slew.py): a 30 deg
+# eigenaxis slew to LVLH hold with gravity gradient on, on a 4-wheel pyramid (axes 54.74 deg
+# from b3, 90 deg apart in azimuth), commanded by a flight-software node in lockstep (one
+# wheel_torque_cmd per published sample).
 # Not a book case: the checker judges it by the universal and the law checks (angular momentum
 # balance with the gravity-gradient torque, work-energy with motor power, applied = held
 # command within the limits, DOP853 reference).
