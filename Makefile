@@ -4,7 +4,7 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: all venv test demo bench clean
+.PHONY: all venv test test-reverse demo bench clean
 
 all: test
 
@@ -19,6 +19,10 @@ venv: $(STAMP)
 
 test: $(STAMP)
 	$(PY) -m pytest -q test
+
+# the same suite in reverse order (pytest-reverse): proves the tests do not depend on their order
+test-reverse: $(STAMP)
+	$(PY) -m pytest -q --reverse test
 
 demo: $(STAMP)
 	$(PY) -m attitude_sim.demo

@@ -1,30 +1,49 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
-"""The ament linters (flake8, pep257 from PyPI) plus copyright and package.xml checks."""
+"""
+The ament linters (flake8, pep257 from PyPI) plus copyright and package.xml checks.
+
+flake8 and pep257 run in a child interpreter: flake8 forks worker processes, and a fork of
+this process after an rclpy test has started its threads (DDS, executors) can deadlock or
+abort; in a child the suite passes in any order.
+"""
 
 import pathlib
+import subprocess
+import sys
 import xml.etree.ElementTree as ET
 
-from ament_flake8.main import main_with_errors as flake8_main
-from ament_pep257.main import main as pep257_main
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 SOURCES = [ROOT / d for d in ('attitude_sim', 'test', 'bench')] + [ROOT / 'setup.py']
 
 
+def run_linter(code):
+    """Run ``code`` (Python, with ``argv`` the sources) in a child interpreter."""
+    p = subprocess.run([sys.executable, '-c', code, *map(str, SOURCES)], cwd=ROOT,
+                       capture_output=True, text=True, timeout=600)
+    return p.returncode, p.stdout + p.stderr
+
+
 @pytest.mark.linter
 def test_flake8():
     """Ament's flake8 settings: 99 columns, single quotes, Google import order."""
-    rc, errors = flake8_main(argv=[str(p) for p in SOURCES])
-    assert rc == 0, 'Found %d code style errors / warnings:\n' % len(errors) + '\n'.join(errors)
+    rc, out = run_linter('import sys\n'
+                         'from ament_flake8.main import main_with_errors\n'
+                         'rc, errors = main_with_errors(argv=sys.argv[1:])\n'
+                         'print("\\n".join(errors))\n'
+                         'sys.exit(rc)\n')
+    assert rc == 0, 'code style errors / warnings:\n' + out
 
 
 @pytest.mark.linter
 def test_pep257():
     """Docstring conventions as ament_pep257 checks them."""
-    rc = pep257_main(argv=[str(p) for p in SOURCES])
-    assert rc == 0, 'Found code style errors / warnings'
+    rc, out = run_linter('import sys\n'
+                         'from ament_pep257.main import main\n'
+                         'sys.exit(main(argv=sys.argv[1:]))\n')
+    assert rc == 0, 'docstring errors:\n' + out
 
 
 @pytest.mark.linter
