@@ -43,4 +43,4 @@ bench: $(BENCH_STAMP)
 	$(BENCH_VENV)/bin/python bench/run.py
 
 clean:
-	rm -rf $(VENV) $(BENCH_VENV) build *.egg-info demo_output
+	rm -rf $(VENV) $(BENCH_VENV) build *.egg-info demo_output .cache

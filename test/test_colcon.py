@@ -37,9 +37,13 @@ def console_scripts():
 
 def clean_copy(dst):
     """Copy the package's files that git knows (tracked, or untracked and not ignored)."""
-    files = subprocess.run(['git', 'ls-files', '-z', '--cached', '--others', '--exclude-standard'],
-                           cwd=ROOT, check=True, capture_output=True).stdout.split(b'\0')
-    for rel in filter(None, (f.decode() for f in files)):
+    p = subprocess.run(['git', 'ls-files', '-z', '--cached', '--others', '--exclude-standard'],
+                       cwd=ROOT, capture_output=True)
+    if p.returncode != 0:   # not a git checkout (an unpacked archive): all but local products
+        shutil.copytree(ROOT, dst, ignore=shutil.ignore_patterns(
+            '.venv*', '.cache', 'build', 'install', 'log', '*.egg-info', '__pycache__', '.git'))
+        return
+    for rel in filter(None, (f.decode() for f in p.stdout.split(b'\0'))):
         src = ROOT / rel
         if src.is_file():
             (dst / rel).parent.mkdir(parents=True, exist_ok=True)
