@@ -31,6 +31,9 @@ PYTHON_KEYS = {
     'pytest': 'python3-pytest',
     'rosbags': 'python3-rosbags-pip',
 }
+# imported modules that have no rosdep key for Jazzy at all (checked against the fixture), with
+# the reason they may still be imported; rosdep cannot install them, so the README must say how
+NO_ROSDEP_KEY = {}
 
 
 @pytest.fixture(scope='module')
@@ -71,6 +74,8 @@ def keys_for(mods, ros_packages):
     """Keys that provide the modules; modules with none known are returned apart."""
     keys, unknown = set(), set()
     for m in mods:
+        if m in NO_ROSDEP_KEY:
+            continue
         if m in ros_packages:
             keys.add(m)
         elif m in PYTHON_KEYS:
@@ -108,3 +113,11 @@ def test_test_only_imports_are_test_depends(rosdistro):
     assert not missing, f'package.xml lacks test_depend {missing}'
     extra = sorted((test - run) & deps['exec_depend'])
     assert not extra, f'test-only dependencies declared as exec_depend: {extra}'
+
+
+def test_modules_listed_without_key_really_have_none(rosdistro):
+    """An entry of NO_ROSDEP_KEY is only allowed while rosdistro has no key for it."""
+    rosdep_keys, packages = rosdistro
+    for m in NO_ROSDEP_KEY:
+        names = {m, f'python3-{m}', f'python3-{m}-pip', m.replace('_', '-')}
+        assert not names & (rosdep_keys | packages), (m, names & (rosdep_keys | packages))
