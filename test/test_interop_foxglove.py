@@ -87,7 +87,7 @@ def node_cmd(scenario, out, *params):
 
 
 def drive(proc, commands, until):
-    """Spin a client beside the node process; send ``commands`` once it listens; until(seen)."""
+    """Spin a client beside the node process, sending ``commands`` while it runs, until(seen)."""
     node = rclpy.create_node('interop_client')
     wheel = node.create_publisher(Float64MultiArray, 'wheel_torque_cmd', 10)
     body = node.create_publisher(Vector3Stamped, 'body_torque_cmd', 10)
@@ -100,10 +100,14 @@ def drive(proc, commands, until):
         while (wheel.get_subscription_count() == 0 or body.get_subscription_count() == 0 or
                not seen) and time.monotonic() - t0 < 30 and proc.poll() is None:
             ex.spin_once(timeout_sec=0.05)
-        for topic, msg in commands:
-            (wheel if topic == 'wheel' else body).publish(msg)
-            ex.spin_once(timeout_sec=0.05)
+        # best effort: the node's side of the match may come later than ours, so the commands
+        # are sent again every half wall second until the end (held commands, same effect)
+        last = 0.0
         while not until(seen) and time.monotonic() - t0 < 120 and proc.poll() is None:
+            if time.monotonic() - last > 0.5:
+                last = time.monotonic()
+                for topic, msg in commands:
+                    (wheel if topic == 'wheel' else body).publish(msg)
             ex.spin_once(timeout_sec=0.05)
     finally:
         node.destroy_node()
