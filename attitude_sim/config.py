@@ -112,6 +112,46 @@ PARAMETERS = (
     _P('command_timeout', 'double', 0.0, 'simulated seconds after which a command not renewed '
        'falls to zero; 0 = hold', low=0.0, high=1e12),
     _P('record.path', 'string', '', 'directory of the rosbag2/MCAP recording; empty = none'),
+    # sensors, actuator errors and command latency (all off by default)
+    _P('sensors.seed', 'int', 0, 'seed of every random stream (gyro, star tracker, wheel '
+       'speed, wheel torque noise), each derived from it independently; >= 0'),
+    _P('sensors.gyro.rate', 'double', 0.0, 'gyro output rate, Hz; 0 = no gyro; its period '
+       'must be a multiple of the publish period', low=0.0, high=1e6),
+    _P('sensors.gyro.arw', 'double', 0.0, 'angle random walk sigma_v, rad/s^(1/2)', low=0.0,
+       high=1.0),
+    _P('sensors.gyro.rrw', 'double', 0.0, 'rate random walk of the bias sigma_u, rad/s^(3/2)',
+       low=0.0, high=1.0),
+    _P('sensors.gyro.bias', 'double[]', [0.0, 0.0, 0.0], 'initial gyro bias, rad/s, 3 values'),
+    _P('sensors.gyro.scale_factor', 'double[]', [0.0, 0.0, 0.0],
+       'scale-factor errors per axis (dimensionless, 1e-4 = 100 ppm)'),
+    _P('sensors.gyro.misalignment', 'double[]', [0.0, 0.0, 0.0],
+       'small-angle rotation vector of the gyro axes relative to the body, rad (|.| <= 0.1)'),
+    _P('sensors.gyro.quantization', 'double', 0.0, 'gyro output resolution, rad/s; 0 = none',
+       low=0.0, high=1.0),
+    _P('sensors.star_tracker.rate', 'double', 0.0, 'star tracker output rate, Hz; 0 = none; '
+       'its period must be a multiple of the publish period', low=0.0, high=1e6),
+    _P('sensors.star_tracker.boresight', 'double[]', [0.0, 0.0, 1.0],
+       'star tracker boresight, body axes (normalised on load)'),
+    _P('sensors.star_tracker.noise_cross', 'double', 0.0, '1-sigma error about each axis '
+       'across the boresight, rad', low=0.0, high=1.0),
+    _P('sensors.star_tracker.noise_about', 'double', 0.0, '1-sigma error about the boresight, '
+       'rad', low=0.0, high=1.0),
+    _P('sensors.wheel_speed.rate', 'double', 0.0, 'wheel speed sensor output rate, Hz; 0 = '
+       'none; its period must be a multiple of the publish period', low=0.0, high=1e6),
+    _P('sensors.wheel_speed.noise', 'double', 0.0, '1-sigma wheel speed noise, rad/s',
+       low=0.0, high=1e6),
+    _P('sensors.wheel_speed.quantization', 'double', 0.0, 'wheel speed resolution, rad/s; '
+       '0 = none', low=0.0, high=1e6),
+    _P('wheels.coulomb_friction', 'double[]', [], 'Coulomb friction per wheel, N m (default '
+       '0): opposes the speed relative to the body'),
+    _P('wheels.viscous_friction', 'double[]', [], 'viscous friction per wheel, N m s '
+       '(default 0)'),
+    _P('wheels.max_speed', 'double[]', [], 'speed limit relative to the body per wheel, rad/s '
+       '(default: none)'),
+    _P('wheels.torque_noise', 'double[]', [], '1-sigma motor torque noise per wheel, N m, '
+       'drawn every integrator step (default 0)'),
+    _P('command_latency', 'double', 0.0, 'simulated seconds from the reception of a command to '
+       'the moment it acts; a multiple of integrator.dt', low=0.0, high=1e6),
 )
 SPECS = {p.name: p for p in PARAMETERS}
 
@@ -126,6 +166,10 @@ class WheelConfig:
     initial_momentum: float
     max_torque: float
     max_momentum: float
+    coulomb_friction: float = 0.0
+    viscous_friction: float = 0.0
+    max_speed: float = 0.0
+    torque_noise: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -154,6 +198,48 @@ class DualSpinConfig:
 
 
 @dataclass(frozen=True)
+class GyroConfig:
+    """Rate gyro: output period (s), ARW, RRW, bias, scale factor, misalignment, resolution."""
+
+    period: float
+    arw: float
+    rrw: float
+    bias: tuple
+    scale_factor: tuple
+    misalignment: tuple
+    quantization: float
+
+
+@dataclass(frozen=True)
+class StarTrackerConfig:
+    """Star tracker: output period (s), boresight (body, unit), 1-sigma errors (rad)."""
+
+    period: float
+    boresight: tuple
+    noise_cross: float
+    noise_about: float
+
+
+@dataclass(frozen=True)
+class WheelSpeedConfig:
+    """Wheel speed sensor: output period (s), 1-sigma noise and resolution (rad/s)."""
+
+    period: float
+    noise: float
+    quantization: float
+
+
+@dataclass(frozen=True)
+class SensorsConfig:
+    """The seed and the enabled sensors (None = off)."""
+
+    seed: int
+    gyro: object = None
+    star_tracker: object = None
+    wheel_speed: object = None
+
+
+@dataclass(frozen=True)
 class SimConfig:
     """The validated configuration handed to the simulation engine."""
 
@@ -179,6 +265,8 @@ class SimConfig:
     publish_clock: bool
     command_timeout: float
     record_path: str
+    sensors: object = None
+    command_latency: float = 0.0
 
     @property
     def steps_per_publish(self):
@@ -248,6 +336,8 @@ def build_config(values):
             if p.low is not None and not p.low <= x <= p.high:
                 raise ConfigError(p.name, f'must be in [{p.low:g}, {p.high:g}] (got {x:g})')
             v[p.name] = x
+        elif p.type == 'int' and (isinstance(x, bool) or not isinstance(x, int)):
+            raise ConfigError(p.name, f'must be an integer (got {x!r})')
         elif p.type == 'bool' and not isinstance(x, bool):
             raise ConfigError(p.name, f'must be a bool (got {x!r})')
         elif p.type == 'string' and not isinstance(x, str):
@@ -294,6 +384,7 @@ def build_config(values):
     h0 = _per_wheel(v['wheels.initial_momentum'], 'wheels.initial_momentum', nw, 0.0)
     umax = _per_wheel(v['wheels.max_torque'], 'wheels.max_torque', nw, 0.0)
     hmax = _per_wheel(v['wheels.max_momentum'], 'wheels.max_momentum', nw, 0.0)
+    errors = _wheel_errors(v, names)
     wheels = []
     for i, name in enumerate(names):
         a = axes[3 * i: 3 * i + 3]
@@ -310,7 +401,7 @@ def build_config(values):
             raise ConfigError('wheels.initial_momentum',
                               f'|h| of wheel {name!r} exceeds wheels.max_momentum')
         wheels.append(WheelConfig(name, tuple(x / na for x in a), js[i], h0[i], umax[i],
-                                  hmax[i]))
+                                  hmax[i], *errors[i]))
 
     slug = None
     if v['fuel_slug.enabled']:
@@ -349,6 +440,15 @@ def build_config(values):
     if (slug is not None or dual is not None) and v['gravity_gradient']:
         raise ConfigError('gravity_gradient', 'is not modelled for the fuel slug or the dual '
                                               'spinner: set it false')
+    sensors = _sensors(v, nw, period)
+    latency = v['command_latency']
+    if latency > 0.0 and abs(round(latency / dt) * dt - latency) > 1e-9 * max(latency, dt):
+        raise ConfigError('command_latency', f'must be a multiple of integrator.dt = {dt:g} s '
+                                             f'(got {latency:g} s)')
+    off_period = abs(round(latency / period) * period - latency)
+    if latency > 0.0 and method == 'dop853' and off_period > 1e-9 * period:
+        raise ConfigError('command_latency', f'must be a multiple of the publish period '
+                                             f'{period:g} s with integrator.method dop853')
     return SimConfig(
         scenario=v['scenario'], inertia=inertia, orbit=orbit,
         gravity_gradient=v['gravity_gradient'], initial_frame=frame, initial_quaternion=q,
@@ -357,4 +457,64 @@ def build_config(values):
         publish_rate=v['publish_rate'], rate_factor=v['rate_factor'], lockstep=v['lockstep'],
         start_paused=v['start_paused'], stop_after=v['stop_after'],
         publish_clock=v['publish_clock'], command_timeout=v['command_timeout'],
-        record_path=v['record.path'])
+        record_path=v['record.path'], sensors=sensors, command_latency=latency)
+
+
+def _wheel_errors(v, names):
+    """Per wheel (coulomb, viscous, max_speed, torque_noise), validated (>= 0)."""
+    nw = len(names)
+    cols = []
+    for key in ('coulomb_friction', 'viscous_friction', 'max_speed', 'torque_noise'):
+        name = 'wheels.' + key
+        vals = _per_wheel(v[name], name, nw, 0.0)
+        for wheel, x in zip(names, vals):
+            if x < 0.0:
+                raise ConfigError(name, f'must be >= 0 (wheel {wheel!r}; 0 = none)')
+        cols.append(vals)
+    return list(zip(*cols)) if nw else []
+
+
+def _sensor_period(v, name, publish_period):
+    """Output period (s) of a sensor rate (Hz), a multiple of the publish period; None = off."""
+    rate = v[name]
+    if not rate > 0.0:
+        return None
+    period = 1.0 / rate
+    k = round(period / publish_period)
+    if k < 1 or abs(k * publish_period - period) > 1e-9 * period:
+        raise ConfigError(name, f'its period 1/rate = {period:g} s must be a multiple of the '
+                                f'publish period 1/publish_rate = {publish_period:g} s')
+    return k * publish_period
+
+
+def _sensors(v, nw, publish_period):
+    """Build the sensors block of the configuration (seed; None for each sensor off)."""
+    seed = v['sensors.seed']
+    if seed < 0:
+        raise ConfigError('sensors.seed', f'must be >= 0 (got {seed})')
+    gyro = star = speed = None
+    period = _sensor_period(v, 'sensors.gyro.rate', publish_period)
+    if period is not None:
+        mis = _array(v['sensors.gyro.misalignment'], 'sensors.gyro.misalignment', 3)
+        if any(abs(x) > 0.1 for x in mis):
+            raise ConfigError('sensors.gyro.misalignment', 'small angles only: |.| <= 0.1 rad')
+        gyro = GyroConfig(period, v['sensors.gyro.arw'], v['sensors.gyro.rrw'],
+                          _array(v['sensors.gyro.bias'], 'sensors.gyro.bias', 3),
+                          _array(v['sensors.gyro.scale_factor'], 'sensors.gyro.scale_factor', 3),
+                          mis, v['sensors.gyro.quantization'])
+    period = _sensor_period(v, 'sensors.star_tracker.rate', publish_period)
+    if period is not None:
+        b = _array(v['sensors.star_tracker.boresight'], 'sensors.star_tracker.boresight', 3)
+        nb = math.sqrt(sum(x * x for x in b))
+        if not nb > 1e-12:
+            raise ConfigError('sensors.star_tracker.boresight', 'must have a non-zero length')
+        star = StarTrackerConfig(period, tuple(x / nb for x in b),
+                                 v['sensors.star_tracker.noise_cross'],
+                                 v['sensors.star_tracker.noise_about'])
+    period = _sensor_period(v, 'sensors.wheel_speed.rate', publish_period)
+    if period is not None:
+        if nw == 0:
+            raise ConfigError('sensors.wheel_speed.rate', 'needs wheels (wheels.names is empty)')
+        speed = WheelSpeedConfig(period, v['sensors.wheel_speed.noise'],
+                                 v['sensors.wheel_speed.quantization'])
+    return SensorsConfig(seed, gyro, star, speed)

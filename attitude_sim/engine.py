@@ -7,10 +7,11 @@ Simulated time advances only in integrator steps (``t = k dt``, never by the wal
 node converts messages to the calls below and :class:`Sample` back to messages.
 """
 
+import collections
 from dataclasses import dataclass
 import math
 
-from attitude_sim.dynamics import codegen, integrators, invariants, models, torques
+from attitude_sim.dynamics import codegen, integrators, invariants, models, sensors, torques
 from attitude_sim.kinematics import euler
 from attitude_sim.kinematics import quaternion as quat
 
@@ -66,7 +67,10 @@ class Simulator:
                                             d.total_mass, d.damper_arm, d.damper_stiffness,
                                             d.damper_damping)
         else:
-            wheels = [models.Wheel(w.axis, w.spin_inertia, w.max_torque, w.max_momentum, w.name)
+            wheels = [models.Wheel(w.axis, w.spin_inertia, w.max_torque, w.max_momentum, w.name,
+                                   w.coulomb_friction, w.viscous_friction,
+                                   sensors.coulomb_speed(w.coulomb_friction, w.spin_inertia,
+                                                         config.dt))
                       for w in config.wheels]
             self.model = models.Gyrostat(_matrix(config.inertia), wheels, orbit=config.orbit,
                                          gravity_gradient=config.gravity_gradient)
@@ -87,6 +91,7 @@ class Simulator:
         self.saturated = self._no_sat
         self._externally_driven = any(config.body_torque)
         self._wheels_driven = False
+        self._setup_errors()
         self.y = self.initial_state(0.0)
         self._inv0 = self._invariant_value()
         self._inv_scale = self._invariant_scale()
@@ -128,6 +133,10 @@ class Simulator:
         self.tau_cmd = (0.0, 0.0, 0.0)
         self.tau_cmd_time = None
         self.resets += 1
+        self._pending.clear()
+        for sensor in self._sensor_models.values():
+            if hasattr(sensor, 'reset'):
+                sensor.reset()
         self._externally_driven = any(self.config.body_torque)
         self._wheels_driven = False
         self._inv0 = self._invariant_value()
@@ -136,14 +145,108 @@ class Simulator:
     # --- commands ------------------------------------------------------------------------
 
     def set_wheel_command(self, values):
-        """Hold a new motor-torque command (N m per wheel); CommandRejected if invalid."""
-        self.u_cmd = _check_finite(values, self.n_wheels, 'wheel_torque_cmd')
+        """
+        Hold a new motor-torque command (N m per wheel); CommandRejected if invalid.
+
+        With ``command_latency`` L > 0 the command acts from t + L (t now), and its timeout
+        counts from then.
+        """
+        u = _check_finite(values, self.n_wheels, 'wheel_torque_cmd')
+        if self._latency_steps:
+            self._pending.append((self.steps + self._latency_steps, 'u', u))
+            return
+        self.u_cmd = u
         self.u_cmd_time = self.t
 
     def set_body_torque_command(self, values):
         """Hold a new external torque (N m, body axes); CommandRejected if invalid."""
-        self.tau_cmd = _check_finite(values, 3, 'body_torque_cmd')
+        tau = _check_finite(values, 3, 'body_torque_cmd')
+        if self._latency_steps:
+            self._pending.append((self.steps + self._latency_steps, 'tau', tau))
+            return
+        self.tau_cmd = tau
         self.tau_cmd_time = self.t
+
+    def _activate(self):
+        """Make the delayed commands that are due at the current step the held ones."""
+        pending = self._pending
+        while pending and pending[0][0] <= self.steps:
+            _, kind, value = pending.popleft()
+            if kind == 'u':
+                self.u_cmd, self.u_cmd_time = value, self.t
+            else:
+                self.tau_cmd, self.tau_cmd_time = value, self.t
+
+    # --- sensor and actuator errors ------------------------------------------------------
+
+    def _setup_errors(self):
+        c = self.config
+        self._pending = collections.deque()
+        self._latency_steps = int(round(c.command_latency / c.dt))
+        sc = c.sensors
+        seed = sc.seed if sc is not None else 0
+        self._torque_noise = tuple(w.torque_noise for w in c.wheels)
+        self._torque_rng = (sensors.stream(seed, 'wheels.torque_noise')
+                            if any(self._torque_noise) else None)
+        self._speed_limited = any(w.max_speed > 0.0 for w in c.wheels)
+        self._sensor_models = {}
+        self._sensor_every = {}
+        self._sensor_last = {}
+        if sc is None:
+            return
+        k = c.steps_per_publish
+        if sc.gyro is not None:
+            g = sc.gyro
+            self._sensor_models['gyro'] = sensors.Gyro(
+                g.period, g.arw, g.rrw, g.bias, g.scale_factor, g.misalignment, g.quantization,
+                sensors.stream(seed, 'sensors.gyro'))
+            self._sensor_every['gyro'] = k * int(round(g.period * c.publish_rate))
+        if sc.star_tracker is not None:
+            st = sc.star_tracker
+            self._sensor_models['star_tracker'] = sensors.StarTracker(
+                st.boresight, st.noise_cross, st.noise_about,
+                sensors.stream(seed, 'sensors.star_tracker'))
+            self._sensor_every['star_tracker'] = k * int(round(st.period * c.publish_rate))
+        if sc.wheel_speed is not None:
+            ws = sc.wheel_speed
+            self._sensor_models['wheel_speed'] = sensors.WheelSpeedSensor(
+                self.n_wheels, ws.noise, ws.quantization,
+                sensors.stream(seed, 'sensors.wheel_speed'))
+            self._sensor_every['wheel_speed'] = k * int(round(ws.period * c.publish_rate))
+
+    @property
+    def sensor_names(self):
+        """Names of the enabled sensors ('gyro', 'star_tracker', 'wheel_speed')."""
+        return tuple(self._sensor_models)
+
+    def read_sensors(self):
+        """
+        Measurements due at the current time, once per instant: ``{name: value}``.
+
+        'gyro': rad/s (gyro = body axes), 'star_tracker': q_NB (x, y, z, w), 'wheel_speed':
+        rad/s per wheel. A sensor of period T is due at t = 0, T, 2T, ...
+        """
+        out = {}
+        if not self._sensor_models:
+            return out
+        n = self.steps
+        for name, model in self._sensor_models.items():
+            if n % self._sensor_every[name] or self._sensor_last.get(name) == n:
+                continue
+            self._sensor_last[name] = n
+            y = self.y
+            if name == 'gyro':
+                out[name] = model.measure(tuple(y[4:7]))
+            elif name == 'star_tracker':
+                out[name] = model.measure(tuple(y[:4]))
+            else:
+                out[name] = model.measure(self.model.wheel_speeds(y))
+        return out
+
+    def gyro_variance(self):
+        """Per-axis variance of one gyro sample's white error (rad^2/s^2), or None."""
+        g = self._sensor_models.get('gyro')
+        return None if g is None else g.variance
 
     def _held(self, cmd, stamp, zero):
         timeout = self.config.command_timeout
@@ -162,6 +265,9 @@ class Simulator:
             self._externally_driven = True
         if self.kind == 'gyrostat':
             u_cmd = self._held(self.u_cmd, self.u_cmd_time, self._zero_u)
+            if self._torque_rng is not None:
+                e = self._torque_rng.standard_normal(self.n_wheels)
+                u_cmd = tuple(u + s * float(x) for u, s, x in zip(u_cmd, self._torque_noise, e))
             if not any(u_cmd):
                 # idle wheels: nothing to limit (the common case, kept cheap)
                 self.u_applied = self._zero_u
@@ -171,6 +277,10 @@ class Simulator:
             for i, w in enumerate(c.wheels):
                 u, s = torques.limit_wheel_torque(u_cmd[i], self.y[7 + i], w.max_torque,
                                                   w.max_momentum, dt)
+                if self._speed_limited and w.max_speed > 0.0:
+                    u, s2 = torques.limit_wheel_speed(u, self.model.wheel_speeds(self.y)[i],
+                                                      w.max_speed, w.spin_inertia, dt)
+                    s = s or s2
                 applied.append(u)
                 sat.append(s)
             self.u_applied = tuple(applied)
@@ -185,6 +295,8 @@ class Simulator:
     def step(self):
         """Advance by one RK4 integrator step with the held inputs."""
         dt = self.config.dt
+        if self._pending:
+            self._activate()
         args = self._inputs(dt)
         if self._fast_step is not None:
             self.y = self._fast_step(self.t, self.y, dt, *args)
@@ -197,6 +309,8 @@ class Simulator:
         k = self.config.steps_per_publish
         if self.config.method == 'dop853':
             period = k * self.config.dt
+            if self._pending:
+                self._activate()
             args = self._inputs(period)
             self.y = integrators.dop853_step(self.model.rhs, self.t, self.y, period, args,
                                              rtol=1e-11, atol=1e-12)
@@ -213,10 +327,21 @@ class Simulator:
                 y = step((n0 + i) * dt, y, dt, u, tau)
             self.y, self.steps = y, n0 + k
             return
+        if self._torque_rng is not None:
+            # noisy motor torques change every step: publish their mean over the period, the
+            # torque that acted on average (dh/dt = u - f integrates to it exactly)
+            total = [0.0] * self.n_wheels
+            for _ in range(k):
+                self.step()
+                total = [a + b for a, b in zip(total, self.u_applied)]
+            self.u_applied = tuple(a / k for a in total)
+            return
         for _ in range(k):
             self.step()
 
     def _inputs_constant_over(self, k):
+        if self._torque_rng is not None or self._pending:
+            return False
         if any(self._held(self.u_cmd, self.u_cmd_time, self._zero_u)):
             return False
         timeout = self.config.command_timeout
@@ -234,7 +359,9 @@ class Simulator:
         if self._externally_driven:
             return 'none'
         if self.kind == 'gyrostat' and self.model.gravity_gradient:
-            return 'none' if self._wheels_driven else 'jacobi_energy'
+            # wheel friction dissipates energy (it leaves the angular momentum alone)
+            driven = self._wheels_driven or self.model.has_friction
+            return 'none' if driven else 'jacobi_energy'
         return 'angular_momentum'
 
     def _invariant_value(self):

@@ -8,7 +8,9 @@ tuples and allocates a list per stage. Here the model's constants (inertia, its 
 axes, 1/Js, orbit plane vectors) are written into the source as literals, zero terms are
 dropped, and the four stages are unrolled on local variables: the same equations (6.146),
 (6.169)-(6.170) and the same RK4, evaluated in a different order, so results agree with the
-generic path to rounding (tested). Like ``sympy.lambdify``, but for one fixed model.
+generic path to rounding (tested). Like ``sympy.lambdify``, but for one fixed model. Wheel
+friction, when configured, is evaluated in every stage (lines only generated then: without
+friction the source is the same as before friction existed).
 """
 
 import math
@@ -38,12 +40,28 @@ def _rhs_lines(model, s, k, tname):
     axes = model._axes
     w = [f'{s}w{i}' for i in range(3)]
     L = []
+    u = [f'u{j}' for j in range(nw)]
+    if model.has_friction:
+        # net torque on each wheel: motor minus friction of its speed relative to the body
+        u = [f'v{j}' for j in range(nw)]
+        for j in range(nw):
+            L.append(f'O{j} = {model._inv_js[j]!r} * {s}h{j} - ({_lin(axes[j], w)})')
+            c, b, sp = model.friction[j]
+            f = []
+            if b > 0.0:
+                f.append(f'{b!r} * O{j}')
+            if c > 0.0 and sp > 0.0:
+                f.append(f'{c!r} * (1.0 if O{j} / {sp!r} > 1.0 else -1.0 if O{j} / {sp!r} < -1.0'
+                         f' else O{j} / {sp!r})')
+            elif c > 0.0:
+                f.append(f'({c!r} if O{j} > 0.0 else -{c!r} if O{j} < 0.0 else 0.0)')
+            L.append(f'v{j} = u{j} - ({" + ".join(f)})' if f else f'v{j} = u{j}')
     for i, comp in enumerate('xyz'):
         hs = _lin(list(jr[i]) + [a[i] for a in axes], w + [f'{s}h{j}' for j in range(nw)])
         L.append(f'H{comp} = {hs}')
     for i, comp in enumerate('xyz'):
         L.append(f'm{comp} = tau{i}' + ''.join(
-            f' - {a[i]!r} * u{j}' for j, a in enumerate(axes) if a[i] != 0.0))
+            f' - {a[i]!r} * {u[j]}' for j, a in enumerate(axes) if a[i] != 0.0))
     if model.gravity_gradient:
         px, py, pz, qx, qy, qz = model._pq
         L.append(f'ang = {model._u0!r} + {model._n!r} * {tname}')
@@ -76,8 +94,11 @@ def _rhs_lines(model, s, k, tname):
     for i in range(3):
         L.append(f'{k}w{i} = ' + _lin(list(ji[i]), ['rx', 'ry', 'rz']))
     for j in range(nw):
-        L.append(f'{k}h{j} = u{j}')
-        L.append(f'{k}p{j} = {model._inv_js[j]!r} * {s}h{j} - ({_lin(axes[j], w)})')
+        L.append(f'{k}h{j} = {u[j]}')
+        if model.has_friction:
+            L.append(f'{k}p{j} = O{j}')
+        else:
+            L.append(f'{k}p{j} = {model._inv_js[j]!r} * {s}h{j} - ({_lin(axes[j], w)})')
     return L
 
 

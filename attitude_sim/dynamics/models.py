@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import math
 
 from attitude_sim.dynamics import inertia as inertia_mod
+from attitude_sim.dynamics.sensors import friction_torque
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
 
@@ -35,6 +36,9 @@ class Wheel:
     max_torque: float = 0.0
     max_momentum: float = 0.0
     name: str = ''
+    coulomb_friction: float = 0.0
+    viscous_friction: float = 0.0
+    coulomb_speed: float = 0.0
 
     def __post_init__(self):
         n = math.sqrt(sum(a * a for a in self.axis))
@@ -58,6 +62,11 @@ class Gyrostat:
         J' dw/dt = tau_B + M_gg - w x (J' w + sum h_i g_i) - sum u_i g_i
 
     and ``M_gg = 3 n^2 a3 x J a3`` (6.146) with the whole J, when ``gravity_gradient``.
+
+    Wheel friction (:func:`attitude_sim.dynamics.sensors.friction_torque` of the relative speed
+    ``Omega_i = h_i / Js_i - g_i . w``), when a wheel has any, replaces ``u_i`` by the net
+    ``u_i - f_i`` in both places: it acts on the wheel and, reversed, on the body, so the total
+    angular momentum is unchanged by it.
     """
 
     def __init__(self, J_B, wheels=(), orbit=None, gravity_gradient=False):
@@ -89,6 +98,14 @@ class Gyrostat:
             self._u0 = 0.0
         self._axes = tuple(w.axis for w in self.wheels)
         self._inv_js = tuple(1.0 / w.spin_inertia for w in self.wheels)
+        self.friction = tuple((w.coulomb_friction, w.viscous_friction, w.coulomb_speed)
+                              for w in self.wheels)
+        self.has_friction = any(c > 0.0 or b > 0.0 for c, b, _ in self.friction)
+
+    def friction_torques(self, y):
+        """Friction torque f_i of each wheel (N m; ``dh_i/dt = u_i - f_i``) at state y."""
+        return [friction_torque(om, c, b, s)
+                for om, (c, b, s) in zip(self.wheel_speeds(y), self.friction)]
 
     def initial_state(self, q_NB, omega_BN_B, h=None, phi=None):
         """Flat state from attitude, rate and wheel momenta (default zero) and angles."""
@@ -117,6 +134,8 @@ class Gyrostat:
         hz = jr[2][0] * wx + jr[2][1] * wy + jr[2][2] * wz
         mx, my, mz = tau_B
         nw = self.n_wheels
+        if self.has_friction:
+            u = self._net_torques(y, u)
         dphi = []
         for i in range(nw):
             gx, gy, gz = self._axes[i]
@@ -166,6 +185,16 @@ class Gyrostat:
         if nw:
             out.extend(u if u else [0.0] * nw)
             out.extend(dphi)
+        return out
+
+    def _net_torques(self, y, u):
+        wx, wy, wz = y[4], y[5], y[6]
+        out = []
+        for i in range(self.n_wheels):
+            gx, gy, gz = self._axes[i]
+            om = y[7 + i] * self._inv_js[i] - (gx * wx + gy * wy + gz * wz)
+            c, b, s = self.friction[i]
+            out.append((u[i] if u else 0.0) - friction_torque(om, c, b, s))
         return out
 
     def angular_momentum_B(self, y):

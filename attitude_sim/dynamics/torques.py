@@ -51,3 +51,25 @@ def limit_wheel_torque(u_cmd, h, max_torque, max_momentum, dt):
     if not math.isfinite(u):
         raise ValueError(f'wheel torque {u_cmd!r} is not finite')
     return u, saturated
+
+
+def limit_wheel_speed(u, omega, max_speed, spin_inertia, dt):
+    """
+    Apply the speed limit ``|Omega| <= max_speed`` (rad/s, relative to the body) to a torque.
+
+    A wheel at the limit accepts no torque that would increase ``|Omega|``; a torque that would
+    carry it past the limit within the step ``dt`` is reduced to ``Js (max_speed - |Omega|) /
+    dt`` (the body's reaction on ``Omega`` neglected: ``Js`` is small against the body).
+    Returns ``(u, limited)``; ``max_speed`` <= 0 means none.
+    """
+    if max_speed <= 0.0 or u == 0.0:
+        return u, False
+    if u > 0.0:
+        room = spin_inertia * (max_speed - omega) / dt
+        if u > room:
+            return max(0.0, room), True
+    else:
+        room = spin_inertia * (-max_speed - omega) / dt
+        if u < room:
+            return min(0.0, room), True
+    return u, False

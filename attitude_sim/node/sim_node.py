@@ -41,6 +41,7 @@ from std_srvs.srv import SetBool, Trigger
 _TYPES = {
     'double': (ParameterType.PARAMETER_DOUBLE, None),
     'bool': (ParameterType.PARAMETER_BOOL, None),
+    'int': (ParameterType.PARAMETER_INTEGER, None),
     'string': (ParameterType.PARAMETER_STRING, None),
     'double[]': (ParameterType.PARAMETER_DOUBLE_ARRAY, Parameter.Type.DOUBLE_ARRAY),
     'string[]': (ParameterType.PARAMETER_STRING_ARRAY, Parameter.Type.STRING_ARRAY),
