@@ -327,9 +327,10 @@ class Simulator:
                 y = step((n0 + i) * dt, y, dt, u, tau)
             self.y, self.steps = y, n0 + k
             return
-        if self._torque_rng is not None:
-            # noisy motor torques change every step: publish their mean over the period, the
-            # torque that acted on average (dh/dt = u - f integrates to it exactly)
+        if self._torque_rng is not None or self._pending:
+            # noisy motor torques change every step, a delayed command may start acting within
+            # the period: publish the mean motor torque over the period, the torque that acted
+            # on average (dh/dt = u - f integrates to it exactly)
             total = [0.0] * self.n_wheels
             for _ in range(k):
                 self.step()

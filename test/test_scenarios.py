@@ -23,13 +23,15 @@ SPEC_FILES = [
     'gravity_gradient_unstable', 'gyrostat_bias_momentum', 'dual_spinner_damper',
     'leo_gyrostat',
 ]
+# scenarios beyond the book's (issue 12): checked by the sensor and friction checks
+MODEL_FILES = ['leo_sensors']
 
 
 def test_catalogue_matches_spec():
     """Exactly the SPEC 6 files, each naming its scenario, with a stop_after and a citation."""
-    assert sorted(p.stem for p in DIR.glob('*.yaml')) == sorted(SPEC_FILES)
-    assert sorted(CHECKS) == sorted(SPEC_FILES)
-    for name in SPEC_FILES:
+    assert sorted(p.stem for p in DIR.glob('*.yaml')) == sorted(SPEC_FILES + MODEL_FILES)
+    assert sorted(CHECKS) == sorted(SPEC_FILES + MODEL_FILES)
+    for name in SPEC_FILES + MODEL_FILES:
         text = (DIR / f'{name}.yaml').read_text()
         params = yaml.safe_load(text)['/**']['ros__parameters']
         assert params['scenario'] == name
@@ -38,7 +40,7 @@ def test_catalogue_matches_spec():
         assert 'Wie' in text.splitlines()[0]
 
 
-@pytest.mark.parametrize('name', SPEC_FILES)
+@pytest.mark.parametrize('name', SPEC_FILES + MODEL_FILES)
 def test_scenario_passes_the_checker(name, tmp_path):
     """Run the scenario as fast as possible with recording; attitude_sim_check exits 0."""
     out = tmp_path / name
@@ -51,6 +53,7 @@ def test_scenario_passes_the_checker(name, tmp_path):
                         '--json', str(res)], capture_output=True, text=True, timeout=600)
     assert c.returncode == 0, c.stdout + c.stderr
     result = json.loads(res.read_text())
-    book = [x for x in result['checks'] if x['family'] == 'book']
+    family = 'sensors' if name in MODEL_FILES else 'book'
+    book = [x for x in result['checks'] if x['family'] == family]
     assert book and all(x['passed'] for x in result['checks'])
     assert result['complete']

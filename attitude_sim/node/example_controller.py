@@ -13,6 +13,12 @@ Control law (body axes, target q_AB = identity):
 
 with ``kp = J wn^2``, ``kd = 2 zeta wn J`` per axis. It needs the wheel axes and the orbit rate,
 as a flight computer would be configured.
+
+``use_measured: true`` feeds back the measured topics instead: ``sensors/imu`` (rate; one
+command per gyro sample, so in lockstep set the gyro rate to the publish rate) and the latest
+``sensors/star_tracker`` q_NB, turned into q_AB with the configured orbit (``orbit_*``); with
+``wheel_spin_inertia`` given, the feed-forward's wheel momenta come from
+``sensors/wheel_speed`` (``h = Js (Omega + g . omega)``), else from ``wheel_momentum``.
 """
 
 import math
@@ -28,6 +34,7 @@ import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
+from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Float64MultiArray
 
 
@@ -64,9 +71,51 @@ class ExampleController(Node):
         self.last_error_deg = float('nan')
         qos = QoSProfile(depth=10)
         self._pub = self.create_publisher(Float64MultiArray, 'wheel_torque_cmd', qos)
-        self.create_subscription(Vector3Stamped, 'body_rate', self._on_rate, qos)
-        self.create_subscription(QuaternionStamped, 'attitude', self._on_attitude, qos)
+        self.use_measured = p('use_measured', False, 'feed back sensors/imu and '
+                              'sensors/star_tracker (measured) instead of the truth topics')
+        if self.use_measured:
+            self._setup_measured(p, altitude, rate, qos)
+        else:
+            self.create_subscription(Vector3Stamped, 'body_rate', self._on_rate, qos)
+            self.create_subscription(QuaternionStamped, 'attitude', self._on_attitude, qos)
         self.create_subscription(Float64MultiArray, 'wheel_momentum', self._on_h, qos)
+
+    # --- measured feedback (use_measured) --------------------------------------------------
+
+    def _setup_measured(self, p, altitude, rate, qos):
+        self.orbit = CircularOrbit.from_altitude(
+            altitude, rate, p('orbit_inclination', 0.0, 'orbit inclination, rad'),
+            p('orbit_raan', 0.0, 'orbit RAAN, rad'),
+            p('orbit_arg_latitude', 0.0, 'argument of latitude at t = 0, rad'))
+        self._q_NB = None
+        self.js = np.array(p('wheel_spin_inertia', [0.0], 'wheel spin inertias, kg m^2 (to '
+                             'use sensors/wheel_speed; [0.0] = use wheel_momentum)'))
+        self._speeds = None
+        self.create_subscription(QuaternionStamped, 'sensors/star_tracker', self._on_star, qos)
+        self.create_subscription(Imu, 'sensors/imu', self._on_imu, qos)
+        if self.js.size == self.G.shape[1] and np.all(self.js > 0.0):
+            self.create_subscription(JointState, 'sensors/wheel_speed', self._on_speed, qos)
+
+    def _on_star(self, msg):
+        q = msg.quaternion
+        self._q_NB = (q.x, q.y, q.z, q.w)
+
+    def _on_speed(self, msg):
+        if len(msg.velocity) == self.G.shape[1]:
+            self._speeds = np.array(msg.velocity)
+
+    def _on_imu(self, msg):
+        if self._q_NB is None:
+            return
+        key = self._key(msg.header)
+        t = key[0] + 1e-9 * key[1]
+        w = (msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z)
+        if self._speeds is not None:
+            self.h = self.js * (self._speeds + self.G.T @ np.array(w))
+        q_AB = quat.multiply(quat.conjugate(self.orbit.q_NA(t)), self._q_NB)
+        self._rate = (key, w)
+        self._att = (key, q_AB)
+        self._try_command()
 
     @staticmethod
     def _key(header):

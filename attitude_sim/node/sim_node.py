@@ -18,6 +18,7 @@ import time
 from attitude_sim import config as cfg
 from attitude_sim.engine import CommandRejected, Simulator
 from attitude_sim.node import messages as msgs
+from attitude_sim.node import sensor_messages
 from attitude_sim.node.fastcdr import StatePacker
 from attitude_sim.recording import bag as bagmod
 from attitude_sim.recording import cdr, msgdefs
@@ -126,6 +127,11 @@ class AttitudeSimNode(Node):
             self._pubs['/clock'] = self.create_publisher(Clock, '/clock', STATE_QOS)
         self._pubs['/diagnostics'] = self.create_publisher(msgs.DiagnosticArray, '/diagnostics',
                                                            STATE_QOS)
+        # measured sensors (when enabled): published and recorded through _emit
+        self._sensor_msgs = sensor_messages.SensorMessages(
+            self.sim.sensor_names, self.sim.wheel_names, self.sim.gyro_variance())
+        for topic, cls in self._sensor_msgs.topics.values():
+            self._pubs[topic] = self.create_publisher(cls, topic, STATE_QOS)
         self.create_subscription(Float64MultiArray, 'wheel_torque_cmd', self._on_wheel_cmd,
                                  COMMAND_QOS)
         self.create_subscription(Vector3Stamped, 'body_torque_cmd', self._on_body_cmd,
@@ -265,7 +271,17 @@ class AttitudeSimNode(Node):
             self.recorder.write_sample(out, msgs.stamp_ns(s.t))
         self.published += 1
         self._last_publish = time.monotonic()
+        if self._sensor_msgs.topics:
+            self._publish_sensors(s.t)
         return s
+
+    def _publish_sensors(self, t):
+        """Publish the sensor readings due at t (or, at a repeated t, the last ones again)."""
+        readings = self.sim.read_sensors()
+        out = (self._sensor_msgs.build(readings, t) if readings
+               else self._sensor_msgs.repeat(t))
+        if out:
+            self._emit(out, t)
 
     # --- diagnostics ---------------------------------------------------------------------
 

@@ -25,7 +25,7 @@ from attitude_sim.dynamics import invariants
 from attitude_sim.engine import Simulator
 from attitude_sim.kinematics import euler
 from attitude_sim.kinematics import quaternion as quat
-from attitude_sim.recording import reader
+from attitude_sim.recording import reader, sensor_checks
 import numpy as np
 
 
@@ -137,7 +137,7 @@ def universal(ctx, invariant_tol):
 def invariant_checks(ctx, tol):
     """Check the conserved quantity of the active model, if one holds in the run."""
     s = ctx.s
-    if ctx.externally_driven:
+    if ctx.externally_driven or sensor_checks.friction_breaks_invariant(ctx):
         return [holds('invariant', 'SPEC 6', 'none applies (torques acted)', 'n/a', True,
                       'universal')]
     if ctx.sim.kind == 'gyrostat' and ctx.model.gravity_gradient:
@@ -433,6 +433,7 @@ SCENARIOS = {
     'gyrostat_bias_momentum': (check_gyrostat, 1e-9),
     'dual_spinner_damper': (check_dual_spinner, 1e-10),
     'leo_gyrostat': (check_leo_gyrostat, 1e-9),
+    'leo_sensors': (sensor_checks.scenario_checks, 1e-9),
 }
 
 
@@ -447,6 +448,7 @@ def run_checks(rec):
                          scenario in SCENARIOS or scenario in ('custom', 'default'), 'universal'))
     else:
         out.extend(fn(ctx))
+    out.extend(sensor_checks.checks(ctx))
     return ctx, out
 
 

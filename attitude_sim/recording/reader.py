@@ -60,11 +60,13 @@ class Recording:
         return self.metadata.get('attitude_sim', {}).get('scenario', '')
 
     def topic(self, suffix):
-        """Messages of the topic whose name ends with ``/suffix`` (namespace-agnostic)."""
-        for name, msgs in self.messages.items():
-            if name == suffix or name.endswith('/' + suffix):
-                return msgs
-        return []
+        """
+        Messages of the topic whose name ends with ``/suffix`` (namespace-agnostic).
+
+        The shortest such name wins: ``imu`` is ``/ns/imu``, not ``/ns/sensors/imu``.
+        """
+        names = [n for n in self.messages if n == suffix or n.endswith('/' + suffix)]
+        return self.messages[min(names, key=len)] if names else []
 
     def count(self):
         """Total number of messages."""

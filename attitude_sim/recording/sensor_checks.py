@@ -1,0 +1,312 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The checker's sensor and wheel-friction checks (called by :func:`checker.run_checks`).
+
+From a recording with the models of :mod:`attitude_sim.dynamics.sensors` enabled:
+
+- gyro: the Allan variance of (measured - ideal) at octaves of tau against the exact
+  expectation of the discrete IEEE 952 model (``arw^2/tau + rrw^2 tau/3``, plus the
+  quantization's ``q^2 T / (12 tau)``), inside chi-square bounds whose equivalent degrees of
+  freedom come from the model's covariance of the cluster differences;
+- star tracker: the residual rotation's components across and about the boresight have the
+  configured sigma (chi-square, N degrees of freedom, mean known to be zero);
+- wheel speed sensor: residual sigma against ``sqrt(noise^2 + q^2/12)``;
+- wheel friction: ``dh_i/dt = u_i - f_i`` over every publish period from the recorded momenta,
+  motor torques and speeds (trapezoid rule for the friction's integral, its error bound
+  estimated from the second differences of f).
+
+Every bound is two-sided with false-alarm probability :data:`ALPHA` per check row.
+"""
+
+import math
+
+from attitude_sim.dynamics import sensors
+from attitude_sim.kinematics import quaternion as quat
+import numpy as np
+
+ALPHA = 1e-4
+"""False-alarm probability of each statistical bound (per tau and axis, per axis)."""
+
+GYRO_TOPIC = 'sensors/imu'
+STAR_TOPIC = 'sensors/star_tracker'
+SPEED_TOPIC = 'sensors/wheel_speed'
+
+
+def _check(name, eq, expected, measured, error, tol, ok):
+    from attitude_sim.recording.checker import Check
+    return Check(name, eq, expected, measured, float(error), float(tol), bool(ok), 'sensors')
+
+
+def _chi2(df):
+    from scipy import stats
+    return stats.chi2.ppf(ALPHA / 2, df) / df, stats.chi2.ppf(1 - ALPHA / 2, df) / df
+
+
+def _stamp_ns(m):
+    return m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
+
+
+def measured(rec, topic):
+    """``[(stamp_ns, msg)]`` of a sensor topic, the first message of each stamp only."""
+    out, seen = [], set()
+    for _, m in rec.topic(topic):
+        ns = _stamp_ns(m)
+        if ns not in seen:
+            seen.add(ns)
+            out.append((ns, m))
+    return out
+
+
+def _truth_index(ctx):
+    return {int(round(t * 1e9)): i for i, t in enumerate(ctx.s.t)}
+
+
+def has_friction(config):
+    """Tell whether any wheel has Coulomb or viscous friction."""
+    return any(w.coulomb_friction > 0.0 or w.viscous_friction > 0.0 for w in config.wheels)
+
+
+def friction_breaks_invariant(ctx):
+    """Friction dissipates energy: with gravity gradient no invariant is left to check."""
+    return ctx.sim.kind == 'gyrostat' and ctx.model.gravity_gradient and has_friction(ctx.config)
+
+
+def friction_torques(ctx):
+    """
+    Friction torque f_i (N m) of every wheel at every recorded sample, shape (samples, wheels).
+
+    From the recorded relative speeds (``wheel_state`` velocity); ``dh_i/dt = u_i - f_i``, and
+    the body receives ``+f_i g_i``, so f does no work on the total angular momentum but takes
+    ``sum f_i Omega_i`` out of the kinetic energy (for the momentum and energy balances).
+    """
+    s = ctx.s
+    f = np.zeros_like(s.wheel_speed)
+    for i, w in enumerate(ctx.model.wheels):
+        for k in range(len(s.t)):
+            f[k, i] = sensors.friction_torque(s.wheel_speed[k, i], w.coulomb_friction,
+                                              w.viscous_friction, w.coulomb_speed)
+    return f
+
+
+def checks(ctx):
+    """All sensor and friction checks that apply to the recording (empty if none)."""
+    c = ctx.config
+    out = []
+    sc = c.sensors
+    if sc is not None and sc.gyro is not None:
+        out += gyro_checks(ctx, sc.gyro)
+    if sc is not None and sc.star_tracker is not None:
+        out += star_tracker_checks(ctx, sc.star_tracker)
+    if sc is not None and sc.wheel_speed is not None:
+        out += wheel_speed_checks(ctx, sc.wheel_speed)
+    if ctx.sim.kind == 'gyrostat' and (has_friction(c) or any(w.torque_noise for w in c.wheels)):
+        out += friction_checks(ctx)
+    return out
+
+
+def gyro_errors(ctx, g):
+    """Return (times s, errors (N, 3) rad/s): measured minus the ideal of the true rate."""
+    msgs = measured(ctx.rec, GYRO_TOPIC)
+    index = _truth_index(ctx)
+    model = sensors.Gyro(g.period, g.arw, g.rrw, g.bias, g.scale_factor, g.misalignment,
+                         g.quantization, None)
+    t, e = [], []
+    for ns, m in msgs:
+        i = index.get(ns)
+        if i is None:
+            continue
+        w = model.ideal(tuple(ctx.s.omega[i]))
+        a = m.angular_velocity
+        t.append(ns * 1e-9)
+        e.append((a.x - w[0], a.y - w[1], a.z - w[2]))
+    return np.array(t), np.array(e).reshape(-1, 3), model
+
+
+def allan_table(e, g):
+    """
+    Per cluster size n: (tau, avar per axis, expected avar, low, high) at n = 1, 2, 4, ...
+
+    Up to 10 clusters at the longest tau; ``low``/``high`` the chi-square bounds on avar.
+    """
+    rows = []
+    n = 1
+    q2 = g.quantization ** 2 / 12.0
+    while len(e) // n >= 10:
+        c0, c1 = sensors.allan_discrete(g.arw, g.rrw, g.period, n, q2)
+        avar = []
+        for axis in range(3):
+            v, m = sensors.allan_variance(e[:, axis], n)
+            avar.append(v)
+        lo, hi = _chi2(sensors.allan_edf(c0, c1, m))
+        rows.append((n * g.period, avar, c0 / 2.0, lo * c0 / 2.0, hi * c0 / 2.0))
+        n *= 2
+    return rows
+
+
+def gyro_checks(ctx, g):
+    """Allan variance of the gyro error per axis; the published covariance."""
+    t, e, model = gyro_errors(ctx, g)
+    eq = 'IEEE 952 (ARW tau^-1/2, RRW tau^+1/2)'
+    out = [_check('gyro samples on truth stamps', 'SPEC 7', f'>= 20 at {g.period:g} s',
+                  str(len(t)), 0.0 if len(t) >= 20 else 1.0, 0.0, len(t) >= 20)]
+    if len(t) < 20:
+        return out
+    if g.arw == 0.0 and g.rrw == 0.0:
+        worst = float(np.max(np.abs(e - np.array(g.bias))))
+        tol = g.quantization / 2.0 + 1e-15
+        out.append(_check('gyro error = bias (noise off)', eq, f'<= q/2 = {tol:.3g}',
+                          f'{worst:.3e}', worst, tol, worst <= tol))
+        return out
+    if g.quantization > 0.5 * model.sigma_white:
+        out.append(_check('gyro quantization fine enough for the Allan check', eq,
+                          f'q <= sigma/2 = {0.5 * model.sigma_white:.3g}',
+                          f'{g.quantization:.3g}', 1.0, 0.0, False))
+        return out
+    rows = allan_table(e, g)
+    for axis, lab in enumerate('xyz'):
+        worst, where, ok = 0.0, '', True
+        for tau, avar, exp, lo, hi in rows:
+            r = avar[axis] / exp
+            inside = lo <= avar[axis] <= hi
+            dist = abs(math.log(r))
+            if not inside or dist > worst:
+                worst, where = dist, f'{math.sqrt(r):.3f} x model at tau {tau:g} s'
+            ok = ok and inside
+        out.append(_check(f'gyro {lab} Allan deviation vs model ({len(rows)} tau)', eq,
+                          f'inside chi2 {1 - ALPHA:.4f} bounds at every tau', where,
+                          0.0 if ok else 1.0, 0.0, ok))
+    cov = [m.angular_velocity_covariance for _, m in measured(ctx.rec, GYRO_TOPIC)[:1]]
+    if cov:
+        ok = abs(cov[0][0] - model.variance) <= 1e-12 * model.variance and cov[0][1] == 0.0
+        out.append(_check('gyro angular_velocity_covariance', 'sigma_v^2/T + sigma_u^2 T/12 + '
+                          'q^2/12', f'{model.variance:.6g}', f'{cov[0][0]:.6g}',
+                          abs(cov[0][0] - model.variance), 1e-12 * model.variance, ok))
+    return out
+
+
+def _sigma_check(name, eq, residuals, sigma, extra_var=0.0):
+    var_model = sigma * sigma + extra_var
+    r = np.asarray(residuals, dtype=float)
+    if var_model == 0.0:
+        worst = float(np.max(np.abs(r))) if r.size else 0.0
+        return _check(name, eq, '0 (noise off)', f'{worst:.3e}', worst, 1e-12, worst <= 1e-12)
+    lo, hi = _chi2(r.size)
+    ratio = float(np.mean(r * r)) / var_model
+    ok = lo <= ratio <= hi
+    return _check(name, eq, f'sigma {math.sqrt(var_model):.4g} (chi2 [{math.sqrt(lo):.3f}, '
+                  f'{math.sqrt(hi):.3f}] x)', f'{math.sqrt(ratio) * math.sqrt(var_model):.4g}',
+                  abs(math.sqrt(ratio) - 1.0), math.sqrt(hi) - 1.0, ok)
+
+
+def star_tracker_checks(ctx, st):
+    """Residual rotation components across (2) and about the boresight: sigma."""
+    index = _truth_index(ctx)
+    e1, e2, b = (np.array(a) for a in sensors.boresight_axes(st.boresight))
+    res = []
+    for ns, m in measured(ctx.rec, STAR_TOPIC):
+        i = index.get(ns)
+        if i is None:
+            continue
+        q = m.quaternion
+        d = quat.to_rotation_vector(quat.multiply(quat.conjugate(tuple(ctx.s.q_NB[i])),
+                                                  (q.x, q.y, q.z, q.w)))
+        res.append(d)
+    res = np.array(res).reshape(-1, 3)
+    if len(res) < 20:
+        return [_check('star tracker samples on truth stamps', 'SPEC 7', '>= 20',
+                       str(len(res)), 1.0, 0.0, False)]
+    eq = 'exp(dtheta/2) error, chi2 N dof'
+    return [_sigma_check('star tracker residual across boresight (e1)', eq, res @ e1,
+                         st.noise_cross),
+            _sigma_check('star tracker residual across boresight (e2)', eq, res @ e2,
+                         st.noise_cross),
+            _sigma_check('star tracker residual about boresight', eq, res @ b, st.noise_about)]
+
+
+def wheel_speed_checks(ctx, ws):
+    """Wheel speed residual (measured - wheel_state velocity): sigma with quantization."""
+    index = _truth_index(ctx)
+    res = []
+    for ns, m in measured(ctx.rec, SPEED_TOPIC):
+        i = index.get(ns)
+        if i is not None:
+            res.append(np.array(m.velocity) - ctx.s.wheel_speed[i])
+    res = np.array(res)
+    if len(res) < 20:
+        return [_check('wheel speed samples on truth stamps', 'SPEC 7', '>= 20', str(len(res)),
+                       1.0, 0.0, False)]
+    q = ws.quantization
+    if ws.noise == 0.0:
+        worst = float(np.max(np.abs(res)))
+        tol = q / 2.0 + 1e-9
+        return [_check('wheel speed error (noise off)', 'quantization', f'<= q/2 = {tol:.3g}',
+                       f'{worst:.3e}', worst, tol, worst <= tol)]
+    if q > 2.0 * ws.noise:
+        return [_check('wheel speed quantization fine enough for the sigma check', 'Sheppard',
+                       f'q <= 2 sigma = {2 * ws.noise:.3g}', f'{q:.3g}', 1.0, 0.0, False)]
+    return [_sigma_check('wheel speed residual (all wheels)', 'noise^2 + q^2/12 (Sheppard)',
+                         res.reshape(-1), ws.noise, q * q / 12.0)]
+
+
+def friction_checks(ctx):
+    """
+    Per wheel: ``(h_{k+1} - h_k) / P = u_{k+1} - mean f`` over every publish period.
+
+    ``u_{k+1}`` is the recorded (period-mean) motor torque, f from the recorded speeds by the
+    trapezoid rule; tolerance per period 2 |f_{k+1} - 2 f_k + f_{k-1}| / 12 (twice the
+    trapezoid error estimate) + rounding (64 ulp of |h| / P). Inside a Coulomb wheel's linear
+    zone the mean friction is only bounded by its end values (the relaxation within a step is
+    not resolved by the samples); periods where a wheel crosses the edge of its zone are not
+    smooth for the rule and are skipped (counted).
+    """
+    s = ctx.s
+    if len(s.t) < 3 or not s.h.size:
+        return []
+    f = friction_torques(ctx)
+    out = []
+    dt = np.diff(s.t)
+    for i, w in enumerate(ctx.model.wheels):
+        dh = np.diff(s.h[:, i]) / dt
+        fbar = 0.5 * (f[1:, i] + f[:-1, i])
+        err = np.abs(dh - (s.effort[1:, i] - fbar))
+        d2 = np.zeros_like(f[:, i])
+        d2[1:-1] = np.abs(f[2:, i] - 2.0 * f[1:-1, i] + f[:-2, i])
+        d2[0], d2[-1] = d2[1], d2[-2]
+        tol = 2.0 * np.maximum(d2[1:], d2[:-1]) / 12.0 + 64 * np.finfo(float).eps * (
+            np.abs(s.h[1:, i]) + np.abs(s.h[:-1, i])) / dt
+        keep = np.ones(len(err), dtype=bool)
+        inside = np.zeros(len(err), dtype=bool)
+        if w.coulomb_friction > 0.0:
+            zone = np.abs(s.wheel_speed[:, i]) < w.coulomb_speed
+            sign = np.sign(s.wheel_speed[:, i])
+            keep = (zone[1:] == zone[:-1]) & ((sign[1:] == sign[:-1]) | zone[1:])
+            inside = zone[1:] & zone[:-1]
+            # in the linear zone the wheel speed relaxes at ~1/(2 dt) within a step (not
+            # resolved by the samples) but monotonically: the mean friction lies between
+            # its end values
+            tol[inside] += 0.5 * np.abs(f[1:, i] - f[:-1, i])[inside]
+        ratio = float(np.max(err[keep] / tol[keep])) if keep.any() else 0.0
+        worst = float(np.max(err[keep])) if keep.any() else 0.0
+        out.append(_check(f'friction dh/dt = u - f, wheel {w.name}', 'SPEC 7 (Coulomb + '
+                          'viscous)', f'<= trapezoid bound ({int((keep & ~inside).sum())} '
+                          f'periods; {int(inside.sum())} in the Coulomb linear zone: between '
+                          f'end values; {int((~keep).sum())} zone edges skipped)',
+                          f'{worst:.3e} N m', ratio, 1.0, ratio <= 1.0))
+    return out
+
+
+def scenario_checks(ctx):
+    """``leo_sensors``: every enabled sensor published at its rate over the whole run."""
+    sc = ctx.config.sensors
+    out = []
+    span = ctx.s.t[-1] - ctx.s.t[0]
+    for topic, cfg_ in ((GYRO_TOPIC, sc.gyro), (STAR_TOPIC, sc.star_tracker),
+                        (SPEED_TOPIC, sc.wheel_speed)):
+        if cfg_ is None:
+            continue
+        n = len(measured(ctx.rec, topic))
+        want = int(math.floor(span / cfg_.period + 1e-9)) + 1
+        out.append(_check(f'{topic} messages at {1 / cfg_.period:g} Hz', 'SPEC 7', str(want),
+                          str(n), abs(n - want), 0.0, n == want))
+    return out

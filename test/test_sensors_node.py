@@ -1,0 +1,229 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""Sensor topics on the node: contents, rates, recording, determinism, checker, closed loop."""
+
+import json
+import math
+import pathlib
+import signal
+import subprocess
+import sys
+import time
+
+from attitude_sim.kinematics import quaternion as quat
+from attitude_sim.node.sim_node import AttitudeSimNode
+from attitude_sim.recording import checker, reader
+from geometry_msgs.msg import QuaternionStamped
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile
+from sensor_msgs.msg import Imu, JointState
+from std_msgs.msg import Float64MultiArray
+
+pytestmark = pytest.mark.ros
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+SCENARIOS = ROOT / 'config' / 'scenarios'
+
+PARAMS = {
+    'inertia': [120.0, 0.0, 0.0, 0.0, 100.0, 0.0, 0.0, 0.0, 80.0],
+    'wheels.names': ['wx', 'wy', 'wz'],
+    'wheels.axes': [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+    'wheels.spin_inertia': [0.05, 0.05, 0.05],
+    'wheels.initial_momentum': [0.5, -1.0, 0.0],
+    'wheels.coulomb_friction': [5e-4, 5e-4, 5e-4],
+    'wheels.viscous_friction': [2e-6, 2e-6, 2e-6],
+    'wheels.torque_noise': [5e-5, 5e-5, 5e-5],
+    'sensors.seed': 17,
+    'sensors.gyro.rate': 10.0, 'sensors.gyro.arw': 2e-5, 'sensors.gyro.rrw': 1e-6,
+    'sensors.gyro.bias': [1e-5, -1e-5, 0.0],
+    'sensors.star_tracker.rate': 5.0, 'sensors.star_tracker.noise_cross': 3e-5,
+    'sensors.star_tracker.noise_about': 2e-4, 'sensors.star_tracker.boresight': [0.0, 0.0, -1.0],
+    'sensors.wheel_speed.rate': 2.0, 'sensors.wheel_speed.noise': 0.02,
+    'command_latency': 0.2, 'rate_factor': 0.0,
+}
+TOPICS = {'sensors/imu': Imu, 'sensors/star_tracker': QuaternionStamped,
+          'sensors/wheel_speed': JointState}
+
+
+def run_in_process(out, params, commands=None):
+    """
+    Run the node to stop_after with recording; return what a subscriber received.
+
+    ``commands``: lockstep, one wheel command per sample from this list (then zeros).
+    """
+    rclpy.init()
+    try:
+        node = AttitudeSimNode(parameter_overrides=[
+            Parameter(k, value=v) for k, v in dict(params, **{'record.path': str(out)}).items()])
+        client = rclpy.create_node('sensor_client')
+        got = {name: [] for name in TOPICS}
+        for name, cls in TOPICS.items():
+            client.create_subscription(cls, name, got[name].append, QoSProfile(depth=10000))
+        pub = client.create_publisher(Float64MultiArray, 'wheel_torque_cmd', 10)
+        ex = SingleThreadedExecutor()
+        ex.add_node(node)
+        ex.add_node(client)
+        t0 = time.monotonic()
+        while (pub.get_subscription_count() == 0
+               or any(p.get_subscription_count() == 0 for n, p in node._pubs.items()
+                      if n in TOPICS)) and time.monotonic() - t0 < 10:
+            ex.spin_once(timeout_sec=0.05)
+        if commands is None:
+            node.run(ex)
+        else:
+            for u in commands:
+                n = node.received_commands
+                pub.publish(Float64MultiArray(data=u))
+                while node.received_commands == n and time.monotonic() - t0 < 60:
+                    ex.spin_once(timeout_sec=0.02)
+                node.update()
+        end = time.monotonic() + 1.0
+        while time.monotonic() < end:  # deliver the last messages to the client
+            ex.spin_once(timeout_sec=0.02)
+        node.finish()
+        node.destroy_node()
+        client.destroy_node()
+    finally:
+        rclpy.shutdown()
+    return got
+
+
+@pytest.fixture(scope='module')
+def sensor_run(tmp_path_factory):
+    """60 s with every model on, recorded; the subscriber's messages."""
+    out = tmp_path_factory.mktemp('sensors') / 'bag'
+    got = run_in_process(out, dict(PARAMS, stop_after=60.0))
+    return out, got
+
+
+def test_sensor_topics_contents_and_rates(sensor_run):
+    """Each topic at its rate (t = 0 included), frames, covariances, velocity-only JointState."""
+    out, got = sensor_run
+    rec = reader.read(str(out))
+    assert len(rec.topic('sensors/imu')) == 601
+    assert len(rec.topic('sensors/star_tracker')) == 301
+    assert len(rec.topic('sensors/wheel_speed')) == 121
+    imu = got['sensors/imu'][5]
+    assert imu.header.frame_id == 'body'
+    assert imu.orientation_covariance[0] == -1.0
+    var = 2e-5 ** 2 / 0.1 + 1e-6 ** 2 * 0.1 / 12.0
+    assert list(imu.angular_velocity_covariance) == pytest.approx(
+        [var, 0, 0, 0, var, 0, 0, 0, var], rel=1e-12)
+    st = got['sensors/star_tracker'][3]
+    assert st.header.frame_id == 'eci'
+    assert st.header.stamp.sec + 1e-9 * st.header.stamp.nanosec == pytest.approx(0.8)  # 4th
+    q = st.quaternion
+    assert abs(math.sqrt(q.x ** 2 + q.y ** 2 + q.z ** 2 + q.w ** 2) - 1.0) < 1e-12 and q.w >= 0
+    ws = got['sensors/wheel_speed'][2]
+    assert list(ws.name) == ['wx', 'wy', 'wz'] and len(ws.velocity) == 3
+    assert len(ws.position) == 0 and len(ws.effort) == 0
+
+
+def test_sensor_topics_recorded_as_published_and_checked(sensor_run):
+    """
+    Recorded = received; the checker's sensor and friction checks all pass.
+
+    The t = 0 messages are published in the node's constructor, before the subscriber is
+    matched (volatile QoS): received are the recorded ones from t > 0.
+    """
+    out, got = sensor_run
+    rec = reader.read(str(out))
+    for name in TOPICS:
+        rec_stamps = [reader.stamp_s(m.header) for _, m in rec.topic(name)]
+        assert rec_stamps[1:] == [reader.stamp_s(m.header) for m in got[name]]
+    assert rec.parameters['sensors.seed'] == 17
+    _, checks = checker.run_checks(rec)
+    sensors = [c for c in checks if c.family == 'sensors']
+    names = ' '.join(c.name for c in sensors)
+    for key in ('gyro x Allan', 'gyro z Allan', 'across boresight (e1)', 'about boresight',
+                'wheel speed residual', 'friction dh/dt = u - f, wheel wy'):
+        assert key in names
+    assert all(c.passed for c in checks), checker.format_table([c for c in checks
+                                                                if not c.passed])
+
+
+@pytest.mark.parametrize('param,value,failing', [
+    ('sensors.gyro.arw', 4e-5, 'gyro x Allan'),  # twice the recorded ARW
+    ('sensors.star_tracker.noise_about', 2.6e-4, 'about boresight'),  # 1.3x
+    ('sensors.wheel_speed.noise', 0.03, 'wheel speed residual'),
+    ('wheels.coulomb_friction', [1e-3, 5e-4, 5e-4], 'friction dh/dt = u - f, wheel wx'),
+])
+def test_checker_fails_when_a_model_is_not_what_was_recorded(sensor_run, param, value, failing):
+    """Claiming other model parameters than the run's makes the matching check fail."""
+    out, _ = sensor_run
+    rec = reader.read(str(out))
+    params = rec.parameters
+    params[param] = value
+    rec.metadata['attitude_sim']['parameters'] = json.dumps(params)
+    _, checks = checker.run_checks(rec)
+    bad = [c.name for c in checks if not c.passed]
+    assert any(failing in n for n in bad), bad
+
+
+def _payloads(path):
+    rec = reader.read(str(path))
+    from rclpy.serialization import serialize_message
+    return {t: [(ts, bytes(serialize_message(m))) for ts, m in msgs]
+            for t, msgs in rec.messages.items() if t != '/diagnostics'}
+
+
+def test_same_seed_same_commands_bit_identical_recording(tmp_path):
+    """Lockstep, same command sequence, same seed: every recorded message identical."""
+    cmds = [[0.01 * math.sin(0.1 * k), -0.005, 0.002 * k % 0.01] for k in range(60)]
+    params = dict(PARAMS, lockstep=True)
+    run_in_process(tmp_path / 'a', params, cmds)
+    run_in_process(tmp_path / 'b', params, cmds)
+    run_in_process(tmp_path / 'c', dict(params, **{'sensors.seed': 18}), cmds)
+    a, b, c = _payloads(tmp_path / 'a'), _payloads(tmp_path / 'b'), _payloads(tmp_path / 'c')
+    assert len(a['/sensors/imu']) == 61 and a['/wheel_torque_cmd']
+    assert a == b
+    assert a['/sensors/imu'] != c['/sensors/imu']
+
+
+def test_example_controller_closes_the_loop_on_measured_topics(tmp_path):
+    """
+    use_measured: the PD loop on sensors/imu + sensors/star_tracker brings 10 deg below 0.1 deg.
+
+    Lockstep at 2 Hz, gyro 2 Hz and star tracker 1 Hz of leo_sensors.yaml's noise levels; the
+    truth attitude error after 400 s stays under 0.1 deg (noise ~0.01 deg, bias-free gyro).
+    Coulomb friction off: the PD law has no integral action, and 0.5 mN m against
+    kp = J wn^2 = 0.25 N m/rad would hold an offset of about 0.1 deg per axis.
+    """
+    q0 = quat.from_axis_angle((1.0, 1.0, 0.5), math.radians(10.0))
+    out = tmp_path / 'loop'
+    env_params = ['lockstep:=true', 'stop_after:=600.0', 'publish_rate:=2.0',
+                  'sensors.gyro.rate:=2.0', 'sensors.star_tracker.rate:=1.0',
+                  'sensors.wheel_speed.rate:=2.0',
+                  'sensors.gyro.bias:=[0.0,0.0,0.0]', 'command_latency:=0.0',
+                  'wheels.coulomb_friction:=[0.0,0.0,0.0]',
+                  'initial.quaternion:=[%r,%r,%r,%r]' % q0, f'record.path:={out}']
+    cmd = [sys.executable, '-m', 'attitude_sim.node.sim_node', '--ros-args', '--params-file',
+           str(SCENARIOS / 'leo_sensors.yaml')]
+    for p in env_params:
+        cmd += ['-p', p]
+    sim = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    ctl = subprocess.Popen([sys.executable, '-m', 'attitude_sim.node.example_controller',
+                            '--ros-args', '-p', 'use_measured:=true',
+                            '-p', 'inertia:=[100.0,0.0,0.0,0.0,120.0,0.0,0.0,0.0,80.0]',
+                            '-p', 'orbit_inclination:=0.9', '-p', 'orbit_raan:=0.3',
+                            '-p', 'wheel_spin_inertia:=[0.05,0.05,0.05]'],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        _, err = sim.communicate(timeout=300)
+        assert sim.returncode == 0, err[-2000:]
+    finally:
+        for p in (sim, ctl):
+            if p.poll() is None:
+                p.send_signal(signal.SIGINT)
+            p.communicate(timeout=30)
+    rec = reader.read(str(out))
+    errs = [(t * 1e-9, math.degrees(quat.angle_between(
+        (m.quaternion.x, m.quaternion.y, m.quaternion.z, m.quaternion.w), quat.IDENTITY)))
+        for t, m in rec.topic('attitude')]
+    assert errs[-1][0] == pytest.approx(600.0)
+    assert max(e for t, e in errs if t < 5.0) > 9.0
+    late = [e for t, e in errs if t >= 400.0]
+    assert late and max(late) < 0.1
