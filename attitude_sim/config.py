@@ -125,7 +125,8 @@ PARAMETERS = (
     _P('sensors.gyro.scale_factor', 'double[]', [0.0, 0.0, 0.0],
        'scale-factor errors per axis (dimensionless, 1e-4 = 100 ppm)'),
     _P('sensors.gyro.misalignment', 'double[]', [0.0, 0.0, 0.0],
-       'small-angle rotation vector of the gyro axes relative to the body, rad (|.| <= 0.1)'),
+       'small-angle rotation vector of the gyro axes relative to the body, rad (each <= 0.1 in '
+       'magnitude)'),
     _P('sensors.gyro.quantization', 'double', 0.0, 'gyro output resolution, rad/s; 0 = none',
        low=0.0, high=1.0),
     _P('sensors.star_tracker.rate', 'double', 0.0, 'star tracker output rate, Hz; 0 = none; '

@@ -213,6 +213,35 @@ def plot_fuel_slug(ctx, out_dir):
     return _save(fig, out_dir, 'fuel_slug.png')
 
 
+def plot_allan(ctx, out_dir):
+    """Gyro Allan deviation of (measured - ideal) per axis, the IEEE 952 line and chi2 band."""
+    from attitude_sim.dynamics import sensors
+    from attitude_sim.recording import sensor_checks
+    g = ctx.config.sensors.gyro
+    _, e, _ = sensor_checks.gyro_errors(ctx, g)
+    rows = sensor_checks.allan_table(e, g)
+    if not rows:
+        return None
+    plt = _plt()
+    tau = np.array([r[0] for r in rows])
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for k, lab in enumerate('xyz'):
+        ax.loglog(tau, np.sqrt([r[1][k] for r in rows]), 'o-', ms=3, label=f'measured {lab}')
+    fine = np.geomspace(tau[0], tau[-1], 100)
+    model = np.sqrt(sensors.allan_variance_model(g.arw, g.rrw, fine)
+                    + g.quantization ** 2 * g.period / (12.0 * fine))
+    ax.loglog(fine, model, 'k-', lw=1.5,
+              label=f'model: ARW {g.arw:.3g} rad/s^0.5, RRW {g.rrw:.3g} rad/s^1.5')
+    ax.fill_between(tau, np.sqrt([r[3] for r in rows]), np.sqrt([r[4] for r in rows]),
+                    color='0.8', label=f'chi2 {1 - sensor_checks.ALPHA:.4f} band')
+    ax.set_xlabel('tau (s)')
+    ax.set_ylabel('Allan deviation (rad/s)')
+    ax.set_title('gyro: slope -1/2 (ARW), +1/2 (RRW); IEEE Std 952')
+    ax.grid(True, which='both', alpha=0.3)
+    ax.legend(fontsize=7)
+    return _save(fig, out_dir, 'allan.png')
+
+
 def write(out_dir, ctx, checks):
     """Write ``report.md`` and its plots into out_dir; return the report's path."""
     os.makedirs(out_dir, exist_ok=True)
@@ -233,6 +262,9 @@ def write(out_dir, ctx, checks):
         plots.append(plot_stability(ctx, out_dir))
     if scen.startswith('fuel_slug'):
         plots.append(plot_fuel_slug(ctx, out_dir))
+    sc = ctx.config.sensors
+    if sc is not None and sc.gyro is not None and (sc.gyro.arw or sc.gyro.rrw):
+        plots += [p for p in [plot_allan(ctx, out_dir)] if p]
     passed = all(c.passed for c in checks)
     lines = [f'# attitude_sim check: {scen}', '',
              f'Recording: `{ctx.rec.path}` ({ctx.rec.count()} messages, '
