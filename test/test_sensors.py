@@ -352,3 +352,33 @@ def test_wheel_error_parameters_per_wheel(name):
         cfg.build_config(dict(ONE_WHEEL, **{name: [0.1, 0.1]}))
     with pytest.raises(cfg.ConfigError, match='>= 0'):
         cfg.build_config(dict(ONE_WHEEL, **{name: [-0.1]}))
+
+
+def test_viscous_friction_with_dop853_matches_the_closed_form():
+    """The generic right-hand side carries friction too: DOP853 (rtol 1e-11) to 1e-9."""
+    b = 1e-4
+    sim = _spinning_wheel(**{'wheels.viscous_friction': [b], 'integrator.method': 'dop853'})
+    lam = b * (1.0 / 0.05 + 1.0 / 79.95)
+    om0 = sim.sample().wheel_speed[0]
+    for _ in range(100):
+        sim.advance_period()
+    assert sim.sample().wheel_speed[0] == pytest.approx(om0 * math.exp(-lam * sim.t), rel=1e-9)
+
+
+def test_reset_restores_the_gyro_bias_and_drops_delayed_commands():
+    """~/reset semantics in the engine: bias back to its initial value, pending commands gone."""
+    p = _sensor_params(**{'sensors.gyro.arw': 0.0, 'sensors.gyro.rrw': 1e-3,
+                          'sensors.gyro.bias': [1e-3, 0.0, 0.0], 'command_latency': 1.0})
+    sim = Simulator(cfg.build_config(p))
+    for _ in range(20):
+        sim.advance_period()
+        sim.read_sensors()
+    gyro = sim._sensor_models['gyro']
+    assert gyro.bias != (1e-3, 0.0, 0.0)
+    sim.set_wheel_command([0.05])
+    sim.reset()
+    assert gyro.bias == (1e-3, 0.0, 0.0)
+    h0 = sim.sample().h[0]
+    for _ in range(20):
+        sim.advance_period()
+    assert sim.sample().h[0] == h0  # the delayed command never acted

@@ -15,9 +15,10 @@ per axis::
 
 with ``eta_v``, ``eta_u`` white, spectral densities ``sigma_v^2`` (ARW, rad/s^(1/2)) and
 ``sigma_u^2`` (RRW, rad/s^(3/2)). A gyro that outputs the mean rate over its sample period
-``T`` has the exact discrete form (Crassidis & Junkins, *Optimal Estimation of Dynamic
-Systems*, 2nd ed., Sec. 7.2; Markley & Crassidis, *Fundamentals of Spacecraft Attitude
-Determination and Control*, Sec. 6.4)::
+``T`` has the exact discrete form used to simulate gyros for attitude estimators (Crassidis &
+Junkins, *Optimal Estimation of Dynamic Systems*, 2nd ed. 2012, attitude-estimation chapter;
+Markley & Crassidis, *Fundamentals of Spacecraft Attitude Determination and Control* 2014,
+gyro models)::
 
     beta_{k+1} = beta_k + sigma_u T^(1/2) N_u
     omega_meas_{k+1} = omega_{k+1} + (beta_k + beta_{k+1}) / 2
