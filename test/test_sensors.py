@@ -3,6 +3,7 @@
 """Sensor, friction, torque-noise and latency models against their closed forms (no ROS)."""
 
 import math
+import pathlib
 
 from attitude_sim import config as cfg
 from attitude_sim.dynamics import codegen, integrators, models, sensors
@@ -382,3 +383,59 @@ def test_reset_restores_the_gyro_bias_and_drops_delayed_commands():
     for _ in range(20):
         sim.advance_period()
     assert sim.sample().h[0] == h0  # the delayed command never acted
+
+
+ZERO_MODELS = {
+    'sensors.seed': 123, 'sensors.gyro.rate': 0.0, 'sensors.gyro.arw': 0.0,
+    'sensors.gyro.rrw': 0.0, 'sensors.star_tracker.rate': 0.0, 'sensors.wheel_speed.rate': 0.0,
+    'command_latency': 0.0,
+}
+
+
+def _flat(d, prefix=''):
+    out = {}
+    for k, v in d.items():
+        if isinstance(v, dict):
+            out.update(_flat(v, prefix + k + '.'))
+        else:
+            out[prefix + k] = v
+    return out
+
+
+SCENARIO_FILES = sorted((pathlib.Path(__file__).resolve().parents[1] / 'config' / 'scenarios')
+                        .glob('*.yaml'))
+
+
+@pytest.mark.parametrize('path', SCENARIO_FILES, ids=lambda p: p.stem)
+def test_book_scenarios_unchanged_by_zero_model_parameters(path):
+    """
+    Every scenario: all new parameters present at zero give bit-identical states and samples.
+
+    300 publish periods, a wheel command at period 100 and a body torque at 200 (so the
+    limited, commanded paths run too). Scenarios that enable models (leo_sensors) are run
+    with and without their own values zeroed.
+    """
+    import yaml
+    params = _flat(yaml.safe_load(path.read_text())['/**']['ros__parameters'])
+    params = {k: v for k, v in params.items() if not k.startswith('sensors.')
+              and k not in ('command_latency',) and not any(
+                  k == 'wheels.' + x for x in ('coulomb_friction', 'viscous_friction',
+                                               'max_speed', 'torque_noise'))}
+    nw = len(params.get('wheels.names', []))
+    zero = dict(params, **ZERO_MODELS)
+    if nw:
+        zero.update({f'wheels.{x}': [0.0] * nw for x in (
+            'coulomb_friction', 'viscous_friction', 'max_speed', 'torque_noise')})
+    a, b = Simulator(cfg.build_config(params)), Simulator(cfg.build_config(zero))
+    if a._fast_step is not None:
+        assert a._fast_step.source == b._fast_step.source
+    for k in range(300):
+        if k == 100 and nw:
+            a.set_wheel_command([0.01] * nw)
+            b.set_wheel_command([0.01] * nw)
+        if k == 200:
+            a.set_body_torque_command([1e-3, 0.0, 0.0])
+            b.set_body_torque_command([1e-3, 0.0, 0.0])
+        a.advance_period()
+        b.advance_period()
+        assert a.y == b.y and a.sample() == b.sample() and not b.read_sensors()

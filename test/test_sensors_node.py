@@ -164,10 +164,14 @@ def test_checker_fails_when_a_model_is_not_what_was_recorded(sensor_run, param, 
 
 
 def _payloads(path):
-    rec = reader.read(str(path))
-    from rclpy.serialization import serialize_message
-    return {t: [(ts, bytes(serialize_message(m))) for ts, m in msgs]
-            for t, msgs in rec.messages.items() if t != '/diagnostics'}
+    """Return the recorded CDR payloads by topic (as written), /diagnostics left out."""
+    from mcap.reader import make_reader
+    out = {}
+    with open(reader.mcap_path(str(path)), 'rb') as f:
+        for _, channel, m in make_reader(f).iter_messages(log_time_order=False):
+            if channel.topic != '/diagnostics':
+                out.setdefault(channel.topic, []).append((m.log_time, bytes(m.data)))
+    return out
 
 
 def test_same_seed_same_commands_bit_identical_recording(tmp_path):
@@ -227,3 +231,53 @@ def test_example_controller_closes_the_loop_on_measured_topics(tmp_path):
     assert max(e for t, e in errs if t < 5.0) > 9.0
     late = [e for t, e in errs if t >= 400.0]
     assert late and max(late) < 0.1
+
+
+def test_zero_model_parameters_leave_the_recording_bit_identical(tmp_path):
+    """leo_gyrostat.yaml for 30 s: with every new parameter present at zero, same payloads."""
+    import yaml
+    params = yaml.safe_load((SCENARIOS / 'leo_gyrostat.yaml').read_text())['/**'][
+        'ros__parameters']
+    flat = {}
+    for k, v in params.items():
+        if isinstance(v, dict):
+            for k2, v2 in v.items():
+                if isinstance(v2, dict):
+                    flat.update({f'{k}.{k2}.{k3}': v3 for k3, v3 in v2.items()})
+                else:
+                    flat[f'{k}.{k2}'] = v2
+        else:
+            flat[k] = v
+    flat['stop_after'] = 30.0
+    zero = dict(flat, **{'sensors.seed': 5, 'command_latency': 0.0,
+                         'sensors.gyro.rate': 0.0, 'sensors.star_tracker.rate': 0.0,
+                         'sensors.wheel_speed.rate': 0.0})
+    zero.update({f'wheels.{x}': [0.0, 0.0, 0.0] for x in (
+        'coulomb_friction', 'viscous_friction', 'max_speed', 'torque_noise')})
+    run_in_process(tmp_path / 'a', flat)
+    run_in_process(tmp_path / 'b', zero)
+    a, b = _payloads(tmp_path / 'a'), _payloads(tmp_path / 'b')
+    assert len(a['/attitude']) == 301 and a == b
+
+
+def test_recorded_payloads_have_zero_padding():
+    """
+    cdr.exact zeroes rclpy's uninitialised alignment bytes: equal to the direct packer's bytes.
+
+    wheel_state (strings then 8-byte sequences: padding after each name) built as a message
+    and serialized by rclpy, against fastcdr's StatePacker encoding of the same values.
+    """
+    from attitude_sim.engine import Sample
+    from attitude_sim.node.fastcdr import StatePacker
+    from attitude_sim.node.messages import StateMessages
+    from attitude_sim.recording import cdr
+    from rclpy.serialization import serialize_message
+    names = ['wx', 'wheel_yy', 'z']
+    s = Sample(t=12.3, q_NB=(0.0, 0.0, 0.0, 1.0), q_AB=(0.0, 0.0, 0.0, 1.0),
+               rpy=(0.0, 0.0, 0.0), omega_BN_B=(0.1, 0.2, 0.3), h=(1.0, 2.0, 3.0),
+               wheel_angle=(0.5, 0.6, 0.7), wheel_speed=(10.0, -20.0, 30.0),
+               u_applied=(0.01, 0.02, -0.03), H_N=(1.0, 1.0, 1.0), saturated=(False,) * 3)
+    packed = StatePacker(names).pack(s)['wheel_state']
+    msg = StateMessages(names).fill(s)['wheel_state']
+    for _ in range(5):
+        assert cdr.exact(serialize_message(msg), msg) == packed

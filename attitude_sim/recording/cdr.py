@@ -111,14 +111,60 @@ def _top_level_wide(cls):
     return v
 
 
+def _gaps(pos, t, v, out):
+    """Like :func:`_value`, appending the (start, end) of every alignment gap to ``out``."""
+    def align(p, n):
+        a = _align(p, n)
+        if a > p:
+            out.append((p, a))
+        return a
+    if isinstance(t, BasicType):
+        n = _SIZES[t.typename]
+        return align(pos, n) + n
+    if isinstance(t, AbstractString):
+        return _value(align(pos, 4), t, v)
+    if isinstance(t, NamespacedType):
+        for name, ft in zip(v.__slots__, type(v).SLOT_TYPES):
+            pos = _gaps(pos, ft, getattr(v, name), out)
+        return pos
+    items = list(v)
+    if isinstance(t, (UnboundedSequence, BoundedSequence)):
+        pos = align(pos, 4) + 4
+    vt = t.value_type
+    if isinstance(vt, BasicType) and items:
+        n = _SIZES[vt.typename]
+        return align(pos, n) + n * len(items)
+    for item in items:
+        pos = _gaps(pos, vt, item, out)
+    return pos
+
+
+def zero_padding(data, msg):
+    """
+    Return ``data`` with every alignment gap zeroed.
+
+    rclpy's serializer leaves the padding bytes uninitialised (they differ between two runs
+    with the same messages); zeroed, a payload is a function of the message alone.
+    """
+    gaps, pos = [], 0
+    for name, t in zip(msg.__slots__, type(msg).SLOT_TYPES):
+        pos = _gaps(pos, t, getattr(msg, name), gaps)
+    if not gaps:
+        return data
+    b = bytearray(data)
+    for a, e in gaps:
+        b[4 + a:4 + e] = bytes(e - a)
+    return bytes(b)
+
+
 def exact(data, msg):
-    """Cut ``serialize_message`` output to the payload's exact length."""
+    """Cut ``serialize_message`` output to the payload's exact length, padding zeroed."""
     cls = type(msg)
     if needs_trim(cls):
         top = _top_level_wide(cls)
-        if top is not None and all(len(getattr(msg, n)) for n in top):
-            return data  # only empty 8-byte sequences are over-reported
-        n = payload_length(msg)
-        if n < len(data):
-            return data[:n]
-    return data
+        if not (top is not None and all(len(getattr(msg, n)) for n in top)):
+            # empty 8-byte sequences are over-reported
+            n = payload_length(msg)
+            if n < len(data):
+                data = data[:n]
+    return zero_padding(data, msg)
