@@ -201,28 +201,28 @@ def test_viscous_friction_exponential_ramp_down():
 
 def test_coulomb_friction_linear_ramp_down_then_rest():
     """
-    Coulomb c: Omega(t) = Omega0 - c (1/Js + 1/J3') t while |Omega| > Omega_s, then at rest.
+    Coulomb c: Omega(t) = Omega0 - c (1/Js + 1/J3') t while Omega > 10 Omega_s, then at rest.
 
-    Constant derivatives: RK4 is exact up to rounding (1e-9 rad/s over 6000 steps). Stop time
-    Omega0 / (c (1/Js + 1/J3')) = 10.0 s for c = 1e-3 N m; afterwards |Omega| decays at about
-    1/(2 dt) and is < 1e-12 rad/s 30 s later.
+    From 200 rad/s with c = 1e-3 N m: the stop time Omega0 / (c (1/Js + 1/J3')) is 999.4 s.
+    Above 10 Omega_s the smoothed sign is 1 to 4e-9 and the derivatives are constant, so RK4
+    is exact up to rounding (1e-9 rad/s over 10000 steps at |Omega| <= 200 rad/s). Near rest
+    |Omega| decays at about 1/(10 dt): below 1e-12 rad/s 60 s after the stop time.
     """
     c = 1e-3
-    sim = _spinning_wheel(**{'wheels.coulomb_friction': [c], 'wheels.initial_momentum': [
-        0.05 * (0.5 / 0.05 * c * (1.0 / 0.05 + 1.0 / 79.95) * 0.05)]})
+    sim = _spinning_wheel(**{'wheels.coulomb_friction': [c]})
     js, j3 = 0.05, 79.95
     rate = c * (1.0 / js + 1.0 / j3)
     om0 = sim.sample().wheel_speed[0]
     omega_s = sensors.coulomb_speed(c, js, 0.1)
-    t_stop = om0 / rate
+    assert om0 == pytest.approx(200.0, rel=1e-12) and omega_s == pytest.approx(0.02)
     while True:
         sim.step()
         om = sim.model.wheel_speeds(sim.y)[0]
-        if om <= omega_s:
+        if om <= 10.0 * omega_s:
             break
         assert om == pytest.approx(om0 - rate * sim.t, abs=1e-9)
-    assert sim.t == pytest.approx(t_stop - omega_s / rate, abs=0.1 + 1e-9)
-    for _ in range(300):
+    assert sim.t == pytest.approx((om0 - 10.0 * omega_s) / rate, abs=0.1)
+    for _ in range(600):
         sim.step()
     assert abs(sim.model.wheel_speeds(sim.y)[0]) < 1e-12
 
@@ -230,7 +230,7 @@ def test_coulomb_friction_linear_ramp_down_then_rest():
 def test_friction_generated_step_equals_generic_path():
     """Generated RK4 step with friction = Gyrostat.rhs + rk4_step, to 1e-14 over 500 steps."""
     wheels = [models.Wheel((1.0, 0.0, 0.0), 0.05, name='a', coulomb_friction=2e-3,
-                           viscous_friction=1e-5, coulomb_speed=0.4),
+                           viscous_friction=1e-5, coulomb_speed=20.0),
               models.Wheel((0.0, 0.6, 0.8), 0.04, name='b', viscous_friction=3e-5),
               models.Wheel((0.0, 1.0, 0.0), 0.05, name='c', coulomb_friction=1e-3)]
     from attitude_sim.orbit.circular import CircularOrbit

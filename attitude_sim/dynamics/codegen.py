@@ -51,8 +51,7 @@ def _rhs_lines(model, s, k, tname):
             if b > 0.0:
                 f.append(f'{b!r} * O{j}')
             if c > 0.0 and sp > 0.0:
-                f.append(f'{c!r} * (1.0 if O{j} / {sp!r} > 1.0 else -1.0 if O{j} / {sp!r} < -1.0'
-                         f' else O{j} / {sp!r})')
+                f.append(f'{c!r} * tanh(O{j} / {sp!r})')
             elif c > 0.0:
                 f.append(f'({c!r} if O{j} > 0.0 else -{c!r} if O{j} < 0.0 else 0.0)')
             L.append(f'v{j} = u{j} - ({" + ".join(f)})' if f else f'v{j} = u{j}')
@@ -150,7 +149,7 @@ def make_rk4_step(model):
     body.append('return r')
     src += ['    ' + ln for ln in body]
     from attitude_sim.dynamics.integrators import IntegrationError
-    namespace = {'cos': math.cos, 'sin': math.sin, 'sqrt': math.sqrt,
+    namespace = {'cos': math.cos, 'sin': math.sin, 'sqrt': math.sqrt, 'tanh': math.tanh,
                  'IntegrationError': IntegrationError}
     code = '\n'.join(src)
     exec(compile(code, f'<rk4 step of {type(model).__name__}>', 'exec'), namespace)  # noqa: S102

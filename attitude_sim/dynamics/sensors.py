@@ -37,9 +37,10 @@ Star tracker: ``q_meas = q_NB (x) exp(dtheta / 2)`` with ``dtheta`` (body axes) 
 ``noise_cross`` along the two axes perpendicular to the boresight and ``noise_about`` about it.
 
 Wheel friction on wheel i (N m, opposing its speed ``Omega_i`` relative to the body): viscous
-``b Omega`` plus Coulomb ``c sign(Omega)``, the Coulomb part linear, ``c Omega / Omega_s``,
-below ``Omega_s`` so that a fixed-step integrator brings a wheel to rest without chattering
-about zero speed (the "limit cycle" speed of Basilisk's reactionWheelStateEffector).
+``b Omega`` plus Coulomb ``c sign(Omega)``, the sign smoothed as ``tanh(Omega / Omega_s)`` so
+that a fixed-step integrator brings a wheel to rest without chattering about zero speed and
+without a kink that would cost RK4 its order (the same role as the "limit cycle" speed of
+Basilisk's reactionWheelStateEffector).
 """
 
 import math
@@ -70,14 +71,13 @@ def friction_torque(omega, coulomb, viscous, coulomb_speed):
     """
     Friction torque magnitude with the sign of ``omega`` (N m); it acts as ``-f`` on the wheel.
 
-    ``f = viscous omega + coulomb sat(omega / coulomb_speed)`` (``sign`` if coulomb_speed <= 0).
-    ``omega`` is the wheel speed relative to the body, rad/s.
+    ``f = viscous omega + coulomb tanh(omega / coulomb_speed)`` (``sign`` if coulomb_speed <=
+    0). ``omega`` is the wheel speed relative to the body, rad/s.
     """
     f = viscous * omega
     if coulomb > 0.0:
         if coulomb_speed > 0.0:
-            r = omega / coulomb_speed
-            f += coulomb * (1.0 if r > 1.0 else -1.0 if r < -1.0 else r)
+            f += coulomb * math.tanh(omega / coulomb_speed)
         elif omega != 0.0:
             f += coulomb if omega > 0.0 else -coulomb
     return f
@@ -85,12 +85,13 @@ def friction_torque(omega, coulomb, viscous, coulomb_speed):
 
 def coulomb_speed(coulomb, spin_inertia, dt):
     """
-    Speed ``Omega_s = 2 c dt / Js`` (rad/s) below which Coulomb friction is linear.
+    Speed ``Omega_s = 10 c dt / Js`` (rad/s) of the smoothed Coulomb friction's sign.
 
-    Its slope gives the wheel's relative speed a decay rate of about ``1 / (2 dt)``: well
-    inside RK4's stability region, and a wheel at rest stays at rest.
+    Its slope at rest, ``c / Omega_s``, gives the wheel's relative speed a decay rate of about
+    ``1 / (10 dt)``: RK4's error per step on it is ~1e-7 relative, and a wheel at rest stays
+    at rest. Above ``10 Omega_s`` the friction is ``c`` to 4e-9 relative.
     """
-    return 2.0 * coulomb * dt / spin_inertia if coulomb > 0.0 else 0.0
+    return 10.0 * coulomb * dt / spin_inertia if coulomb > 0.0 else 0.0
 
 
 def allan_variance_model(arw, rrw, tau):

@@ -14,7 +14,7 @@ From a recording with the models of :mod:`attitude_sim.dynamics.sensors` enabled
 - wheel speed sensor: residual sigma against ``sqrt(noise^2 + q^2/12)``;
 - wheel friction: ``dh_i/dt = u_i - f_i`` over every publish period from the recorded momenta,
   motor torques and speeds (trapezoid rule for the friction's integral, its error bound
-  estimated from the second differences of f).
+  estimated from the second differences of f and the friction's relaxation rate).
 
 Every bound is two-sided with false-alarm probability :data:`ALPHA` per check row.
 """
@@ -253,12 +253,12 @@ def friction_checks(ctx):
     """
     Per wheel: ``(h_{k+1} - h_k) / P = u_{k+1} - mean f`` over every publish period.
 
-    ``u_{k+1}`` is the recorded (period-mean) motor torque, f from the recorded speeds by the
-    trapezoid rule; tolerance per period 2 |f_{k+1} - 2 f_k + f_{k-1}| / 12 (twice the
-    trapezoid error estimate) + rounding (64 ulp of |h| / P). Inside a Coulomb wheel's linear
-    zone the mean friction is only bounded by its end values (the relaxation within a step is
-    not resolved by the samples); periods where a wheel crosses the edge of its zone are not
-    smooth for the rule and are skipped (counted).
+    ``u_{k+1}`` is the recorded (period-mean) motor torque, the mean of f over the period from
+    the recorded speeds by the trapezoid rule. Tolerance per period: twice the rule's error
+    estimate from second differences, 2 |f_{k+1} - 2 f_k + f_{k-1}| / 12, plus twice its error
+    on a speed relaxing at the friction's own rate lambda = (df/dOmega) (1/Js + g.J'^-1 g)
+    within the period (a noisy motor torque changes every step, so the samples cannot show
+    that curvature), lambda P |f_{k+1} - f_k| / 6, plus rounding (64 ulp of |h| / P).
     """
     s = ctx.s
     if len(s.t) < 3 or not s.h.size:
@@ -266,33 +266,25 @@ def friction_checks(ctx):
     f = friction_torques(ctx)
     out = []
     dt = np.diff(s.t)
+    j_inv = np.array(ctx.model.J_rate_inv)
     for i, w in enumerate(ctx.model.wheels):
+        g = np.array(w.axis)
+        slope = w.viscous_friction + (w.coulomb_friction / w.coulomb_speed
+                                      if w.coulomb_speed > 0.0 else 0.0)
+        lam = slope * (1.0 / w.spin_inertia + float(g @ j_inv @ g))
         dh = np.diff(s.h[:, i]) / dt
         fbar = 0.5 * (f[1:, i] + f[:-1, i])
         err = np.abs(dh - (s.effort[1:, i] - fbar))
         d2 = np.zeros_like(f[:, i])
         d2[1:-1] = np.abs(f[2:, i] - 2.0 * f[1:-1, i] + f[:-2, i])
         d2[0], d2[-1] = d2[1], d2[-2]
-        tol = 2.0 * np.maximum(d2[1:], d2[:-1]) / 12.0 + 64 * np.finfo(float).eps * (
-            np.abs(s.h[1:, i]) + np.abs(s.h[:-1, i])) / dt
-        keep = np.ones(len(err), dtype=bool)
-        inside = np.zeros(len(err), dtype=bool)
-        if w.coulomb_friction > 0.0:
-            zone = np.abs(s.wheel_speed[:, i]) < w.coulomb_speed
-            sign = np.sign(s.wheel_speed[:, i])
-            keep = (zone[1:] == zone[:-1]) & ((sign[1:] == sign[:-1]) | zone[1:])
-            inside = zone[1:] & zone[:-1]
-            # in the linear zone the wheel speed relaxes at ~1/(2 dt) within a step (not
-            # resolved by the samples) but monotonically: the mean friction lies between
-            # its end values
-            tol[inside] += 0.5 * np.abs(f[1:, i] - f[:-1, i])[inside]
-        ratio = float(np.max(err[keep] / tol[keep])) if keep.any() else 0.0
-        worst = float(np.max(err[keep])) if keep.any() else 0.0
+        tol = (2.0 * np.maximum(d2[1:], d2[:-1]) / 12.0
+               + lam * dt * np.abs(np.diff(f[:, i])) / 6.0
+               + 64 * np.finfo(float).eps * (np.abs(s.h[1:, i]) + np.abs(s.h[:-1, i])) / dt)
+        ratio = float(np.max(err / tol))
         out.append(_check(f'friction dh/dt = u - f, wheel {w.name}', 'SPEC 7 (Coulomb + '
-                          'viscous)', f'<= trapezoid bound ({int((keep & ~inside).sum())} '
-                          f'periods; {int(inside.sum())} in the Coulomb linear zone: between '
-                          f'end values; {int((~keep).sum())} zone edges skipped)',
-                          f'{worst:.3e} N m', ratio, 1.0, ratio <= 1.0))
+                          'viscous)', f'<= trapezoid bound ({len(err)} periods)',
+                          f'{float(np.max(err)):.3e} N m', ratio, 1.0, ratio <= 1.0))
     return out
 
 
