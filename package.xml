@@ -29,10 +29,11 @@
   <!-- the Python `mcap` library has no rosdep key of its own; the pip key mcap-ros2-support
        installs it as its dependency (the mcap_ros2 decoder itself is used by the tests only) -->
   <exec_depend>mcap-ros2-support</exec_depend>
+  <!-- the installed pytest plugin (attitude_sim.testing's fixture) imports pytest -->
+  <exec_depend>python3-pytest</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
-  <test_depend>python3-pytest</test_depend>
   <test_depend>python3-rosbags-pip</test_depend>
 
   <export>

@@ -519,8 +519,8 @@ class Simulation:
                     self._events.append(SaturationEvent(w.name, sample.t, limit))
                 self._sat_state[key] = on
 
-    def _observe_command(self, name, data):
-        self._commands[name].append((self.node.sim.t, tuple(float(x) for x in data)))
+    def _observe_command(self, name, data, t):
+        self._commands[name].append((t, tuple(float(x) for x in data)))
 
     def history(self, topic):
         """
@@ -673,23 +673,25 @@ def _observed_node_class():
             self._owner = owner
             super().__init__(**kwargs)
 
-        def publish_sample(self):
-            s = super().publish_sample()
-            self._owner._observe(s, self.sim)
+        def publish_sample(self, record=True):
+            s = super().publish_sample(record)
+            if record:  # a lockstep heartbeat repeats the last sample: observed once
+                self._owner._observe(s, self.sim)
             return s
 
         def _on_wheel_cmd(self, msg):
-            before = self.rejected_commands
+            # the time of receipt: in lockstep the callback itself advances the period
+            before, t = self.rejected_commands, self.sim.t
             super()._on_wheel_cmd(msg)
             if self.rejected_commands == before:
-                self._owner._observe_command('wheel_torque_cmd', msg.data)
+                self._owner._observe_command('wheel_torque_cmd', msg.data, t)
 
         def _on_body_cmd(self, msg):
-            before = self.rejected_commands
+            before, t = self.rejected_commands, self.sim.t
             super()._on_body_cmd(msg)
             if self.rejected_commands == before:
                 v = msg.vector
-                self._owner._observe_command('body_torque_cmd', (v.x, v.y, v.z))
+                self._owner._observe_command('body_torque_cmd', (v.x, v.y, v.z), t)
     return ObservedNode
 
 

@@ -29,7 +29,9 @@ def test_closed_loop_demo_end_to_end(tmp_path):
     stamps = {m.header.stamp.sec * 10**9 + m.header.stamp.nanosec
               for _, m in rec.topic('attitude')}
     assert len(stamps) == 301
-    # lockstep across processes: the controller answered every sample exactly once (the
-    # answer to the last one arrives as the node stops: recorded as received, never applied)
+    # lockstep across processes: the controller answered every sample exactly once, each
+    # answer recorded at the time of the sample it answers; the node stops on publishing the
+    # last sample (stop_after), in the callback of the answer before it, so the answer to the
+    # last sample is never received
     cmd_times = [t for t, _ in rec.topic('wheel_torque_cmd')]
-    assert sorted(cmd_times) == sorted(stamps)
+    assert cmd_times == sorted(stamps)[:-1]

@@ -340,7 +340,7 @@ class AttitudeSimNode(Node):
         self.published += 1
         self._last_publish = time.monotonic()
         if self._sensor_msgs.topics:
-            self._publish_sensors(s.t)
+            self._publish_sensors(s.t, record)
         return s
 
     def publish_descriptions(self):
@@ -349,13 +349,13 @@ class AttitudeSimNode(Node):
         self._emit({'orbit': msgs.orbit_message(self.config.orbit, name, R_EARTH, MU_EARTH),
                     'wheel_set': msgs.wheel_set_message(self.config.wheels, name)}, 0.0)
 
-    def _publish_sensors(self, t):
+    def _publish_sensors(self, t, record=True):
         """Publish the sensor readings due at t (or, at a repeated t, the last ones again)."""
         readings = self.sim.read_sensors()
         out = (self._sensor_msgs.build(readings, t) if readings
                else self._sensor_msgs.repeat(t))
         if out:
-            self._emit(out, t)
+            self._emit(out, t, record)
 
     # --- diagnostics ---------------------------------------------------------------------
 
@@ -408,9 +408,9 @@ class AttitudeSimNode(Node):
         error = self.recorder.error
         return 'ok' if error is None else f'failed: {error}'
 
-    def _emit(self, out, t):
+    def _emit(self, out, t, record=True):
         """Publish messages objects; when recording, serialize once, publish and record."""
-        if self.recorder is None:
+        if self.recorder is None or not record:
             for name, m in out.items():
                 self._pubs[name].publish(m)
             return
