@@ -343,8 +343,10 @@ class Simulation:
                                   '(stop_after reached or check() called)')
 
     def _spin(self, timeout):
+        """Process one event; in lockstep (or paused) advance by the steps it brought."""
         self.executor.spin_once(timeout_sec=timeout)
-        self.node.update()
+        if self.config.lockstep or self.node.paused:
+            self.node.update()
 
     def _drain(self, rounds=50):
         """Process what is ready (deliveries to the FSW and to the simulator), no waiting."""
@@ -446,7 +448,8 @@ class Simulation:
         Advance simulated time until ``until`` (s) is reached or ``until(sim)`` is true.
 
         With an FSW attached (:meth:`add_node`, :meth:`spawn`) in lockstep, its commands drive
-        the periods; without one, the simulation steps itself with the held commands. Raises
+        the periods; without one, the simulation steps itself with the held commands; with
+        ``lockstep: false`` the node paces itself by ``rate_factor``. Raises
         :class:`SimulationTimeout` after ``timeout`` wall seconds, naming what was awaited and
         the last command received, and :class:`SimulationError` if ``stop_after`` ends the
         run first. Returns the simulated time.
@@ -464,7 +467,8 @@ class Simulation:
             what = f'simulated time {target:g} s'
         start = time.monotonic()
         deadline = start + timeout
-        driven = bool(self._fsw or self._procs) and self.config.lockstep
+        lockstep = self.config.lockstep
+        driven = bool(self._fsw or self._procs) and lockstep
         kicked = False
         while not pred(self):
             if self.node.finished:
@@ -473,6 +477,11 @@ class Simulation:
             now = time.monotonic()
             if now > deadline:
                 raise SimulationTimeout(self._timeout_message(what, timeout))
+            if not lockstep and not self.node.paused:
+                # free running: the node's own pacing (rate_factor; 0 = as fast as possible)
+                wait = self.node.update()
+                self.executor.spin_once(timeout_sec=min(max(wait, 0.0), 0.05))
+                continue
             if not driven:
                 self.step()
                 continue
@@ -535,12 +544,17 @@ class Simulation:
         ``body_torque_cmd``: ``torque``, stamped with the simulated time of receipt. One row
         per simulated instant (a republished sample replaces the earlier one).
         """
-        name = topic.rsplit('/', 1)[-1] if topic.rsplit('/', 1)[-1] in _FIELDS or \
-            topic.rsplit('/', 1)[-1] in self._commands else topic
-        if name in self._commands:
+        return self._table(topic, self._samples, self._commands)
+
+    def _table(self, topic, samples, commands):
+        name = topic
+        ns = self.node.get_namespace().rstrip('/') if self.node is not None else ''
+        if name.startswith(ns + '/'):
+            name = name[len(ns) + 1:]   # a fully qualified name in this namespace
+        if name in commands:
             width = 3 if name == 'body_torque_cmd' else len(self.config.wheels)
             field = 'torque' if name == 'body_torque_cmd' else 'u'
-            rows = self._commands[name]
+            rows = commands[name]
             out = np.zeros(len(rows), dtype=[('t', 'f8'), (field, 'f8', (width,))])
             for i, (t, v) in enumerate(rows):
                 out[i] = (t, v)
@@ -549,7 +563,6 @@ class Simulation:
             raise KeyError(f'no history of {topic!r}; available: '
                            f'{", ".join(sorted(list(_FIELDS) + list(self._commands)))}')
         fields = _FIELDS[name]
-        samples = self._samples
         dtype = [('t', 'f8')]
         for field, attr in fields:
             width = len(getattr(samples[0], attr)) if samples else 0
@@ -563,7 +576,8 @@ class Simulation:
 
     def latest(self, topic):
         """Return the last row of :meth:`history` (a numpy record), or None before any."""
-        h = self.history(topic)
+        last = {k: v[-1:] for k, v in self._commands.items()}
+        h = self._table(topic, self._samples[-1:], last)
         return h[-1] if len(h) else None
 
     def saturation_events(self):

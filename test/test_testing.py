@@ -72,6 +72,16 @@ def test_run_until_time_without_fsw_steps_itself(attitude_sim):
     assert len(sim.history('attitude')) == 21
 
 
+def test_free_running_simulation_paces_itself(attitude_sim):
+    """lockstep: false (rate_factor 0): run_until lets the node advance as fast as possible."""
+    sim = attitude_sim('leo_slew', overrides={'stop_after': 0.0, 'lockstep': False})
+    sim.command_wheels([0.1, 0.0, 0.0, 0.0])      # held, no period advanced by it
+    assert sim.history('wheel_torque_cmd')['t'].tolist() == [0.0]
+    assert sim.run_until(3.0) == pytest.approx(3.0)
+    h = sim.history('wheel_momentum')['h'][:, 0]
+    assert h[-1] == pytest.approx(0.1 * sim.t, rel=1e-12)
+
+
 def test_stop_after_ends_run_until_with_a_clear_error(attitude_sim):
     """A run that reaches stop_after before its goal says so."""
     sim = attitude_sim('leo_slew', overrides={'stop_after': 1.0})
@@ -117,6 +127,7 @@ def test_two_simulations_side_by_side_do_not_hear_each_other(attitude_sim):
     b.command_wheels([0.0, -0.1, 0.0, 0.0])
     assert a.node.received_commands == 1 and b.node.received_commands == 2
     assert b.node.get_namespace() == '/sc2'
+    assert len(b.history('/sc2/attitude')) == len(b.history('attitude')) == 3
     assert a.history('wheel_momentum')['h'][-1, 0] > 0.0
     assert b.history('wheel_momentum')['h'][-1, 0] == 0.0
 

@@ -448,6 +448,7 @@ def run_checks(rec):
     ctx.notes = []
     scenario = rec.scenario
     fn, tol = SCENARIOS.get(scenario, (None, 1e-9))
+    ctx.invariant_tol = tol
     out = universal(ctx, tol)
     out.extend(laws.law_checks(ctx))
     if fn is None:

@@ -20,13 +20,14 @@ of the sampled integrand with that interval's inputs held, and the sum of ``dt/1
 the run is stated as the quadrature error. Tolerance = 2 x that (the second difference is an
 estimate of ``f''``, within a factor 2 while the samples resolve the motion) plus a round-off
 floor of ``ROUNDOFF_ULPS`` ulps per integrator step, growing as a random walk, on the
-momentum / energy scale of the run.
+momentum / energy scale of the run, plus (same factor) the integrator's own error: the balance
+holds for the exact flow from every state, so the run's defect is the sum of RK4's local
+defects, estimated per interval by Richardson (re-integrating each interval at dt and dt/2).
 """
 
 import math
 
 from attitude_sim.dynamics import torques
-from attitude_sim.kinematics import quaternion as quat
 import numpy as np
 
 EPS = np.finfo(float).eps
@@ -72,7 +73,7 @@ class Inputs:
         # the engine's limits replayed step by step on h (dh/dt = u is integrated exactly)
         self.u_steps = np.zeros((max(n - 1, 0), k, nw))
         self.momentum_limited = np.zeros(u_last.shape, bool)
-        wheels = c.wheels if nw else ()
+        wheels = c.wheels if nw and np.any(u_last) else ()   # idle wheels: all zero
         for i in range(n - 1):
             for j, w in enumerate(wheels):
                 h = s.h[i, j]
@@ -123,71 +124,167 @@ class Inputs:
         return mean, last, held, frac
 
 
-def _gg_B(ctx, t, q):
-    """Gravity-gradient torque (6.146) at time t for q = q_NB, body axes, N m (0 if off)."""
-    m = ctx.model
-    if ctx.sim.kind == 'gyrostat' and m.gravity_gradient:
-        return np.array(torques.gravity_gradient(ctx.orbit.rate, m.a3_B(t, tuple(q)), m.J_B))
-    return np.zeros(3)
+def _rotate(q, v):
+    """Rotate rows of v (N, 3) by unit quaternions q (N, 4), x y z w: v_X = R(q_XY) v_Y."""
+    qv, w = q[:, :3], q[:, 3:4]
+    t = 2.0 * np.cross(qv, v)
+    return v + w * t + np.cross(qv, t)
+
+
+def _rotate_inverse(q, v):
+    return _rotate(q * np.array([-1.0, -1.0, -1.0, 1.0]), v)
+
+
+def _qdot(q, w):
+    """Rows of dq/dt = 1/2 q * (w, 0) (the kinematics of quaternion.derivative)."""
+    qx, qy, qz, qw = q.T
+    wx, wy, wz = w.T
+    return 0.5 * np.stack([qw * wx + qy * wz - qz * wy, qw * wy + qz * wx - qx * wz,
+                           qw * wz + qx * wy - qy * wx, -(qx * wx + qy * wy + qz * wz)], axis=1)
+
+
+class _Batch:
+    """The gyrostat equations of :class:`attitude_sim.dynamics.models.Gyrostat`, row-wise."""
+
+    def __init__(self, ctx):
+        c, m = ctx.config, ctx.model
+        self.gyrostat = ctx.sim.kind == 'gyrostat'
+        self.gg = self.gyrostat and m.gravity_gradient
+        self.nw = ctx.sim.n_wheels if self.gyrostat else 0
+        self.J = np.array(c.inertia, dtype=float).reshape(3, 3)
+        if self.gyrostat:
+            self.Jr = np.array(m.J_rate)
+            self.Jr_inv = np.array(m.J_rate_inv)
+            self.G = np.array([w.axis for w in c.wheels]).reshape(self.nw, 3)
+            self.inv_js = np.array([1.0 / w.spin_inertia for w in c.wheels])
+        p, q, _ = ctx.orbit.plane_axes()
+        self.p, self.q = np.array(p), np.array(q)
+        self.n, self.u0 = ctx.orbit.rate, ctx.orbit.arg_latitude
+
+    def gravity_gradient(self, t, q):
+        """Rows of M_gg = 3 n^2 a3 x J a3 (6.146), body axes, N m (zeros when off)."""
+        if not self.gg:
+            return np.zeros((len(q), 3))
+        ang = self.u0 + self.n * t
+        a3_N = -(np.cos(ang)[:, None] * self.p + np.sin(ang)[:, None] * self.q)
+        a = _rotate_inverse(q, a3_N)
+        return 3.0 * self.n * self.n * np.cross(a, a @ self.J.T)
+
+    def speeds(self, y):
+        """Rows of the wheel speeds relative to the body, Omega = h / Js - g.w, rad/s."""
+        return y[:, 7:7 + self.nw] * self.inv_js - y[:, 4:7] @ self.G.T
+
+    def kinetic_energy(self, y):
+        """Rows of T = 1/2 w.J'w + sum h^2 / 2Js, J."""
+        w, h = y[:, 4:7], y[:, 7:7 + self.nw]
+        return 0.5 * np.einsum('ni,ij,nj->n', w, self.Jr, w) + 0.5 * np.sum(h * h * self.inv_js,
+                                                                            axis=1)
+
+    def momentum_N(self, y):
+        """Rows of H_N = R(q) (J'w + sum h g), N m s."""
+        return _rotate(y[:, :4], y[:, 4:7] @ self.Jr.T + y[:, 7:7 + self.nw] @ self.G)
+
+    def rhs(self, t, y, u, tau):
+        """Rows of the state derivative with wheel torques u (N, nw) and body torques tau."""
+        q, w, h = y[:, :4], y[:, 4:7], y[:, 7:7 + self.nw]
+        H = w @ self.Jr.T + h @ self.G
+        M = tau + self.gravity_gradient(t, q) - u @ self.G
+        out = np.empty_like(y)
+        out[:, :4] = _qdot(q, w)
+        out[:, 4:7] = (M - np.cross(w, H)) @ self.Jr_inv.T
+        out[:, 7:7 + self.nw] = u
+        out[:, 7 + self.nw:] = h * self.inv_js - w @ self.G.T
+        return out
+
+    def rk4_step(self, t, y, dt, u, tau):
+        """Rows of one classical RK4 step, quaternions renormalised (as the engine does)."""
+        h2 = 0.5 * dt
+        k1 = self.rhs(t, y, u, tau)
+        k2 = self.rhs(t + h2, y + h2 * k1, u, tau)
+        k3 = self.rhs(t + h2, y + h2 * k2, u, tau)
+        k4 = self.rhs(t + dt, y + dt * k3, u, tau)
+        out = y + (dt / 6.0) * (k1 + 2.0 * (k2 + k3) + k4)
+        out[:, :4] /= np.linalg.norm(out[:, :4], axis=1)[:, None]
+        return out
+
+
+def _states(ctx):
+    """Rows of the recorded model state (gyrostat: q, w, h, wheel angles; others: q, w)."""
+    s = ctx.s
+    parts = [s.q_NB, s.omega]
+    if ctx.sim.kind == 'gyrostat':
+        parts += [s.h, s.wheel_angle]
+    return np.hstack([np.asarray(x, dtype=float).reshape(len(s.t), -1) for x in parts])
 
 
 def _balance(ctx, inputs, value, ydot, partial=None, extra=None):
     """
-    Cumulative trapezoid of an integrand along the recorded trajectory, with its stated error.
+    Cumulative integral of an integrand along the recorded trajectory, with its stated error.
 
-    ``value(t, y, i)``: the integrand at state ``y`` (numpy) with interval i's inputs held;
-    ``ydot(t, y, i)``: the state's rate with those inputs, for the derivative ``f'`` that
-    enters the trapezoid's error ``dt^2 / 12 (f'(t_i+1) - f'(t_i))`` (Euler-Maclaurin; central
-    differences along the trajectory, step ``1e-3 dt``). ``partial(t, y, i)``: a part held only
-    over the first ``frac`` of the interval (a command timing out inside a period), integrated
-    with the integrand interpolated linearly, first-order bound ``frac dt |g_b - g_a|`` added.
-    ``extra(i)``: a further (increment, error bound) for interval i.
-
+    ``value(t, Y, rows)``: the integrand at the states Y (rows) with the inputs of intervals
+    ``rows`` held; ``ydot(t, Y, rows)``: the states' rates with those inputs, for the
+    derivative ``f'`` (central differences along the trajectory, step ``1e-3 dt``).
     The sum is the corrected trapezoid ``dt/2 (f_a + f_b) + dt^2/12 (f'_a - f'_b)``
-    (Euler-Maclaurin with one-sided derivatives, the inputs of each interval held); the stated
+    (Euler-Maclaurin with one-sided derivatives, each interval's inputs held); the stated
     quadrature error is the sum of the correction's magnitudes: the plain trapezoid's error,
     which bounds that of the corrected sum (higher order) while the samples resolve the motion.
-    Returns (cumulative integral per sample, stated quadrature error, integral of |f|).
+    ``partial(t, Y, rows)``: a part held only over the first ``frac`` of an interval (a command
+    timing out inside a period), integrated with the integrand interpolated linearly
+    (first-order bound ``frac dt |g_b - g_a|`` added); ``extra(i)``: a further (increment,
+    error bound) for interval i. Returns (cumulative integral per sample, stated quadrature
+    error, integral of |f|).
     """
     n = inputs.n
-    ys = [np.array(ctx.state(j), dtype=float) for j in range(n)]
     t = ctx.s.t
-    first = value(t[0], ys[0], 0) if n > 1 else np.zeros(())
-    cum = np.zeros((n,) + np.shape(first))
-    quad = mag = 0.0
+    Y = ctx.states
+    rows = np.arange(n - 1)
+    dt = inputs.dt
+    ta, tb, ya, yb = t[:-1], t[1:], Y[:-1], Y[1:]
+    e = 1e-3 * dt
 
-    def deriv(fun, tj, yj, i, dt):
-        e = 1e-3 * dt
-        d = ydot(tj, yj, i)
-        return (fun(tj + e, yj + e * d, i) - fun(tj - e, yj - e * d, i)) / (2.0 * e)
-    for i in range(n - 1):
-        dt = inputs.dt[i]
-        fa, fb = value(t[i], ys[i], i), value(t[i + 1], ys[i + 1], i)
-        corr = dt * dt / 12.0 * (deriv(value, t[i], ys[i], i, dt)
-                                 - deriv(value, t[i + 1], ys[i + 1], i, dt))
-        inc = 0.5 * dt * (fa + fb) + corr
-        err = float(np.linalg.norm(corr))
-        mag += 0.5 * dt * (float(np.linalg.norm(fa)) + float(np.linalg.norm(fb)))
-        if partial is not None:
-            a = inputs.frac_body[i]
-            if a > 0.0:
-                ga, gb = partial(t[i], ys[i], i), partial(t[i + 1], ys[i + 1], i)
-                inc = inc + a * dt * (ga + 0.5 * a * (gb - ga))
-                mag += a * dt * float(np.linalg.norm(ga))
-                if a < 1.0:
-                    err += a * dt * float(np.linalg.norm(gb - ga))
-                else:
-                    pc = dt * dt / 12.0 * (deriv(partial, t[i], ys[i], i, dt)
-                                           - deriv(partial, t[i + 1], ys[i + 1], i, dt))
-                    inc = inc + pc
-                    err += float(np.linalg.norm(pc))
-        if extra is not None:
+    def ev(fun, tt, yy):
+        return np.asarray(fun(tt, yy, rows), dtype=float).reshape(n - 1, -1)
+
+    def deriv(fun, tt, yy):
+        d = ydot(tt, yy, rows)
+        return (ev(fun, tt + e, yy + e[:, None] * d) - ev(fun, tt - e, yy - e[:, None] * d)) \
+            / (2.0 * e)[:, None]
+    fa, fb = ev(value, ta, ya), ev(value, tb, yb)
+    corr = (dt * dt / 12.0)[:, None] * (deriv(value, ta, ya) - deriv(value, tb, yb))
+    inc = 0.5 * dt[:, None] * (fa + fb) + corr
+    err = np.linalg.norm(corr, axis=1)
+    mag = float(np.sum(0.5 * dt * (np.linalg.norm(fa, axis=1) + np.linalg.norm(fb, axis=1))))
+    if partial is not None and np.any(inputs.frac_body > 0.0):
+        a = inputs.frac_body
+        ga, gb = ev(partial, ta, ya), ev(partial, tb, yb)
+        full = a >= 1.0
+        pc = (dt * dt / 12.0)[:, None] * (deriv(partial, ta, ya) - deriv(partial, tb, yb))
+        inc = inc + (a * dt)[:, None] * (ga + 0.5 * a[:, None] * (gb - ga)) \
+            + np.where(full[:, None], pc, 0.0)
+        err = err + np.where(full, np.linalg.norm(pc, axis=1),
+                             a * dt * np.linalg.norm(gb - ga, axis=1))
+        mag += float(np.sum(a * dt * np.linalg.norm(ga, axis=1)))
+    if extra is not None:
+        for i in range(n - 1):
             e_inc, e_err = extra(i)
-            inc = inc + e_inc
-            err += e_err
-        cum[i + 1] = cum[i] + inc
-        quad += err
-    return cum, quad, mag
+            if e_err or np.any(e_inc):
+                inc[i] += e_inc
+                err[i] += e_err
+    cum = np.vstack([np.zeros((1, inc.shape[1])), np.cumsum(inc, axis=0)])
+    return cum, float(np.sum(err)), mag
+
+
+def _integrator_part(ctx, inputs, which, scale):
+    """Return the integrator's error (momentum: which 0, energy: 1) for the tolerance."""
+    if not hasattr(ctx, '_integrator_error'):
+        ctx._integrator_error = integrator_error(ctx, inputs)
+    est = ctx._integrator_error
+    if est == 'dop853':
+        return 1e-11 * scale * (inputs.n - 1)
+    if est is None:
+        # state not recorded (fuel slug, dual spinner): the model's measured invariant drift
+        return getattr(ctx, 'invariant_tol', 1e-9) * scale
+    return est[which]
 
 
 def _roundoff(scale, ctx, inputs):
@@ -195,50 +292,99 @@ def _roundoff(scale, ctx, inputs):
     return ROUNDOFF_ULPS * EPS * math.sqrt(steps) * scale
 
 
+def _interval_inputs(ctx, inputs, m=None):
+    """Rows of (u, tau) over the intervals: at step m, or their means over the steps."""
+    tau0 = np.array(ctx.config.body_torque, dtype=float)
+    if m is None:
+        tau = tau0 + inputs.frac_body[:, None] * inputs.cmd_body
+        u = np.mean(inputs.u_steps, axis=1) if inputs.nw else np.zeros((inputs.n - 1, 0))
+    else:
+        active = (inputs.frac_body * inputs.k > m)[:, None]
+        tau = tau0 + np.where(active, inputs.cmd_body, 0.0)
+        u = inputs.u_steps[:, m, :]
+    return u, tau
+
+
+def integrator_error(ctx, inputs):
+    """
+    Estimate the integrator's defect in H_N (N m s) and T (J) over the run.
+
+    Both balances hold for the exact flow from any state, so the run's defect is the sum of
+    the integrator's local defects, interval by interval. RK4 (gyrostat, full state recorded):
+    every interval is re-integrated from its recorded state with its inputs step by step, once
+    at dt and once at dt/2; Richardson's 16/15 (y_dt - y_dt/2) estimates the local error at dt.
+    Returns the largest running sum of the defects plus ``max|w| dt`` times the sum of their
+    magnitudes (each estimate is good to a relative O(|w| dt)). DOP853 (engine tolerances
+    rtol 1e-11, atol 1e-12): 'dop853'. Other models (their state is not recorded): None.
+    """
+    c = ctx.config
+    if ctx.sim.kind != 'gyrostat':
+        return None
+    if c.method == 'dop853':
+        return 'dop853'
+    b = ctx.batch
+    k, dt = inputs.k, inputs.step_dt
+    ya = ctx.states[:-1].copy()
+    yb = ya.copy()
+    t0 = ctx.s.t[:-1]
+    for m in range(k):
+        u, tau = _interval_inputs(ctx, inputs, m)
+        tm = t0 + m * dt
+        ya = b.rk4_step(tm, ya, dt, u, tau)
+        yb = b.rk4_step(tm, yb, 0.5 * dt, u, tau)
+        yb = b.rk4_step(tm + 0.5 * dt, yb, 0.5 * dt, u, tau)
+    d_h = 16.0 / 15.0 * (b.momentum_N(ya) - b.momentum_N(yb))
+    d_t = 16.0 / 15.0 * (b.kinetic_energy(ya) - b.kinetic_energy(yb))
+    rel = float(np.max(np.linalg.norm(ctx.s.omega, axis=1))) * dt
+    worst_h = float(np.max(np.linalg.norm(np.cumsum(d_h, axis=0), axis=1)))
+    worst_t = float(np.max(np.abs(np.cumsum(d_t))))
+    return (worst_h + rel * float(np.sum(np.linalg.norm(d_h, axis=1))),
+            worst_t + rel * float(np.sum(np.abs(d_t))))
+
+
 def momentum_state_N(ctx):
     """H_N (N m s) at each sample: from the recorded state for a gyrostat, else as published."""
-    s = ctx.s
     if ctx.sim.kind != 'gyrostat':
-        return np.array(s.H_N), False
-    out = np.array([quat.rotate(tuple(s.q_NB[i]), ctx.model.angular_momentum_B(ctx.state(i)))
-                    for i in range(len(s.t))])
-    return out, True
-
-
-def _q_rate(t, y, i):
-    d = np.zeros_like(y)
-    d[:4] = quat.derivative(tuple(y[:4]), tuple(y[4:7]))
-    return d
+        return np.array(ctx.s.H_N), False
+    return ctx.batch.momentum_N(ctx.states), True
 
 
 def momentum_balance(ctx, inputs):
     """Angular momentum balance and (gyrostat) published H_N = H from the recorded state."""
     from attitude_sim.recording.checker import at_most, Check
     s = ctx.s
+    b = ctx.batch
     H, from_state = momentum_state_N(ctx)
     tau0 = np.array(ctx.config.body_torque, dtype=float)
 
-    def value(t, y, i):
-        return np.array(quat.rotate(tuple(y[:4]), tuple(_gg_B(ctx, t, y[:4]) + tau0)))
+    def value(t, y, rows):
+        return _rotate(y[:, :4], b.gravity_gradient(t, y[:, :4]) + tau0)
 
-    def partial(t, y, i):
-        return np.array(quat.rotate(tuple(y[:4]), tuple(inputs.cmd_body[i])))
-    cum, quad, mag = _balance(ctx, inputs, value, _q_rate, partial)
+    def partial(t, y, rows):
+        return _rotate(y[:, :4], inputs.cmd_body[rows])
+
+    def ydot(t, y, rows):
+        d = np.zeros_like(y)
+        d[:, :4] = _qdot(y[:, :4], y[:, 4:7])
+        return d
+    cum, quad, mag = _balance(ctx, inputs, value, ydot, partial)
     resid = H - H[0] - cum
     worst = float(np.max(np.linalg.norm(resid, axis=1)))
-    stored = float(np.max(np.linalg.norm(np.einsum('ij,nj->ni', np.array(ctx.model.J_rate),
-                                                   s.omega), axis=1)
+    stored = float(np.max(np.linalg.norm(s.omega @ b.Jr.T, axis=1)
                           + (np.sum(np.abs(s.h), axis=1) if s.h.size else 0.0))) \
         if from_state else float(np.max(np.linalg.norm(H, axis=1)))
     scale = stored + mag
     floor = _roundoff(scale, ctx, inputs)
-    tol = QUADRATURE_SAFETY * quad + floor
+    integ = _integrator_part(ctx, inputs, 0, scale)
+    tol = QUADRATURE_SAFETY * (quad + integ) + floor
     what = 'int R(q)(M_gg + M_body) dt' if mag > 0.0 else '0 (only internal torques)'
     out = [Check('angular momentum balance: H_N(t) - H_N(0) - int M_N dt (N m s)',
-                 '(6.7), (6.169)-(6.170)', f'{what}; quadrature err {quad:.2e}',
+                 '(6.7), (6.169)-(6.170)',
+                 f'{what}; quadrature err {quad:.2e}, integrator err {integ:.2e}',
                  f'{worst:.3e}', worst, tol, bool(worst <= tol), 'law')]
     ctx.law_figures['momentum'] = {'residual': worst, 'quadrature_error': quad,
-                                   'tolerance': tol, 'scale': scale}
+                                   'integrator_error': integ, 'tolerance': tol,
+                                   'scale': scale}
     if from_state:
         pub = float(np.max(np.linalg.norm(np.array(s.H_N) - H, axis=1)))
         out.append(at_most("angular_momentum = R(q)(J'w + sum h g) of the state (N m s)",
@@ -254,31 +400,29 @@ def work_energy(ctx, inputs):
         return [holds('work-energy', 'T = int P dt', 'gyrostat only',
                       f'not checked ({ctx.sim.kind}: its internal state is not recorded)',
                       True, 'law')]
-    model = ctx.model
+    b = ctx.batch
     nw = inputs.nw
-    T = np.array([model.kinetic_energy(ctx.state(i)) for i in range(len(s.t))])
-    u = np.array(s.effort[1:]) if nw else np.zeros((len(s.t) - 1, 0))
+    T = b.kinetic_energy(ctx.states)
     uneven = {int(i) for i in np.nonzero(~inputs.uniform)[0]}
+    # the applied torque of each interval (the published effort); an interval whose torque
+    # changes between its steps gets its motor power step by step in extra() instead
+    u = np.array(s.effort[1:], dtype=float).reshape(inputs.n - 1, nw)
+    if uneven:
+        u[sorted(uneven)] = 0.0
     tau0 = np.array(ctx.config.body_torque, dtype=float)
-    axes = np.array([w.axis for w in ctx.config.wheels]) if nw else np.zeros((0, 3))
-    inv_js = np.array([1.0 / w.spin_inertia for w in ctx.config.wheels]) if nw else np.zeros(0)
+    u_mean, tau_mean = _interval_inputs(ctx, inputs)
 
-    def speeds(y):
-        return y[7:7 + nw] * inv_js - axes @ y[4:7]
+    def value(t, y, rows):
+        p = np.sum(y[:, 4:7] * (b.gravity_gradient(t, y[:, :4]) + tau0), axis=1)
+        if nw:
+            p = p + np.sum(u[rows] * b.speeds(y), axis=1)
+        return p
 
-    def value(t, y, i):
-        p = float(np.dot(y[4:7], _gg_B(ctx, t, y[:4]) + tau0))
-        if nw and i not in uneven:
-            p += float(np.dot(u[i], speeds(y)))
-        return np.array(p)
+    def partial(t, y, rows):
+        return np.sum(y[:, 4:7] * inputs.cmd_body[rows], axis=1)
 
-    def partial(t, y, i):
-        return np.array(float(np.dot(y[4:7], inputs.cmd_body[i])))
-
-    def ydot(t, y, i):
-        tau = tau0 + inputs.frac_body[i] * inputs.cmd_body[i]
-        ui = tuple(np.mean(inputs.u_steps[i], axis=0)) if nw else ()
-        return np.array(model.rhs(t, y.tolist(), ui, tuple(tau)))
+    def ydot(t, y, rows):
+        return b.rhs(t, y, u_mean[rows], tau_mean[rows])
     sdt = inputs.step_dt
 
     def extra(i):
@@ -292,20 +436,21 @@ def work_energy(ctx, inputs):
         inc = err = 0.0
         for m, um in enumerate(inputs.u_steps[i]):
             w_mid = w_a + (w_b - w_a) * (m + 0.5) / inputs.k
-            inc += float(np.dot(um, (h + 0.5 * um * sdt) * inv_js - axes @ w_mid)) * sdt
-            err += float(np.sum(np.abs(um) * np.abs(axes @ (w_b - w_a)))) * sdt
+            inc += float(np.dot(um, (h + 0.5 * um * sdt) * b.inv_js - b.G @ w_mid)) * sdt
+            err += float(np.sum(np.abs(um) * np.abs(b.G @ (w_b - w_a)))) * sdt
             h = h + um * sdt
-        return np.array(inc), err
+        return np.array([inc]), err
     cum, quad, mag = _balance(ctx, inputs, value, ydot, partial, extra)
-    resid = T - T[0] - cum
+    resid = T - T[0] - cum[:, 0]
     worst = float(np.max(np.abs(resid)))
     scale = float(np.max(T)) + mag
-    tol = QUADRATURE_SAFETY * quad + _roundoff(scale, ctx, inputs)
-    ctx.law_figures['energy'] = {'residual': worst, 'quadrature_error': quad, 'tolerance': tol,
-                                 'scale': scale}
+    integ = _integrator_part(ctx, inputs, 1, scale)
+    tol = QUADRATURE_SAFETY * (quad + integ) + _roundoff(scale, ctx, inputs)
+    ctx.law_figures['energy'] = {'residual': worst, 'quadrature_error': quad,
+                                 'integrator_error': integ, 'tolerance': tol, 'scale': scale}
     return [Check('work-energy: T(t) - T(0) - int (w.M + sum u Omega) dt (J)', '(6.25), (6.169)',
-                  f'int P dt; quadrature err {quad:.2e}', f'{worst:.3e}', worst, tol,
-                  bool(worst <= tol), 'law')]
+                  f'int P dt; quadrature err {quad:.2e}, integrator err {integ:.2e}',
+                  f'{worst:.3e}', worst, tol, bool(worst <= tol), 'law')]
 
 
 def applied_torque(ctx, inputs):
@@ -355,5 +500,7 @@ def law_checks(ctx):
     inputs = Inputs(ctx)
     ctx.inputs = inputs
     ctx.law_figures = {}
+    ctx.states = _states(ctx)
+    ctx.batch = _Batch(ctx)
     return momentum_balance(ctx, inputs) + work_energy(ctx, inputs) + applied_torque(ctx,
                                                                                      inputs)
