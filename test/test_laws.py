@@ -190,3 +190,13 @@ def test_one_wheel_momentum_offset_fails(bag, request, tmp_path):
     failed = _failed(_rewrite(request.getfixturevalue(bag), tmp_path / 'h', tf))
     assert {'angular momentum balance', 'work-energy',
             'wheel momentum dh = sum u dt over the steps'} <= failed, failed
+
+
+def test_applied_torque_not_the_commanded_one_fails(gg_bag, tmp_path):
+    """A recorded command that differs from what was applied (1e-6 N m) fails the check."""
+    def tf(topic, i, t, m):
+        if topic.endswith('/wheel_torque_cmd') and i == 40:
+            m.data[2] += 1e-6
+        return t, m
+    failed = _failed(_rewrite(gg_bag, tmp_path / 'cmd', tf))
+    assert 'applied u = last valid command through the limits' in failed, failed
