@@ -499,16 +499,28 @@ def reference_checks(ctx):
     y = ctx.state(0) if ctx.sim.kind == 'gyrostat' else list(ctx.sim.initial_state(s.t[0]))
     worst_att = worst_rate = worst_h = 0.0
     inputs = getattr(ctx, 'inputs', None) or laws.Inputs(ctx)
+    tau0 = np.array(ctx.config.body_torque, dtype=float)
     for i in range(len(s.t) - 1):
-        tau = tuple(inputs.tau_B[i])
-        if ctx.sim.kind == 'gyrostat':
-            args = (tuple(s.effort[i + 1]), tau)
-        elif ctx.sim.kind == 'dual_spin':
-            args = (ctx.config.dual_spin.rotor_torque, tau)
+        partial = 0.0 < inputs.frac_body[i] < 1.0
+        if ctx.sim.kind == 'gyrostat' and (partial or not inputs.uniform[i]):
+            # the inputs change between the interval's integrator steps (a limit reached, a
+            # command timing out): integrate step by step with each step's inputs
+            for m in range(inputs.k):
+                on = inputs.frac_body[i] * inputs.k > m
+                tau = tuple(tau0 + (inputs.cmd_body[i] if on else 0.0))
+                u = tuple(inputs.u_steps[i, m]) if inputs.nw else ()
+                y = integrators.dop853_step(model.rhs, s.t[i] + m * inputs.step_dt, y,
+                                            inputs.step_dt, (u, tau), rtol=1e-12, atol=1e-13)
         else:
-            args = (tau,)
-        y = integrators.dop853_step(model.rhs, s.t[i], y, s.t[i + 1] - s.t[i], args,
-                                    rtol=1e-12, atol=1e-13)
+            tau = tuple(inputs.tau_B[i])
+            if ctx.sim.kind == 'gyrostat':
+                args = (tuple(s.effort[i + 1]), tau)
+            elif ctx.sim.kind == 'dual_spin':
+                args = (ctx.config.dual_spin.rotor_torque, tau)
+            else:
+                args = (tau,)
+            y = integrators.dop853_step(model.rhs, s.t[i], y, s.t[i + 1] - s.t[i], args,
+                                        rtol=1e-12, atol=1e-13)
         worst_att = max(worst_att, quat.angle_between(tuple(y[:4]), tuple(s.q_NB[i + 1])))
         worst_rate = max(worst_rate, float(np.max(np.abs(np.array(y[4:7]) - s.omega[i + 1]))))
         if ctx.sim.kind == 'gyrostat' and ctx.sim.n_wheels:
