@@ -20,6 +20,7 @@ import pytest
 import rclpy
 from rclpy.parameter import Parameter
 from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import Trigger
 
 pytestmark = pytest.mark.ros
 
@@ -47,7 +48,7 @@ def _u(t):
     return [0.05 * math.sin(0.3 * t), 0.15 * math.cos(0.2 * t), -0.03, 0.1]
 
 
-def record(path, overrides, periods, body=None):
+def record(path, overrides, periods, body=None, reset_at=None):
     """Record a lockstep session driven through the node's command callbacks."""
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
@@ -64,6 +65,8 @@ def record(path, overrides, periods, body=None):
                 node._on_body_cmd(m)
             node._on_wheel_cmd(Float64MultiArray(data=_u(t)))
             node.update()
+            if reset_at is not None and abs(node.sim.t - reset_at) < 1e-9:
+                node._on_reset(Trigger.Request(), Trigger.Response())
         assert node.finish() is None
         node.destroy_node()
     finally:
@@ -200,3 +203,12 @@ def test_applied_torque_not_the_commanded_one_fails(gg_bag, tmp_path):
         return t, m
     failed = _failed(_rewrite(gg_bag, tmp_path / 'cmd', tf))
     assert 'applied u = last valid command through the limits' in failed, failed
+
+
+def test_a_reset_session_is_checked_up_to_the_reset(tmp_path):
+    """~/reset puts the state back: the laws are checked before it, and a note says so."""
+    bag = record(tmp_path / 'reset', {'gravity_gradient': True}, 200, reset_at=12.0)
+    ctx, checks = _checks(bag)
+    assert any('session reset (~/reset) at t = 12 s' in n for n in ctx.notes), ctx.notes
+    assert all(c.passed for c in checks.values()), checker.format_table(list(checks.values()))
+    assert len(ctx.law_series.t) == 121

@@ -494,7 +494,8 @@ def count_checks(path, rec):
 def reference_checks(ctx):
     """Re-integrate with DOP853 (rtol 1e-12) from the recorded initial state (--reference)."""
     from attitude_sim.dynamics import integrators
-    s = ctx.s
+    s = getattr(ctx, 'law_series', ctx.s)   # up to a reset, as the laws
+    full, ctx.s = ctx.s, s
     model = ctx.model
     y = ctx.state(0) if ctx.sim.kind == 'gyrostat' else list(ctx.sim.initial_state(s.t[0]))
     worst_att = worst_rate = worst_h = 0.0
@@ -526,6 +527,7 @@ def reference_checks(ctx):
         if ctx.sim.kind == 'gyrostat' and ctx.sim.n_wheels:
             n = ctx.sim.n_wheels
             worst_h = max(worst_h, float(np.max(np.abs(np.array(y[7:7 + n]) - s.h[i + 1]))))
+    ctx.s = full
     return [at_most('reference DOP853: attitude deviation (rad)', 'independent', worst_att, 1e-6,
                     'reference'),
             at_most('reference DOP853: rate deviation (rad/s)', 'independent', worst_rate, 1e-8,

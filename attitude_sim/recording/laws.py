@@ -25,6 +25,7 @@ holds for the exact flow from every state, so the run's defect is the sum of RK4
 defects, estimated per interval by Richardson (re-integrating each interval at dt and dt/2).
 """
 
+import dataclasses
 import math
 
 from attitude_sim.dynamics import torques
@@ -493,14 +494,58 @@ def commanded(rec):
     return bool(rec.topic('wheel_torque_cmd') or rec.topic('body_torque_cmd'))
 
 
+def first_reset(rec):
+    """
+    Return the simulated time (s) of the first ``~/reset`` of a session, or None.
+
+    A reset republishes a sample at the stamp of the last one with the initial state: two
+    ``attitude_inertial`` or ``body_rate`` messages of one stamp that differ (a lockstep
+    heartbeat repeats one unchanged).
+    """
+    for topic in ('attitude_inertial', 'body_rate'):
+        prev = None
+        for _, m in rec.topic(topic):
+            stamp = (m.header.stamp.sec, m.header.stamp.nanosec)
+            v = (m.quaternion.x, m.quaternion.y, m.quaternion.z, m.quaternion.w) \
+                if hasattr(m, 'quaternion') else (m.vector.x, m.vector.y, m.vector.z)
+            if prev is not None and prev[0] == stamp and prev[1] != v:
+                return stamp[0] + 1e-9 * stamp[1]
+            prev = (stamp, v)
+    return None
+
+
+def truncate(ctx):
+    """
+    Limit ``ctx.s`` to the samples before the session's first reset (the laws do not hold
+    across it); return the reset time or None. Adds a note to ``ctx.notes``.
+    """
+    t_reset = first_reset(ctx.rec)
+    if t_reset is None:
+        return None
+    keep = ctx.s.t <= t_reset + 1e-9
+    fields = {f.name: (getattr(ctx.s, f.name)[keep] if f.name != 'log_t'
+                       else ctx.s.log_t) for f in dataclasses.fields(ctx.s)}
+    ctx.s = type(ctx.s)(**fields)
+    ctx.notes = getattr(ctx, 'notes', []) + [
+        f'session reset (~/reset) at t = {t_reset:g} s: law and reference checks on '
+        f'[{ctx.s.t[0]:g}, {t_reset:g}] s']
+    return t_reset
+
+
 def law_checks(ctx):
-    """All law checks of a recording (family ``law``)."""
-    if len(ctx.s.t) < 2:
-        return []
-    inputs = Inputs(ctx)
-    ctx.inputs = inputs
-    ctx.law_figures = {}
-    ctx.states = _states(ctx)
-    ctx.batch = _Batch(ctx)
-    return momentum_balance(ctx, inputs) + work_energy(ctx, inputs) + applied_torque(ctx,
-                                                                                     inputs)
+    """All law checks of a recording (family ``law``), up to its first reset."""
+    full = ctx.s
+    truncate(ctx)
+    try:
+        if len(ctx.s.t) < 2:
+            return []
+        inputs = Inputs(ctx)
+        ctx.inputs = inputs
+        ctx.law_figures = {}
+        ctx.states = _states(ctx)
+        ctx.batch = _Batch(ctx)
+        return momentum_balance(ctx, inputs) + work_energy(ctx, inputs) + applied_torque(
+            ctx, inputs)
+    finally:
+        ctx.law_series = ctx.s
+        ctx.s = full

@@ -218,7 +218,7 @@ def plot_closed_loop(ctx, out_dir):
     plt = _plt()
     from attitude_sim.kinematics import quaternion as quat
     from attitude_sim.recording import laws
-    s = ctx.s
+    s = getattr(ctx, 'law_series', ctx.s)   # the inputs cover the samples up to a reset
     inputs = getattr(ctx, 'inputs', None) or laws.Inputs(ctx)
     rows = 3 if s.h.size else 1
     fig, axes = plt.subplots(rows, 1, figsize=(9, 2.6 * rows), sharex=True, squeeze=False)
