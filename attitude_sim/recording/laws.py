@@ -516,8 +516,9 @@ def first_reset(rec):
 
 def truncate(ctx):
     """
-    Limit ``ctx.s`` to the samples before the session's first reset (the laws do not hold
-    across it); return the reset time or None. Adds a note to ``ctx.notes``.
+    Limit ``ctx.s`` to the samples up to the session's first reset; return its time or None.
+
+    The balances do not hold across a reset; a note is added to ``ctx.notes``.
     """
     t_reset = first_reset(ctx.rec)
     if t_reset is None:
