@@ -449,6 +449,7 @@ def run_checks(rec):
     ctx.notes = []
     scenario = rec.scenario
     fn, tol = SCENARIOS.get(scenario, (None, 1e-9))
+    ctx.invariant_tol = tol
     out = universal(ctx, tol)
     out.extend(laws.law_checks(ctx))
     if fn is None:
@@ -495,26 +496,40 @@ def count_checks(path, rec):
 def reference_checks(ctx):
     """Re-integrate with DOP853 (rtol 1e-12) from the recorded initial state (--reference)."""
     from attitude_sim.dynamics import integrators
-    s = ctx.s
+    s = getattr(ctx, 'law_series', ctx.s)   # up to a reset, as the laws
+    full, ctx.s = ctx.s, s
     model = ctx.model
     y = ctx.state(0) if ctx.sim.kind == 'gyrostat' else list(ctx.sim.initial_state(s.t[0]))
     worst_att = worst_rate = worst_h = 0.0
     inputs = getattr(ctx, 'inputs', None) or laws.Inputs(ctx)
+    tau0 = np.array(ctx.config.body_torque, dtype=float)
     for i in range(len(s.t) - 1):
-        tau = tuple(inputs.tau_B[i])
-        if ctx.sim.kind == 'gyrostat':
-            args = (tuple(s.effort[i + 1]), tau)
-        elif ctx.sim.kind == 'dual_spin':
-            args = (ctx.config.dual_spin.rotor_torque, tau)
+        partial = 0.0 < inputs.frac_body[i] < 1.0
+        if ctx.sim.kind == 'gyrostat' and (partial or not inputs.uniform[i]):
+            # the inputs change between the interval's integrator steps (a limit reached, a
+            # command timing out): integrate step by step with each step's inputs
+            for m in range(inputs.k):
+                on = inputs.frac_body[i] * inputs.k > m
+                tau = tuple(tau0 + (inputs.cmd_body[i] if on else 0.0))
+                u = tuple(inputs.u_steps[i, m]) if inputs.nw else ()
+                y = integrators.dop853_step(model.rhs, s.t[i] + m * inputs.step_dt, y,
+                                            inputs.step_dt, (u, tau), rtol=1e-12, atol=1e-13)
         else:
-            args = (tau,)
-        y = integrators.dop853_step(model.rhs, s.t[i], y, s.t[i + 1] - s.t[i], args,
-                                    rtol=1e-12, atol=1e-13)
+            tau = tuple(inputs.tau_B[i])
+            if ctx.sim.kind == 'gyrostat':
+                args = (tuple(s.effort[i + 1]), tau)
+            elif ctx.sim.kind == 'dual_spin':
+                args = (ctx.config.dual_spin.rotor_torque, tau)
+            else:
+                args = (tau,)
+            y = integrators.dop853_step(model.rhs, s.t[i], y, s.t[i + 1] - s.t[i], args,
+                                        rtol=1e-12, atol=1e-13)
         worst_att = max(worst_att, quat.angle_between(tuple(y[:4]), tuple(s.q_NB[i + 1])))
         worst_rate = max(worst_rate, float(np.max(np.abs(np.array(y[4:7]) - s.omega[i + 1]))))
         if ctx.sim.kind == 'gyrostat' and ctx.sim.n_wheels:
             n = ctx.sim.n_wheels
             worst_h = max(worst_h, float(np.max(np.abs(np.array(y[7:7 + n]) - s.h[i + 1]))))
+    ctx.s = full
     return [at_most('reference DOP853: attitude deviation (rad)', 'independent', worst_att, 1e-6,
                     'reference'),
             at_most('reference DOP853: rate deviation (rad/s)', 'independent', worst_rate, 1e-8,
