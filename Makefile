@@ -22,7 +22,7 @@ test: $(STAMP)
 
 # the same suite in reverse order (pytest-reverse): proves the tests do not depend on their order
 test-reverse: $(STAMP)
-	$(PY) -m pytest -q --reverse test
+	$(PY) -m pytest -q --reverse test examples
 
 demo: $(STAMP)
 	$(PY) -m attitude_sim.demo

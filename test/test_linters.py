@@ -16,7 +16,7 @@ import xml.etree.ElementTree as ET
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-SOURCES = [ROOT / d for d in ('attitude_sim', 'test', 'bench')] + [ROOT / 'setup.py']
+SOURCES = [ROOT / d for d in ('attitude_sim', 'test', 'bench', 'examples')] + [ROOT / 'setup.py']
 
 
 def run_linter(code):
