@@ -43,6 +43,7 @@ class Recording:
     path: str
     messages: dict = field(default_factory=dict)   # topic -> list of (log_time_ns, msg)
     types: dict = field(default_factory=dict)      # topic -> type name
+    qos: dict = field(default_factory=dict)        # topic -> offered_qos_profiles (YAML text)
     metadata: dict = field(default_factory=dict)   # MCAP metadata records
     profile: str = ''
     complete: bool = False
@@ -85,6 +86,7 @@ def read(path, topics=None):
                 elif isinstance(r, records.Channel):
                     channels[r.id] = r.topic
                     rec.types[r.topic] = schemas.get(r.schema_id, '')
+                    rec.qos[r.topic] = r.metadata.get('offered_qos_profiles', '')
                     rec.messages.setdefault(r.topic, [])
                 elif isinstance(r, records.Message):
                     topic = channels[r.channel_id]
