@@ -562,7 +562,8 @@ def test_two_commands_before_an_update_each_drive_their_own_period(harness):
     while h.node.received_commands < 2:   # no node.update() in between
         h.ex.spin_once(timeout_sec=0.01)
         assert time.monotonic() - t0 < 10.0
-    assert h.node.sim.steps == 2
+    h.node.update()
+    assert h.node.sim.steps == 2 and h.node.pending_steps == 0
     # exact: RK4 integrates the constant torque of each 0.1 s period exactly
     assert h.node.sim.y[7] == pytest.approx(0.1 * 0.1, abs=1e-15)
     assert h.node.sim.y[9] == pytest.approx(-0.05 * 0.1, abs=1e-15)
@@ -633,8 +634,9 @@ def test_lockstep_timeout_unblocks_an_fsw_on_sim_time_timers(ros, timeout):
             # after the first timeout the FSW's timer answers every sample (a few more
             # timeouts only if a load spike delays an answer past 0.3 s)
             assert h.node.lockstep_timeouts <= 3
-            assert len(fsw.sent) >= 30 - 3
             assert h.node.received_commands == len(fsw.sent)
+            # every period was advanced by exactly one answer or one timeout
+            assert h.node.received_commands + h.node.lockstep_timeouts == h.node.sim.steps
     finally:
         h.ex.remove_node(fsw)
         fsw.destroy_node()

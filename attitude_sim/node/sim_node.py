@@ -124,6 +124,7 @@ class AttitudeSimNode(Node):
         self.published = 0
         self.heartbeats = 0
         self.lockstep_timeouts = 0
+        self._repeat = False  # publishing a heartbeat repeat (not recorded)
         self.finished = False
         self.recorder = None
         self._recording_failed = None
@@ -170,7 +171,9 @@ class AttitudeSimNode(Node):
         self.received_commands += 1
         lockstep = self.config.lockstep
         if lockstep:
-            # steps asked for before this command (~/step) run with the command held before it
+            # periods still owed (a previous command, ~/step) run with the command held
+            # before this one: two commands arriving before the next update() each drive
+            # their own period
             self._run_pending_steps()
         try:
             self.sim.set_wheel_command(msg.data)
@@ -179,10 +182,7 @@ class AttitudeSimNode(Node):
             return
         self._record_command('wheel_torque_cmd', msg, False)
         if lockstep:
-            # one period per command, with this command: advanced here, so that two commands
-            # arriving before the next update() each drive their own period
             self.pending_steps += 1
-            self._run_pending_steps()
 
     def _on_body_cmd(self, msg):
         self.received_commands += 1
@@ -279,7 +279,11 @@ class AttitudeSimNode(Node):
                 # message): publish it again, same stamp, so that the loop can start; not
                 # recorded again (the bag holds each sample once)
                 self.heartbeats += 1
-                self.publish_sample(record=False)
+                self._repeat = True
+                try:
+                    self.publish_sample()
+                finally:
+                    self._repeat = False
             if timeout > 0.0 and not self.paused:
                 return max(0.0, min(0.1, self._last_sample_wall + timeout - time.monotonic()))
             return 0.1
@@ -310,14 +314,14 @@ class AttitudeSimNode(Node):
         if stop > 0.0 and self.sim.t >= stop - 1e-9 * max(1.0, stop):
             self.finished = True
 
-    def publish_sample(self, record=True):
-        """Publish (and record, unless a repeat) every state topic, and /clock, now."""
+    def publish_sample(self):
+        """Publish (and record, unless a heartbeat repeat) every state topic and /clock."""
         s = self.sim.sample()
         out = self._packer.pack(s, clock='/clock' in self._pubs)
         pubs = self._pubs
         for name, data in out.items():
             pubs[name].publish(data)
-        if record and self.recorder is not None:
+        if self.recorder is not None and not self._repeat:
             self.recorder.write_sample(out, msgs.stamp_ns(s.t))
         self.published += 1
         self._last_publish = time.monotonic()
