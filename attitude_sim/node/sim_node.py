@@ -124,7 +124,6 @@ class AttitudeSimNode(Node):
         self.published = 0
         self.heartbeats = 0
         self.lockstep_timeouts = 0
-        self._repeat = False  # publishing a heartbeat repeat (not recorded)
         self.finished = False
         self.recorder = None
         self._recording_failed = None
@@ -279,11 +278,7 @@ class AttitudeSimNode(Node):
                 # message): publish it again, same stamp, so that the loop can start; not
                 # recorded again (the bag holds each sample once)
                 self.heartbeats += 1
-                self._repeat = True
-                try:
-                    self.publish_sample()
-                finally:
-                    self._repeat = False
+                self.publish_sample(record=False)
             if timeout > 0.0 and not self.paused:
                 return max(0.0, min(0.1, self._last_sample_wall + timeout - time.monotonic()))
             return 0.1
@@ -314,14 +309,14 @@ class AttitudeSimNode(Node):
         if stop > 0.0 and self.sim.t >= stop - 1e-9 * max(1.0, stop):
             self.finished = True
 
-    def publish_sample(self):
-        """Publish (and record, unless a heartbeat repeat) every state topic and /clock."""
+    def publish_sample(self, record=True):
+        """Publish (and record, unless a repeat) every state topic, and /clock, now."""
         s = self.sim.sample()
         out = self._packer.pack(s, clock='/clock' in self._pubs)
         pubs = self._pubs
         for name, data in out.items():
             pubs[name].publish(data)
-        if self.recorder is not None and not self._repeat:
+        if record and self.recorder is not None:
             self.recorder.write_sample(out, msgs.stamp_ns(s.t))
         self.published += 1
         self._last_publish = time.monotonic()
