@@ -152,11 +152,10 @@ def test_clock_always_published_and_never_ahead_of_the_data(ros, bag_with_clock,
     assert st['lead'] <= PERIOD + 1e-9, st['lead']
     print(f'rate {rate}: {wall:.2f} s wall, /clock lead over the attitudes processed '
           f'{st["lead"]:.3f} s (keep-all), ROS time of a use_sim_time node {st["lead_ros"]:.3f} s')
+    # not asserted: the ROS time of a use_sim_time node (its TimeSource keeps only the newest
+    # /clock) runs ahead of the data backlog it has not processed yet; measured 28 s at
+    # --rate 0, 0.1 to 0.5 s at --rate 20 depending on the machine's load (README)
     if rate > 0.0:
-        # a node that keeps up: its ROS time (TimeSource keeps only the newest /clock) is at
-        # most one period ahead too; at --rate 0 a Python node falls behind the burst and its
-        # ROS time runs ahead of the backlog it is processing (README: use --rate or --lockstep)
-        assert st['lead_ros'] <= PERIOD + 1e-9, st['lead_ros']
         # paced: 30 s of recording at 20x takes 1.5 s of wall time (plus start-up, discovery)
         assert wall >= 30.0 / rate
     fsw.destroy_node()
