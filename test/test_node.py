@@ -562,7 +562,6 @@ def test_two_commands_before_an_update_each_drive_their_own_period(harness):
     while h.node.received_commands < 2:   # no node.update() in between
         h.ex.spin_once(timeout_sec=0.01)
         assert time.monotonic() - t0 < 10.0
-    h.node.update()
     assert h.node.sim.steps == 2 and h.node.pending_steps == 0
     # exact: RK4 integrates the constant torque of each 0.1 s period exactly
     assert h.node.sim.y[7] == pytest.approx(0.1 * 0.1, abs=1e-15)

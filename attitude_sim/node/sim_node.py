@@ -170,9 +170,7 @@ class AttitudeSimNode(Node):
         self.received_commands += 1
         lockstep = self.config.lockstep
         if lockstep:
-            # periods still owed (a previous command, ~/step) run with the command held
-            # before this one: two commands arriving before the next update() each drive
-            # their own period
+            # steps asked for before this command (~/step) run with the command held before it
             self._run_pending_steps()
         try:
             self.sim.set_wheel_command(msg.data)
@@ -181,7 +179,10 @@ class AttitudeSimNode(Node):
             return
         self._record_command('wheel_torque_cmd', msg, False)
         if lockstep:
+            # one period per command, with this command: advanced here, so that two commands
+            # arriving before the next update() each drive their own period
             self.pending_steps += 1
+            self._run_pending_steps()
 
     def _on_body_cmd(self, msg):
         self.received_commands += 1
