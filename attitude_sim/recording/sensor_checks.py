@@ -89,6 +89,35 @@ def friction_torques(ctx):
     return f
 
 
+def friction_integral(ctx):
+    """
+    Per publish period and wheel: the trapezoid integral of f (N m s) and its error bound.
+
+    Returns ``(F, bound)``, shape (periods, wheels): ``F = P (f_k + f_{k+1}) / 2`` from the
+    recorded speeds and ``bound = P x`` the per-period bound of :func:`friction_checks`
+    (second differences of f, the friction's own relaxation rate, rounding of h).
+    """
+    s = ctx.s
+    f = friction_torques(ctx)
+    dt = np.diff(s.t)
+    nw = f.shape[1] if f.ndim == 2 else 0
+    F = 0.5 * (f[1:] + f[:-1]) * dt[:, None]
+    bound = np.zeros_like(F)
+    j_inv = np.array(ctx.model.J_rate_inv)
+    for i, w in enumerate(ctx.model.wheels[:nw]):
+        g = np.array(w.axis)
+        slope = w.viscous_friction + (w.coulomb_friction / w.coulomb_speed
+                                      if w.coulomb_speed > 0.0 else 0.0)
+        lam = slope * (1.0 / w.spin_inertia + float(g @ j_inv @ g))
+        d2 = np.zeros_like(f[:, i])
+        if len(d2) >= 3:
+            d2[1:-1] = np.abs(f[2:, i] - 2.0 * f[1:-1, i] + f[:-2, i])
+            d2[0], d2[-1] = d2[1], d2[-2]
+        bound[:, i] = (2.0 * np.maximum(d2[1:], d2[:-1]) / 12.0
+                       + lam * dt * np.abs(np.diff(f[:, i])) / 6.0) * dt
+    return F, bound
+
+
 def checks(ctx):
     """All sensor and friction checks that apply to the recording (empty if none)."""
     c = ctx.config
