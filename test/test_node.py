@@ -425,9 +425,9 @@ def test_lvlh_initial_rate_holds_lvlh(ros):
 def test_fast_cdr_packing_equals_rclpy_messages(names):
     """Directly packed CDR decodes (rclpy) to exactly the messages of SPEC 4, exact length."""
     from attitude_sim.engine import Sample
-    from attitude_sim.node.fastcdr import StatePacker
+    from attitude_sim.cdr.fastcdr import StatePacker
     from attitude_sim.node.messages import clock_message, StateMessages
-    from attitude_sim.recording.cdr import payload_length
+    from attitude_sim.cdr.exact import payload_length
     from rclpy.serialization import deserialize_message
     n = len(names)
     s = Sample(t=12.3456789, q_NB=(0.1, 0.2, 0.3, 0.9), q_AB=(0.01, -0.02, 0.03, 0.99),

@@ -268,9 +268,9 @@ def test_recorded_payloads_have_zero_padding():
     and serialized by rclpy, against fastcdr's StatePacker encoding of the same values.
     """
     from attitude_sim.engine import Sample
-    from attitude_sim.node.fastcdr import StatePacker
+    from attitude_sim.cdr.fastcdr import StatePacker
     from attitude_sim.node.messages import StateMessages
-    from attitude_sim.recording import cdr
+    from attitude_sim.cdr import exact as cdr
     from rclpy.serialization import serialize_message
     names = ['wx', 'wheel_yy', 'z']
     s = Sample(t=12.3, q_NB=(0.0, 0.0, 0.0, 1.0), q_AB=(0.0, 0.0, 0.0, 1.0),

@@ -17,13 +17,14 @@ import textwrap
 import time
 
 from attitude_sim import config as cfg
+from attitude_sim.cdr import exact as cdr
+from attitude_sim.cdr.fastcdr import StatePacker
 from attitude_sim.engine import CommandRejected, Simulator
 from attitude_sim.node import messages as msgs
 from attitude_sim.node import sensor_messages
-from attitude_sim.node.fastcdr import StatePacker
 from attitude_sim.orbit.circular import MU_EARTH, R_EARTH
 from attitude_sim.recording import bag as bagmod
-from attitude_sim.recording import cdr, msgdefs
+from attitude_sim.recording import msgdefs
 from attitude_sim.recording.writer_process import AsyncRecorder
 from geometry_msgs.msg import Vector3Stamped
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType

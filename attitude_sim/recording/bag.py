@@ -130,7 +130,7 @@ class BagRecorder:
 
     def write(self, topic, msg, t_ns, qos=None):
         """Serialize and append one ROS message (rclpy needed only here)."""
-        from attitude_sim.recording import cdr
+        from attitude_sim.cdr import exact as cdr
         from rclpy.serialization import serialize_message
         cid = self.channel(topic, msgdefs.type_name(type(msg)), qos)
         self.write_raw(cid, t_ns, cdr.exact(serialize_message(msg), msg))
