@@ -24,7 +24,7 @@ import time
 
 from attitude_sim import config as cfg
 from attitude_sim import testing
-from attitude_sim.recording import checker
+from attitude_sim.check import checker
 
 DEFAULT_SCENARIO = 'leo_slew'
 

@@ -200,7 +200,7 @@ class CheckResult:
         raise KeyError(name_part)
 
     def __str__(self):
-        from attitude_sim.recording.checker import format_table
+        from attitude_sim.check.checker import format_table
         return '\n'.join(self.notes + [format_table(self.checks)])
 
     __repr__ = __str__
@@ -601,7 +601,7 @@ class Simulation:
         ``result.passed`` is True only if every check passes; ``str(result)`` is the table.
         ``reference``: the DOP853 re-integration (None: for commanded sessions, the default).
         """
-        from attitude_sim.recording import checker
+        from attitude_sim.check import checker
         self._require_open()
         self.finish()
         ctx, checks = checker.check_recording(self.record_path, reference=reference)

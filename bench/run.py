@@ -25,8 +25,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / 'bench'))
 
+from attitude_sim.check import reader  # noqa: E402
 from attitude_sim.dynamics import integrators  # noqa: E402
-from attitude_sim.recording import reader  # noqa: E402
 import bench_core  # noqa: E402
 import numpy as np  # noqa: E402
 

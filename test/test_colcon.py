@@ -16,7 +16,7 @@ import shutil
 import subprocess
 import sys
 
-from attitude_sim.recording import reader
+from attitude_sim.check import reader
 import pytest
 
 pytestmark = pytest.mark.ros

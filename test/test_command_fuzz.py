@@ -14,9 +14,9 @@ import random
 import time
 
 from attitude_sim import config as cfg
+from attitude_sim.check import reader
 from attitude_sim.engine import CommandRejected, MAX_ROTATION_PER_STEP, Simulator
 from attitude_sim.node.sim_node import AttitudeSimNode
-from attitude_sim.recording import reader
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import Vector3Stamped
 import numpy as np

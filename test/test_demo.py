@@ -5,7 +5,7 @@
 import subprocess
 import sys
 
-from attitude_sim.recording import reader
+from attitude_sim.check import reader
 import pytest
 
 pytestmark = pytest.mark.ros

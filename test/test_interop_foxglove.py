@@ -19,8 +19,8 @@ import subprocess
 import sys
 import time
 
+from attitude_sim.check import reader
 from attitude_sim.recording import msgdefs
-from attitude_sim.recording import reader
 from geometry_msgs.msg import Vector3Stamped
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory

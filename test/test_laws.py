@@ -12,9 +12,9 @@ import math
 import subprocess
 import sys
 
+from attitude_sim.check import checker, reader
 from attitude_sim.node.sim_node import AttitudeSimNode
 from attitude_sim.recording import bag as bagmod
-from attitude_sim.recording import checker, reader
 from geometry_msgs.msg import Vector3Stamped
 import pytest
 import rclpy
@@ -136,7 +136,7 @@ def test_internal_torques_keep_h_constant(internal_bag):
 def test_unknown_scenario_is_universal_and_laws_in_one_line(gg_bag, tmp_path):
     """A scenario name without book checks: one line says so, exit 0, no FAIL."""
     out = _rewrite(gg_bag, tmp_path / 'named', params={'scenario': 'my_mission_case'})
-    p = subprocess.run([sys.executable, '-m', 'attitude_sim.recording.checker', str(out)],
+    p = subprocess.run([sys.executable, '-m', 'attitude_sim.check.checker', str(out)],
                        capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stdout + p.stderr
     lines = [ln for ln in p.stdout.splitlines() if 'has no book checks' in ln]

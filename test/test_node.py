@@ -572,7 +572,7 @@ def test_lockstep_heartbeat_is_published_but_not_recorded(ros, tmp_path, monkeyp
     """A controller joining late: the t = 0 sample is republished, yet recorded only once."""
     import time
     from attitude_sim.node import sim_node
-    from attitude_sim.recording import reader
+    from attitude_sim.check import reader
     monkeypatch.setattr(sim_node, 'LOCKSTEP_HEARTBEAT', 0.05)
     h = Harness(**{'record.path': str(tmp_path / 'late')})
     try:

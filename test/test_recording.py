@@ -13,9 +13,9 @@ import subprocess
 import sys
 import time
 
+from attitude_sim.check import reader
 from attitude_sim.node.sim_node import AttitudeSimNode
 from attitude_sim.recording import bag as bagmod
-from attitude_sim.recording import reader
 from attitude_sim.recording.writer_process import AsyncRecorder
 from mcap.reader import make_reader
 from mcap.records import Chunk, Message, MessageIndex
@@ -57,7 +57,7 @@ def run_node(params_file, out, *params, timeout=300):
 
 def run_check(path, *extra):
     """Run attitude_sim_check; return (exit code, stdout)."""
-    p = subprocess.run([sys.executable, '-m', 'attitude_sim.recording.checker', str(path),
+    p = subprocess.run([sys.executable, '-m', 'attitude_sim.check.checker', str(path),
                         *extra], capture_output=True, text=True, timeout=300)
     return p.returncode, p.stdout + p.stderr
 

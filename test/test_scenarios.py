@@ -7,7 +7,7 @@ import pathlib
 import subprocess
 import sys
 
-from attitude_sim.recording.checker import SCENARIOS as CHECKS
+from attitude_sim.check.checker import SCENARIOS as CHECKS
 import pytest
 import yaml
 
@@ -55,7 +55,7 @@ def test_scenario_passes_the_checker(name, tmp_path):
                         f'record.path:={out}'], capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr[-2000:]
     res = tmp_path / 'result.json'
-    c = subprocess.run([sys.executable, '-m', 'attitude_sim.recording.checker', str(out),
+    c = subprocess.run([sys.executable, '-m', 'attitude_sim.check.checker', str(out),
                         '--json', str(res)], capture_output=True, text=True, timeout=600)
     assert c.returncode == 0, c.stdout + c.stderr
     result = json.loads(res.read_text())

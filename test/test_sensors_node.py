@@ -10,9 +10,9 @@ import subprocess
 import sys
 import time
 
+from attitude_sim.check import checker, reader
 from attitude_sim.kinematics import quaternion as quat
 from attitude_sim.node.sim_node import AttitudeSimNode
-from attitude_sim.recording import checker, reader
 from geometry_msgs.msg import QuaternionStamped
 import pytest
 import rclpy

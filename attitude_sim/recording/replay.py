@@ -13,8 +13,8 @@ import argparse
 import sys
 import time
 
+from attitude_sim.check import reader
 from attitude_sim.node.messages import clock_message
-from attitude_sim.recording import reader
 import rclpy
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException

@@ -34,7 +34,7 @@ SPEED_TOPIC = 'sensors/wheel_speed'
 
 
 def _check(name, eq, expected, measured, error, tol, ok):
-    from attitude_sim.recording.checker import Check
+    from attitude_sim.check.checker import Check
     return Check(name, eq, expected, measured, float(error), float(tol), bool(ok), 'sensors')
 
 

@@ -217,7 +217,7 @@ def plot_closed_loop(ctx, out_dir):
     """Commanded session: attitude error from LVLH, commanded vs applied torque, wheel momenta."""
     plt = _plt()
     from attitude_sim.kinematics import quaternion as quat
-    from attitude_sim.recording import laws
+    from attitude_sim.check import laws
     s = getattr(ctx, 'law_series', ctx.s)   # the inputs cover the samples up to a reset
     inputs = getattr(ctx, 'inputs', None) or laws.Inputs(ctx)
     rows = 3 if s.h.size else 1
@@ -252,7 +252,7 @@ def plot_closed_loop(ctx, out_dir):
 def plot_allan(ctx, out_dir):
     """Gyro Allan deviation of (measured - ideal) per axis, the IEEE 952 line and chi2 band."""
     from attitude_sim.dynamics import sensors
-    from attitude_sim.recording import sensor_checks
+    from attitude_sim.check import sensor_checks
     g = ctx.config.sensors.gyro
     _, e, _ = sensor_checks.gyro_errors(ctx, g)
     rows = sensor_checks.allan_table(e, g)
@@ -298,7 +298,7 @@ def write(out_dir, ctx, checks):
         plots.append(plot_stability(ctx, out_dir))
     if scen.startswith('fuel_slug'):
         plots.append(plot_fuel_slug(ctx, out_dir))
-    from attitude_sim.recording import laws
+    from attitude_sim.check import laws
     if laws.commanded(ctx.rec):
         plots.append(plot_closed_loop(ctx, out_dir))
     sc = ctx.config.sensors

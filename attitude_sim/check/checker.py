@@ -19,13 +19,13 @@ import sys
 
 from attitude_sim import analysis
 from attitude_sim import config as cfg
+from attitude_sim.check import laws, reader, sensor_checks
 from attitude_sim.dynamics import closed_forms as cf
 from attitude_sim.dynamics import inertia as inertia_mod
 from attitude_sim.dynamics import invariants
 from attitude_sim.engine import Simulator
 from attitude_sim.kinematics import euler
 from attitude_sim.kinematics import quaternion as quat
-from attitude_sim.recording import laws, reader, sensor_checks
 import numpy as np
 
 
@@ -592,7 +592,7 @@ def main(argv=None):
             json.dump({'path': args.path, 'scenario': rec.scenario, 'complete': rec.complete,
                        'passed': passed, 'checks': [asdict(c) for c in checks]}, f, indent=2)
     if args.report:
-        from attitude_sim.recording import report
+        from attitude_sim.check import report
         where = report.write(args.report, ctx, checks)
         print(f'report: {where}')
     return 0 if passed else 1

@@ -352,7 +352,7 @@ def momentum_state_N(ctx):
 
 def momentum_balance(ctx, inputs):
     """Angular momentum balance and (gyrostat) published H_N = H from the recorded state."""
-    from attitude_sim.recording.checker import at_most, Check
+    from attitude_sim.check.checker import at_most, Check
     s = ctx.s
     b = ctx.batch
     H, from_state = momentum_state_N(ctx)
@@ -395,7 +395,7 @@ def momentum_balance(ctx, inputs):
 
 def work_energy(ctx, inputs):
     """Check work-energy with motor power (gyrostats: slug and rotor states are not recorded)."""
-    from attitude_sim.recording.checker import Check, holds
+    from attitude_sim.check.checker import Check, holds
     s = ctx.s
     if ctx.sim.kind != 'gyrostat':
         return [holds('work-energy', 'T = int P dt', 'gyrostat only',
@@ -456,7 +456,7 @@ def work_energy(ctx, inputs):
 
 def applied_torque(ctx, inputs):
     """Check applied = last valid command through the limits; dh/dt = u; no limit exceeded."""
-    from attitude_sim.recording.checker import at_most, holds
+    from attitude_sim.check.checker import at_most, holds
     s, c = ctx.s, ctx.config
     if not inputs.nw or len(s.t) < 2:
         return []
