@@ -13,6 +13,7 @@ import subprocess
 import sys
 
 from attitude_sim.check import checker, reader
+from attitude_sim.node.messages import rclpy_decoder
 from attitude_sim.node.sim_node import AttitudeSimNode
 from attitude_sim.recording import bag as bagmod
 from geometry_msgs.msg import Vector3Stamped
@@ -147,7 +148,7 @@ def test_unknown_scenario_is_universal_and_laws_in_one_line(gg_bag, tmp_path):
 
 def _rewrite(src, dst, transform=None, params=None):
     """Copy a recording, transforming messages (topic, i, t, msg) -> (t, msg) or parameters."""
-    rec = reader.read(str(src))
+    rec = reader.read(str(src), decoder=rclpy_decoder)  # written back by BagRecorder.write
     meta = dict(rec.metadata.get('attitude_sim', {}))
     if params:
         p = json.loads(meta['parameters'])

@@ -14,6 +14,7 @@ import sys
 import time
 
 from attitude_sim.check import reader
+from attitude_sim.node.messages import rclpy_decoder
 from attitude_sim.node.sim_node import AttitudeSimNode
 from attitude_sim.recording import bag as bagmod
 from attitude_sim.recording.writer_process import AsyncRecorder
@@ -150,6 +151,52 @@ def test_checker_passes_and_writes_report_and_json(principal_bag, tmp_path):
     assert (tmp_path / 'rep' / 'states.png').stat().st_size > 1000
     res = json.loads((tmp_path / 'r.json').read_text())
     assert res['passed'] and res['scenario'] == 'principal_axes'
+
+
+# A child interpreter in which no ROS Python package can be imported: rclpy, the rosidl and rcl
+# layers and every message/service package are refused by a finder put first on sys.meta_path.
+_NO_ROS = """
+import importlib.abc, runpy, sys
+ROS = ('rclpy', 'rpyutils', 'rosidl', 'rcl_', 'rmw', 'ament_index', 'builtin_interfaces')
+
+
+def ros(name):
+    top = name.split('.')[0]
+    return top.startswith(ROS) or top.endswith(('_msgs', '_srvs', '_interfaces'))
+
+
+class NoRos(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path=None, target=None):
+        if ros(name):
+            raise ImportError(f'{name}: no ROS on this machine (test shim)')
+        return None
+
+
+sys.meta_path.insert(0, NoRos())
+try:
+    import rclpy  # noqa: F401
+except ImportError:
+    pass
+else:
+    sys.exit('the shim did not block rclpy')
+sys.argv = ['attitude_sim_check'] + sys.argv[1:]
+try:
+    runpy.run_module('attitude_sim.check.checker', run_name='__main__')
+finally:
+    loaded = sorted(m for m in sys.modules if ros(m))
+    print('ROS modules loaded:', loaded)
+"""
+
+
+def test_checker_runs_without_ros(principal_bag, tmp_path):
+    """attitude_sim_check (reader, checks, report) works where rclpy and messages are absent."""
+    p = subprocess.run([sys.executable, '-c', _NO_ROS, str(principal_bag), '--report',
+                        str(tmp_path / 'rep'), '--reference'],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert 'principal moment J1' in p.stdout and 'FAIL' not in p.stdout
+    assert 'ROS modules loaded: []' in p.stdout
+    assert (tmp_path / 'rep' / 'report.md').is_file()
 
 
 def test_published_equals_recorded_in_process(tmp_path):
@@ -318,7 +365,7 @@ def test_checker_reads_a_truncated_file(tmp_path):
 
 def _rewrite(src, dst, transform=None, params=None, drop=None):
     """Copy a recording, transforming messages (topic, t, msg) -> (t, msg) or parameters."""
-    rec = reader.read(str(src))
+    rec = reader.read(str(src), decoder=rclpy_decoder)  # written back by BagRecorder.write
     meta = dict(rec.metadata.get('attitude_sim', {}))
     if params:
         p = json.loads(meta['parameters'])
@@ -402,7 +449,7 @@ def test_replay_delivers_identical_messages_in_order(ros_init, principal_bag):
     node = rclpy.create_node('replay_listener')
     topics = ['/attitude', '/body_rate', '/imu']
     got = {t: [] for t in topics}
-    rec = reader.read(str(principal_bag))
+    rec = reader.read(str(principal_bag), decoder=rclpy_decoder)
     for t in topics:
         node.create_subscription(type(rec.messages[t][0][1]), t, got[t].append,
                                  QoSProfile(depth=1000))

@@ -4,26 +4,48 @@
 Read an attitude_sim recording (bag directory or bare ``.mcap``), finished or not.
 
 The MCAP is streamed record by record, so a file cut short by a crash is read up to its last
-complete chunk; ``Recording.complete`` tells whether the footer was reached. Messages are
-decoded with rclpy from the schema names.
+complete chunk; ``Recording.complete`` tells whether the footer was reached.
+
+Messages are decoded without ROS: by ``mcap_ros2``'s pure-Python CDR decoder, driven by the
+``ros2msg`` schema text stored in the recording (so the checker runs on a machine without
+rclpy). The decoded objects have the fields of the ROS messages as attributes
+(``m.header.stamp.sec``, ``m.vector.x``; sequences and arrays as lists). ``read(path,
+decoder=...)`` takes another decoder factory: :data:`RAW` keeps the CDR bytes,
+:func:`attitude_sim.node.messages.rclpy_decoder` (node layer) gives rclpy message objects.
 """
 
 from dataclasses import dataclass, field
 import glob
-import importlib
 import json
 import os
 
 from mcap import records
 from mcap.exceptions import McapError
 from mcap.stream_reader import StreamReader
+from mcap_ros2.decoder import DecoderFactory
 import numpy as np
-from rclpy.serialization import deserialize_message
 
 
-def _msg_class(type_name):
-    pkg, kind, name = type_name.split('/')
-    return getattr(importlib.import_module(f'{pkg}.{kind}'), name)
+def python_decoder():
+    """
+    Return the default decoder factory: ``schema -> (bytes -> message)``, no ROS needed.
+
+    ``mcap_ros2``'s decoder, parsing the recorded ``ros2msg`` definition (a ``Schema`` record
+    with ``name``, ``encoding``, ``data``).
+    """
+    factory = DecoderFactory()
+
+    def decoder_for(schema):
+        dec = factory.decoder_for('cdr', schema)
+        if dec is None:
+            raise ValueError(f'schema {schema.name!r} ({schema.encoding}) cannot be decoded')
+        return dec
+    return decoder_for
+
+
+def RAW(schema):  # noqa: N802 (a constant-like decoder factory)
+    """Decoder factory keeping the serialized CDR bytes (``bytes -> bytes``)."""
+    return bytes
 
 
 def mcap_path(path):
@@ -73,20 +95,27 @@ class Recording:
         return sum(len(v) for v in self.messages.values())
 
 
-def read(path, topics=None):
-    """Read a recording; unreadable tails (a crash) are tolerated and reported in ``error``."""
+def read(path, topics=None, decoder=None):
+    """
+    Read a recording; unreadable tails (a crash) are tolerated and reported in ``error``.
+
+    ``topics``: only these topic names. ``decoder``: a factory ``schema -> (bytes -> message)``
+    (default :func:`python_decoder`, no ROS).
+    """
+    decoder = decoder or python_decoder()
     rec = Recording(path=path)
-    schemas, channels = {}, {}
+    schemas, channels, channel_schema = {}, {}, {}
     with open(mcap_path(path), 'rb') as f:
         try:
             for r in StreamReader(f, skip_magic=False).records:
                 if isinstance(r, records.Header):
                     rec.profile = r.profile
                 elif isinstance(r, records.Schema):
-                    schemas[r.id] = r.name
+                    schemas[r.id] = r
                 elif isinstance(r, records.Channel):
                     channels[r.id] = r.topic
-                    rec.types[r.topic] = schemas.get(r.schema_id, '')
+                    channel_schema[r.topic] = schemas.get(r.schema_id)
+                    rec.types[r.topic] = getattr(channel_schema[r.topic], 'name', '')
                     rec.messages.setdefault(r.topic, [])
                 elif isinstance(r, records.Message):
                     topic = channels[r.channel_id]
@@ -98,9 +127,15 @@ def read(path, topics=None):
                     rec.complete = True
         except (McapError, EOFError, ValueError, KeyError, OSError) as e:
             rec.error = f'{type(e).__name__}: {e}'
+    decoders = {}
     for topic, raw in rec.messages.items():
-        cls = _msg_class(rec.types[topic])
-        rec.messages[topic] = [(t, deserialize_message(d, cls)) for t, d in raw]
+        if not raw:
+            continue
+        schema = channel_schema[topic]
+        dec = decoders.get(schema.id)
+        if dec is None:
+            dec = decoders[schema.id] = decoder(schema)
+        rec.messages[topic] = [(t, dec(d)) for t, d in raw]
     return rec
 
 

@@ -2,9 +2,12 @@
 # SPDX-License-Identifier: Apache-2.0
 """Conversions between engine samples and ROS messages (the only place that builds them)."""
 
+import importlib
+
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
+from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
@@ -175,3 +178,20 @@ def wheel_set_message(wheels, node_name):
 OK = DiagnosticStatus.OK
 WARN = DiagnosticStatus.WARN
 ERROR = DiagnosticStatus.ERROR
+
+
+def message_class(type_name):
+    """The rclpy message class of a ROS type name ``pkg/msg/Name``."""
+    pkg, kind, name = type_name.split('/')
+    return getattr(importlib.import_module(f'{pkg}.{kind}'), name)
+
+
+def rclpy_decoder(schema):
+    """
+    Decoder factory for :func:`attitude_sim.check.reader.read` giving rclpy message objects.
+
+    ``schema``: the recorded MCAP ``Schema`` (its ``name`` is ``pkg/msg/Name``). For replay
+    and for tests that write decoded messages back; the checker uses the ROS-free default.
+    """
+    cls = message_class(schema.name)
+    return lambda data: deserialize_message(data, cls)

@@ -14,7 +14,7 @@ import sys
 import time
 
 from attitude_sim.check import reader
-from attitude_sim.node.messages import clock_message
+from attitude_sim.node.messages import clock_message, rclpy_decoder
 import rclpy
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
@@ -85,7 +85,7 @@ def main(argv=None):
         print('attitude_sim_replay: --rate must be >= 0', file=sys.stderr)
         return 2
     try:
-        rec = reader.read(args.path)
+        rec = reader.read(args.path, decoder=rclpy_decoder)
     except OSError as e:
         print(f'attitude_sim_replay: {e}', file=sys.stderr)
         return 2
