@@ -44,7 +44,7 @@ def python_decoder():
 
 
 def RAW(schema):  # noqa: N802 (a constant-like decoder factory)
-    """Decoder factory keeping the serialized CDR bytes (``bytes -> bytes``)."""
+    """Return ``bytes``: the decoder factory that keeps the serialized CDR (no decoding)."""
     return bytes
 
 

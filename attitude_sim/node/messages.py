@@ -181,14 +181,14 @@ ERROR = DiagnosticStatus.ERROR
 
 
 def message_class(type_name):
-    """The rclpy message class of a ROS type name ``pkg/msg/Name``."""
+    """Return the rclpy message class of a ROS type name ``pkg/msg/Name``."""
     pkg, kind, name = type_name.split('/')
     return getattr(importlib.import_module(f'{pkg}.{kind}'), name)
 
 
 def rclpy_decoder(schema):
     """
-    Decoder factory for :func:`attitude_sim.check.reader.read` giving rclpy message objects.
+    Return a decoder (CDR bytes to rclpy message) for :func:`attitude_sim.check.reader.read`.
 
     ``schema``: the recorded MCAP ``Schema`` (its ``name`` is ``pkg/msg/Name``). For replay
     and for tests that write decoded messages back; the checker uses the ROS-free default.
