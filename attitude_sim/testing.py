@@ -36,6 +36,7 @@ import sys
 import tempfile
 import time
 
+from attitude_sim.contract import stamp_of
 import numpy as np
 
 DOMAINS_ENV = 'ATTITUDE_SIM_DOMAINS'
@@ -401,8 +402,7 @@ class Simulation:
         pub = self._command_publisher('_body_pub', Vector3Stamped, 'body_torque_cmd')
         before = self.node.received_commands
         m = Vector3Stamped()
-        m.header.stamp.sec = int(self.t)
-        m.header.stamp.nanosec = int(round((self.t - int(self.t)) * 1e9)) % 1000000000
+        m.header.stamp.sec, m.header.stamp.nanosec = stamp_of(self.t)
         m.vector.x, m.vector.y, m.vector.z = (float(x) for x in torque)
         pub.publish(m)
         self._wait(lambda: self.node.received_commands > before, timeout,

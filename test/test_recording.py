@@ -15,7 +15,7 @@ import time
 
 from attitude_sim.check import reader
 from attitude_sim.node.messages import rclpy_decoder
-from attitude_sim.node.sim_node import AttitudeSimNode
+from attitude_sim.node.sim_node import AttitudeSimNode, COMMAND_QOS, LATCHED_QOS, STATE_QOS
 from attitude_sim.recording import bag as bagmod
 from attitude_sim.recording.writer_process import AsyncRecorder
 from mcap.reader import make_reader
@@ -24,9 +24,10 @@ from mcap.stream_reader import StreamReader
 from mcap_ros2.decoder import DecoderFactory
 import pytest
 import rclpy
+from rclpy.duration import Duration
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
-from rclpy.qos import QoSProfile
+from rclpy.qos import HistoryPolicy, LivelinessPolicy, QoSProfile
 from rosbags.highlevel import AnyReader
 from std_msgs.msg import Float64MultiArray
 import yaml
@@ -35,6 +36,7 @@ pytestmark = pytest.mark.ros
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / 'config' / 'scenarios'
+INFINITE = {'sec': 9223372036, 'nsec': 854775807}  # rosbag2's infinite duration
 
 
 @pytest.fixture
@@ -229,6 +231,30 @@ def test_published_equals_recorded_in_process(tmp_path):
     qos = {t['topic_metadata']['name']: t['topic_metadata']['offered_qos_profiles']
            for t in meta['topics_with_message_count']}
     assert 'transient_local' in str(qos['/orbit']) and 'volatile' in str(qos['/attitude'])
+    # each recorded entry is the node's QoS object of that topic (the MCAP channel says the same)
+    assert qos['/attitude'] == [bagmod.offered_qos(STATE_QOS)]
+    assert qos['/orbit'] == [bagmod.offered_qos(LATCHED_QOS)]
+    assert qos['/wheel_torque_cmd'] == [bagmod.offered_qos(COMMAND_QOS)]
+    with open(reader.mcap_path(str(out)), 'rb') as f:
+        channels = make_reader(f).get_summary().channels.values()
+        by_topic = {c.topic: yaml.safe_load(c.metadata['offered_qos_profiles']) for c in channels}
+    assert all(by_topic[t] == qos[t] for t in qos)
+
+
+def test_offered_qos_follows_the_profile_objects():
+    """rosbag2's offered-QoS dict read off an rclpy QoSProfile, policy by policy."""
+    assert bagmod.offered_qos(STATE_QOS) == {
+        'history': 'keep_last', 'depth': 10, 'reliability': 'reliable', 'durability': 'volatile',
+        'deadline': INFINITE, 'lifespan': INFINITE, 'liveliness': 'automatic',
+        'liveliness_lease_duration': INFINITE, 'avoid_ros_namespace_conventions': False}
+    assert bagmod.offered_qos(COMMAND_QOS)['reliability'] == 'best_effort'
+    latched = bagmod.offered_qos(LATCHED_QOS)
+    assert (latched['durability'], latched['depth']) == ('transient_local', 1)
+    other = QoSProfile(history=HistoryPolicy.KEEP_ALL, depth=3, deadline=Duration(seconds=1.5),
+                       liveliness=LivelinessPolicy.MANUAL_BY_TOPIC)
+    d = bagmod.offered_qos(other)
+    assert d['history'] == 'keep_all' and d['liveliness'] == 'manual_by_topic'
+    assert d['deadline'] == {'sec': 1, 'nsec': 500_000_000} and d['lifespan'] == INFINITE
 
 
 def test_commands_recorded_as_received_rejected_on_their_own_topic(tmp_path):

@@ -14,6 +14,8 @@ check every topic against rclpy's own encoding of the same message.
 
 import struct
 
+from attitude_sim.contract import FRAMES, stamp_of
+
 ENCAPSULATION = b'\x00\x01\x00\x00'
 
 
@@ -99,11 +101,12 @@ class StatePacker:
     def __init__(self, wheel_names):
         n = len(wheel_names)
         self.n = n
-        self.attitude = _stamped('lvlh', 4)
-        self.attitude_inertial = _stamped('eci', 4)
-        self.rpy = _stamped('lvlh', 3)
-        self.body_rate = _stamped('body', 3)
-        self.angular_momentum = _stamped('eci', 3)
+        self.attitude = _stamped(FRAMES['attitude'], 4)
+        self.attitude_inertial = _stamped(FRAMES['attitude_inertial'], 4)
+        self.rpy = _stamped(FRAMES['attitude_rpy'], 3)
+        self.body_rate = _stamped(FRAMES['body_rate'], 3)
+        assert FRAMES['body_rate_lvlh'] == FRAMES['body_rate']  # one packer for both
+        self.angular_momentum = _stamped(FRAMES['angular_momentum'], 3)
         b = _Builder()
         b.u32(1)                       # layout.dim: one dimension
         b.string('wheels')
@@ -113,7 +116,7 @@ class StatePacker:
         b.double_seq(n)
         self.wheel_momentum = b.build()
         b = _Builder()
-        b.header('body')
+        b.header(FRAMES['wheel_state'])
         b.u32(n)
         for name in wheel_names:
             b.string(name)
@@ -121,7 +124,7 @@ class StatePacker:
             b.double_seq(n)
         self.wheel_state = b.build()
         b = _Builder()
-        b.header('body')
+        b.header(FRAMES['imu'])
         b.var('d', 8, 4)               # orientation
         b.doubles_const([0.0] * 9)     # orientation_covariance: exact
         b.var('d', 8, 3)               # angular_velocity
@@ -136,8 +139,7 @@ class StatePacker:
 
     def pack(self, s, clock=False):
         """Return ``{topic: bytes}`` for the Sample ``s`` (SPEC section 4 contents)."""
-        ns = int(round(s.t * 1e9))
-        sec, nsec = ns // 1_000_000_000, ns % 1_000_000_000
+        sec, nsec = stamp_of(s.t)
         out = {
             'attitude': self.attitude((sec, nsec) + tuple(s.q_AB)),
             'attitude_inertial': self.attitude_inertial((sec, nsec) + tuple(s.q_NB)),

@@ -28,6 +28,7 @@ defects, estimated per interval by Richardson (re-integrating each interval at d
 import dataclasses
 import math
 
+from attitude_sim import contract
 from attitude_sim.dynamics import torques
 import numpy as np
 
@@ -56,7 +57,7 @@ class Inputs:
         self.k = 1 if c.method == 'dop853' else c.steps_per_publish
         self.step_dt = c.dt * c.steps_per_publish / self.k
         self.dt = np.diff(s.t)
-        t_ns = np.round(s.t * 1e9).astype(np.int64)
+        t_ns = np.array([contract.time_ns(t) for t in s.t], dtype=np.int64)
         body_mean, _, self.cmd_body, self.frac_body = self._schedule(
             ctx.rec.topic('body_torque_cmd'), t_ns, s.t, 3,
             lambda m: (m.vector.x, m.vector.y, m.vector.z), c)
@@ -509,7 +510,7 @@ def first_reset(rec):
             v = (m.quaternion.x, m.quaternion.y, m.quaternion.z, m.quaternion.w) \
                 if hasattr(m, 'quaternion') else (m.vector.x, m.vector.y, m.vector.z)
             if prev is not None and prev[0] == stamp and prev[1] != v:
-                return stamp[0] + 1e-9 * stamp[1]
+                return contract.stamp_s(*stamp)
             prev = (stamp, v)
     return None
 

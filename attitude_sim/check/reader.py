@@ -19,6 +19,7 @@ import glob
 import json
 import os
 
+from attitude_sim import contract
 from mcap import records
 from mcap.exceptions import McapError
 from mcap.stream_reader import StreamReader
@@ -141,7 +142,7 @@ def read(path, topics=None, decoder=None):
 
 def stamp_s(header):
     """Header stamp in seconds."""
-    return header.stamp.sec + 1e-9 * header.stamp.nanosec
+    return contract.stamp_s(header.stamp.sec, header.stamp.nanosec)
 
 
 @dataclass

@@ -21,6 +21,7 @@ Every bound is two-sided with false-alarm probability :data:`ALPHA` per check ro
 
 import math
 
+from attitude_sim import contract
 from attitude_sim.dynamics import sensors
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
@@ -44,7 +45,7 @@ def _chi2(df):
 
 
 def _stamp_ns(m):
-    return m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
+    return contract.stamp_ns(m.header.stamp.sec, m.header.stamp.nanosec)
 
 
 def measured(rec, topic):
@@ -59,7 +60,7 @@ def measured(rec, topic):
 
 
 def _truth_index(ctx):
-    return {int(round(t * 1e9)): i for i, t in enumerate(ctx.s.t)}
+    return {contract.time_ns(t): i for i, t in enumerate(ctx.s.t)}
 
 
 def has_friction(config):

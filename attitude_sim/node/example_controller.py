@@ -28,6 +28,7 @@ import math
 import sys
 import time
 
+from attitude_sim.contract import stamp_s
 from attitude_sim.kinematics import quaternion as quat
 from attitude_sim.orbit.circular import CircularOrbit
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
@@ -141,7 +142,7 @@ class ExampleController(Node):
         if self._q_NB is None:
             return
         stamp = (msg.header.stamp.sec, msg.header.stamp.nanosec)
-        t = stamp[0] + 1e-9 * stamp[1]
+        t = stamp_s(*stamp)
         w = np.array((msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z))
         if self._speeds is not None:
             self.h = self.js * (self._speeds + self.G.T @ w)

@@ -1,9 +1,18 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
-"""Conversions between engine samples and ROS messages (the only place that builds them)."""
+"""
+Conversions between engine samples and rclpy ROS messages.
+
+The state messages as rclpy objects (:class:`StateMessages`; the node itself publishes the
+bytes of :mod:`attitude_sim.cdr.fastcdr`, tests compare the two), ``/clock``, ``diagnostics``
+and the latched ``orbit`` and ``wheel_set``. The sensor topics are built in
+:mod:`.sensor_messages`. Frame ids and time conversion come from :mod:`attitude_sim.contract`.
+"""
 
 import importlib
 
+from attitude_sim.contract import FRAMES, stamp_of
+from attitude_sim.contract import time_ns as stamp_ns  # noqa: F401 (the node calls it so)
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
@@ -41,13 +50,8 @@ LVLH_DEFINITION = (
 
 def stamp(t):
     """builtin_interfaces/Time of simulated time t (s, >= 0)."""
-    ns = int(round(t * 1e9))
-    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
-
-
-def stamp_ns(t):
-    """Return simulated time as integer ns (the recording's log and publish time)."""
-    return int(round(t * 1e9))
+    sec, nanosec = stamp_of(t)
+    return Time(sec=sec, nanosec=nanosec)
 
 
 def _quat(msg_q, q):
@@ -66,9 +70,8 @@ class StateMessages:
     the per-sample cost of building messages in Python.
     """
 
-    FRAMES = {'attitude': 'lvlh', 'attitude_inertial': 'eci', 'attitude_rpy': 'lvlh',
-              'body_rate': 'body', 'body_rate_lvlh': 'body', 'wheel_state': 'body',
-              'angular_momentum': 'eci', 'imu': 'body'}
+    # the stamped state topics (all but wheel_momentum) and their frame ids
+    FRAMES = {name: FRAMES[name] for name in STATE_TOPICS if name in FRAMES}
 
     def __init__(self, wheel_names):
         self.msgs = {name: cls() for name, cls in STATE_TOPICS.items()}
@@ -144,7 +147,7 @@ def orbit_message(orbit, node_name, r_earth, mu):
     status.values = [KeyValue(key=k, value=_number(v)) for k, v in values]
     arr = DiagnosticArray(status=[status])
     arr.header.stamp = stamp(0.0)
-    arr.header.frame_id = 'eci'
+    arr.header.frame_id = FRAMES['orbit']
     return arr
 
 
@@ -161,7 +164,7 @@ def wheel_set_message(wheels, node_name):
     """
     arr = DiagnosticArray()
     arr.header.stamp = stamp(0.0)
-    arr.header.frame_id = 'body'
+    arr.header.frame_id = FRAMES['wheel_set']
     n = len(wheels)
     for i, w in enumerate(wheels):
         status = DiagnosticStatus(level=DiagnosticStatus.OK, name=w.name,

@@ -7,6 +7,7 @@ Messages of the measured sensor topics, from the engine's sensor readings.
 :meth:`attitude_sim.engine.Simulator.read_sensors`.
 """
 
+from attitude_sim.contract import FRAMES
 from attitude_sim.node.messages import stamp
 from geometry_msgs.msg import QuaternionStamped
 from sensor_msgs.msg import Imu, JointState
@@ -38,8 +39,8 @@ class SensorMessages:
             topic, cls = self.topics[name]
             m = cls()
             m.header.stamp = st
+            m.header.frame_id = FRAMES[topic]
             if name == 'gyro':
-                m.header.frame_id = 'body'
                 m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z = value
                 v = self.gyro_variance
                 m.angular_velocity_covariance = [v, 0.0, 0.0, 0.0, v, 0.0, 0.0, 0.0, v]
@@ -47,11 +48,9 @@ class SensorMessages:
                 m.orientation_covariance[0] = -1.0
                 m.linear_acceleration_covariance[0] = -1.0
             elif name == 'star_tracker':
-                m.header.frame_id = 'eci'
                 q = m.quaternion
                 q.x, q.y, q.z, q.w = value
             else:
-                m.header.frame_id = 'body'
                 m.name = self.wheel_names
                 m.velocity = [float(x) for x in value]
             out[topic] = m

@@ -513,9 +513,9 @@ class _NodeRecorder:
                                                     node.get_fully_qualified_name()))
         except bagmod.BagError as e:
             raise cfg.ConfigError('record.path', str(e)) from None
-        state_qos = bagmod.qos_dict('reliable', STATE_QOS.depth)
-        latched_qos = bagmod.qos_dict('reliable', LATCHED_QOS.depth, 'transient_local')
-        cmd_qos = bagmod.qos_dict('best_effort', COMMAND_QOS.depth)
+        state_qos = bagmod.offered_qos(STATE_QOS)
+        latched_qos = bagmod.offered_qos(LATCHED_QOS)
+        cmd_qos = bagmod.offered_qos(COMMAND_QOS)
         self.channels = {}
         self._gid = None
         for name, pub in node._pubs.items():

@@ -26,13 +26,44 @@ ROS_DISTRO = 'jazzy'
 _INFINITE = {'sec': 9223372036, 'nsec': 854775807}
 
 
-def qos_dict(reliability='reliable', depth=10, durability='volatile'):
-    """One rosbag2 v9 offered-QoS profile as a dict."""
-    return {'history': 'keep_last', 'depth': depth, 'reliability': reliability,
-            'durability': durability, 'deadline': dict(_INFINITE),
-            'lifespan': dict(_INFINITE), 'liveliness': 'automatic',
-            'liveliness_lease_duration': dict(_INFINITE),
-            'avoid_ros_namespace_conventions': False}
+def qos_dict(reliability='reliable', depth=10, durability='volatile', history='keep_last',
+             deadline=None, lifespan=None, liveliness='automatic', lease=None,
+             avoid_ros_namespace_conventions=False):
+    """One rosbag2 v9 offered-QoS profile as a dict (durations in ns, None = infinite)."""
+    def duration(ns):
+        return dict(_INFINITE) if ns is None else {'sec': ns // 1_000_000_000,
+                                                   'nsec': ns % 1_000_000_000}
+    return {'history': history, 'depth': depth, 'reliability': reliability,
+            'durability': durability, 'deadline': duration(deadline),
+            'lifespan': duration(lifespan), 'liveliness': liveliness,
+            'liveliness_lease_duration': duration(lease),
+            'avoid_ros_namespace_conventions': avoid_ros_namespace_conventions}
+
+
+# what a publisher offers for a SYSTEM_DEFAULT policy (rmw_fastrtps, Jazzy); a zero duration
+# is the rmw default, infinite
+_SYSTEM_DEFAULT = {'history': 'keep_last', 'reliability': 'reliable', 'durability': 'volatile',
+                   'liveliness': 'automatic'}
+
+
+def offered_qos(profile):
+    """
+    Return the rosbag2 offered-QoS dict of a QoS profile (an ``rclpy.qos.QoSProfile``).
+
+    The recording's QoS entries are derived from the node's profile objects (``STATE_QOS``,
+    ``COMMAND_QOS``, ``LATCHED_QOS``), read by attribute: no rclpy import here.
+    """
+    def policy(kind):
+        name = getattr(profile, kind).name.lower()
+        return _SYSTEM_DEFAULT[kind] if name == 'system_default' else name
+
+    def duration(kind):
+        ns = getattr(profile, kind).nanoseconds
+        return ns or None
+    return qos_dict(policy('reliability'), profile.depth, policy('durability'),
+                    policy('history'), duration('deadline'), duration('lifespan'),
+                    policy('liveliness'), duration('liveliness_lease_duration'),
+                    bool(profile.avoid_ros_namespace_conventions))
 
 
 class _NoAliases(yaml.SafeDumper):

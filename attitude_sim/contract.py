@@ -1,0 +1,55 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Contract facts of the published and recorded messages, each defined once (SPEC 4, 5).
+
+ROS-free: used by the message builders and the CDR packer of the node, by the recorder and by
+the offline checker. The QoS profiles are rclpy objects and live with the node
+(``attitude_sim.node.sim_node.STATE_QOS``, ``COMMAND_QOS``, ``LATCHED_QOS``); the recording
+derives its offered-QoS entries from them (:func:`attitude_sim.recording.bag.offered_qos`).
+"""
+
+NS_PER_S = 1_000_000_000
+
+# header frame_id of every stamped topic the node publishes (relative topic names, SPEC 4):
+# lvlh = Wie's frame A, eci = the inertial frame N, body = B
+FRAMES = {
+    'attitude': 'lvlh',
+    'attitude_inertial': 'eci',
+    'attitude_rpy': 'lvlh',
+    'body_rate': 'body',
+    'body_rate_lvlh': 'body',
+    'wheel_state': 'body',
+    'angular_momentum': 'eci',
+    'imu': 'body',
+    'orbit': 'eci',
+    'wheel_set': 'body',
+    'sensors/imu': 'body',
+    'sensors/star_tracker': 'eci',
+    'sensors/wheel_speed': 'body',
+}
+
+
+def time_ns(t):
+    """
+    Return simulated time t (s, >= 0) as integer ns, rounded to the nearest.
+
+    The one conversion of the contract: header stamps, ``/clock``, and the recording's log and
+    publish times are all this value.
+    """
+    return int(round(t * 1e9))
+
+
+def stamp_of(t):
+    """Return ``(sec, nanosec)`` of a header stamp for simulated time t (s, >= 0)."""
+    return divmod(time_ns(t), NS_PER_S)
+
+
+def stamp_ns(sec, nanosec):
+    """Return a header stamp ``(sec, nanosec)`` as integer ns."""
+    return sec * NS_PER_S + nanosec
+
+
+def stamp_s(sec, nanosec):
+    """Return a header stamp ``(sec, nanosec)`` in seconds (float)."""
+    return sec + 1e-9 * nanosec
