@@ -25,8 +25,7 @@ def test_time_ns_rounds_to_the_nearest_ns(t, ns):
 
 def test_frames_are_spec_section_4():
     """The frame ids of SPEC section 4's table (lvlh = A, eci = N, body = B)."""
-    assert {k: contract.FRAMES[k] for k in ('attitude', 'attitude_inertial', 'attitude_rpy',
-                                           'body_rate', 'angular_momentum')} == {
-        'attitude': 'lvlh', 'attitude_inertial': 'eci', 'attitude_rpy': 'lvlh',
-        'body_rate': 'body', 'angular_momentum': 'eci'}
+    spec = {'attitude': 'lvlh', 'attitude_inertial': 'eci', 'attitude_rpy': 'lvlh',
+            'body_rate': 'body', 'angular_momentum': 'eci'}
+    assert {k: contract.FRAMES[k] for k in spec} == spec
     assert set(contract.FRAMES.values()) == {'lvlh', 'eci', 'body'}

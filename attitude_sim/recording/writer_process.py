@@ -13,12 +13,28 @@ and its payloads; the child makes the Message records of a run with numpy.
 The child flushes the open chunk and ``metadata.yaml`` once a wall second; when the pipe
 closes (clean stop, or the node killed) it finishes the file. If both processes are killed, at
 most the last second is lost.
+
+The pipe protocol (one protocol, little endian throughout). The stream is a sequence of
+*frames*: a ``uint32`` byte count, then that many bytes holding whole *records* (one pipe write
+per frame; a frame cut short by a dying node is dropped). A record is the header
+``<BHQI`` = kind (``uint8``), key (``uint16``), value (``uint64``), length (``uint32``),
+followed by its bytes:
+
+- ``CONTROL`` (2): key 0, value 0; ``length`` bytes of UTF-8 JSON ``[what, args]``:
+  ``["setup", {"path", "custom_data", "metadata"}]`` (the first record of the stream),
+  ``["channel", [local_id, topic, type_name, qos]]`` (local ids 0, 1, ... in order; ``qos``
+  the rosbag2 offered-QoS dict), ``["group", [group_id, [local_id, ...], [length, ...]]]``;
+- ``SINGLE`` (0): key = channel local id, value = log time (ns); ``length`` bytes of CDR;
+- ``RUN`` (3): key = group id, value = the number of samples ``n``; then ``n`` ``uint64``
+  times (ns, 8 n bytes, not counted in ``length``), then ``length`` bytes: the payloads of the
+  ``n`` samples, each the group's channels in order with the registered lengths.
+
+No pickle: the stream is data only, JSON or binary as above.
 """
 
 from array import array
 import json
 import os
-import pickle
 import struct
 import subprocess
 import sys
@@ -27,10 +43,9 @@ import time
 from attitude_sim.recording.mcap_lean import MESSAGE_FIXED
 from mcap.opcode import Opcode
 
-# the pipe protocol: records of kind SINGLE (channel, time, length, data), RUN (group, count,
-# length; the count sample times, then the samples' payloads) or CONTROL (pickled)
+# the pipe protocol (module docstring): record kinds and the record header
 _SINGLE, _CONTROL, _RUN = 0, 2, 3
-_HEAD = struct.Struct('<BHQI')
+_HEAD = struct.Struct('<BHQI')  # kind, key, value, length
 _PREFIX = struct.Struct('<BQHI')  # Message record: opcode, length, channel, sequence
 _RECORD_FIXED = _PREFIX.size + 16  # + log time, publish time
 
@@ -97,9 +112,15 @@ class _Group:
         return memoryview(out.reshape(-1))  # appended to the chunk without another copy
 
 
-def _child(stream, path, custom_data, metadata):
+def _control(what, args):
+    """Return the bytes of a CONTROL record (header and JSON)."""
+    data = json.dumps([what, args]).encode('utf-8')
+    return _HEAD.pack(_CONTROL, 0, 0, len(data)) + data
+
+
+def _child(stream):
     from attitude_sim.recording.bag import BagRecorder
-    bag = BagRecorder(path, custom_data=custom_data, metadata=metadata)
+    bag = None
     ids, groups = {}, {}
     try:
         for buf in _frames(stream):
@@ -123,8 +144,11 @@ def _child(stream, path, custom_data, metadata):
                 if kind == _SINGLE:  # count is the time
                     bag.write_raw(ids[key], count, data)
                     continue
-                what, args = pickle.loads(data)
-                if what == 'channel':
+                what, args = json.loads(bytes(data).decode('utf-8'))
+                if what == 'setup':
+                    bag = BagRecorder(args['path'], custom_data=args['custom_data'],
+                                      metadata=args['metadata'])
+                elif what == 'channel':
                     local_id, topic, type_name, qos = args
                     ids[local_id] = bag.channel(topic, type_name, qos)
                     if ids[local_id] != local_id + 1:
@@ -132,9 +156,11 @@ def _child(stream, path, custom_data, metadata):
                 elif what == 'group':
                     gid, members, lengths = args
                     groups[gid] = _Group([ids[m] for m in members], lengths)
-            bag.maybe_flush()
+            if bag is not None:
+                bag.maybe_flush()
     finally:
-        bag.close()
+        if bag is not None:
+            bag.close()
 
 
 def _child_env():
@@ -165,11 +191,10 @@ def main():
     """
     Entry of the writing process: ``python -m attitude_sim.recording.writer_process``.
 
-    The first frame on standard input is the JSON set-up (path, custom data, metadata).
+    Standard input carries the pipe protocol of the module docstring, starting with the
+    ``setup`` record (path, custom data, metadata).
     """
-    stream = sys.stdin.buffer
-    setup = json.loads(next(_frames(stream)))
-    _child(stream, setup['path'], setup['custom_data'], setup['metadata'])
+    _child(sys.stdin.buffer)
     return 0
 
 
@@ -190,8 +215,8 @@ class AsyncRecorder:
         self._fd = self._proc.stdin.fileno()
         self.error = None  # set (a sentence) when the writing process can no longer be fed
         _enlarge_pipe(self._fd)
-        self._write_frame(json.dumps({'path': path, 'custom_data': custom_data or {},
-                                      'metadata': metadata or {}}).encode())
+        self._write_frame(_control('setup', {'path': path, 'custom_data': custom_data or {},
+                                             'metadata': metadata or {}}))
         self._batch = []
         self._size = 0
         self._batch_bytes = batch_bytes
@@ -206,8 +231,7 @@ class AsyncRecorder:
         cid = self._ids.get(topic)
         if cid is None:
             cid = self._ids[topic] = len(self._ids)
-            self._append(_CONTROL, 0, 0, pickle.dumps(('channel', (cid, topic, type_name,
-                                                                   qos))))
+            self._append_control('channel', [cid, topic, type_name, qos])
         return cid
 
     def group(self, cids, lengths):
@@ -220,9 +244,16 @@ class AsyncRecorder:
         """
         gid = len(self._groups)
         self._groups.append(sum(lengths))
-        self._append(_CONTROL, 0, 0, pickle.dumps(('group', (gid, list(cids),
-                                                             list(lengths)))))
+        self._append_control('group', [gid, list(cids), list(lengths)])
         return gid
+
+    def _append_control(self, what, args):
+        self._close_run()
+        record = _control(what, args)
+        self._batch.append(record)
+        self._size += len(record)
+        if self._size >= self._batch_bytes:
+            self.send()
 
     def _append(self, kind, key, t_ns, data):
         self._close_run()
