@@ -38,14 +38,6 @@ BASE = {
 }
 
 
-@pytest.fixture
-def ros():
-    """Init and shut down rclpy around each test (Jazzy API: no context manager)."""
-    rclpy.init()
-    yield
-    rclpy.shutdown()
-
-
 class Harness:
     """A simulator node, a test node with subscriptions and publishers, one executor."""
 

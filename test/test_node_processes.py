@@ -42,14 +42,6 @@ def start(cmd):
                             env=dict(os.environ, PYTHONUNBUFFERED='1'))
 
 
-@pytest.fixture
-def ros():
-    """Init and shut down rclpy around each test."""
-    rclpy.init()
-    yield
-    rclpy.shutdown()
-
-
 @pytest.mark.parametrize('param,rule', [
     ('inertia:=[1.0,0.0,0.0,0.0,1.0,0.0,0.0,0.0,3.0]', 'triangle inequality'),
     ('inertia:=[1.0,0.1,0.0,0.0,1.0,0.0,0.0,0.0,1.0]', 'symmetric'),

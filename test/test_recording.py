@@ -39,14 +39,6 @@ SCENARIOS = ROOT / 'config' / 'scenarios'
 INFINITE = {'sec': 9223372036, 'nsec': 854775807}  # rosbag2's infinite duration
 
 
-@pytest.fixture
-def ros_init():
-    """Init and shut down rclpy."""
-    rclpy.init()
-    yield
-    rclpy.shutdown()
-
-
 def run_node(params_file, out, *params, timeout=300):
     """Run attitude_sim_node to completion with recording into ``out``."""
     cmd = [sys.executable, '-m', 'attitude_sim.node.sim_node', '--ros-args', '--params-file',
@@ -297,7 +289,7 @@ def test_commands_recorded_as_received_rejected_on_their_own_topic(tmp_path):
     assert all(t >= 0 for t, _ in rec.messages['/wheel_torque_cmd'])
 
 
-def test_sigkill_leaves_a_file_readable_to_the_last_second(ros_init, tmp_path):
+def test_sigkill_leaves_a_file_readable_to_the_last_second(ros, tmp_path):
     """SIGKILL: messages up to at most the last wall second before the kill are readable."""
     out = tmp_path / 'killed'
     rate = 20.0
@@ -470,7 +462,7 @@ def test_checker_fails_when_book_result_is_not_reproduced(tmp_path):
     _fails(out, 'amplitude')
 
 
-def test_replay_delivers_identical_messages_in_order(ros_init, principal_bag):
+def test_replay_delivers_identical_messages_in_order(ros, principal_bag):
     """attitude_sim_replay republishes every message, per topic identical and in order."""
     node = rclpy.create_node('replay_listener')
     topics = ['/attitude', '/body_rate', '/imu']
