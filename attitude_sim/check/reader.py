@@ -66,6 +66,7 @@ class Recording:
     path: str
     messages: dict = field(default_factory=dict)   # topic -> list of (log_time_ns, msg)
     types: dict = field(default_factory=dict)      # topic -> type name
+    qos: dict = field(default_factory=dict)        # topic -> offered_qos_profiles (YAML text)
     metadata: dict = field(default_factory=dict)   # MCAP metadata records
     profile: str = ''
     complete: bool = False
@@ -117,6 +118,7 @@ def read(path, topics=None, decoder=None):
                     channels[r.id] = r.topic
                     channel_schema[r.topic] = schemas.get(r.schema_id)
                     rec.types[r.topic] = getattr(channel_schema[r.topic], 'name', '')
+                    rec.qos[r.topic] = r.metadata.get('offered_qos_profiles', '')
                     rec.messages.setdefault(r.topic, [])
                 elif isinstance(r, records.Message):
                     topic = channels[r.channel_id]
