@@ -40,7 +40,7 @@ setup(
             'attitude_sim_node = attitude_sim.node.sim_node:main',
             'attitude_sim_example_controller = attitude_sim.node.example_controller:main',
             'attitude_sim_check = attitude_sim.check.checker:main',
-            'attitude_sim_replay = attitude_sim.recording.replay:main',
+            'attitude_sim_replay = attitude_sim.node.replay:main',
             'attitude_sim_sweep = attitude_sim.sweep:main',
             'attitude_sim_demo = attitude_sim.demo:main',
         ],

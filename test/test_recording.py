@@ -474,7 +474,7 @@ def test_replay_delivers_identical_messages_in_order(ros, principal_bag):
     clock = []
     from rosgraph_msgs.msg import Clock
     node.create_subscription(Clock, '/clock', clock.append, QoSProfile(depth=1000))
-    proc = subprocess.Popen([sys.executable, '-m', 'attitude_sim.recording.replay',
+    proc = subprocess.Popen([sys.executable, '-m', 'attitude_sim.node.replay',
                              str(principal_bag), '--rate', '0', '--topics', *topics, '/clock',
                              '--wait-subscribers', '20'],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

@@ -9,9 +9,8 @@ import sys
 import time
 
 from attitude_sim.check import reader
-from attitude_sim.node import sim_node
+from attitude_sim.node import replay, sim_node
 from attitude_sim.node.sim_node import AttitudeSimNode
-from attitude_sim.recording import replay
 from geometry_msgs.msg import QuaternionStamped
 import pytest
 import rclpy
@@ -27,7 +26,7 @@ PERIOD = 0.1  # s, publish period of principal_axes.yaml (10 Hz)
 
 
 def _replay(*args, **kwargs):
-    return subprocess.Popen([sys.executable, '-m', 'attitude_sim.recording.replay',
+    return subprocess.Popen([sys.executable, '-m', 'attitude_sim.node.replay',
                              *map(str, args)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kwargs)
 
