@@ -18,6 +18,7 @@ import json
 import os
 import time
 
+from attitude_sim.contract import NS_PER_S
 from attitude_sim.recording import msgdefs
 from attitude_sim.recording.mcap_lean import LeanWriter
 import yaml
@@ -31,8 +32,10 @@ def qos_dict(reliability='reliable', depth=10, durability='volatile', history='k
              avoid_ros_namespace_conventions=False):
     """One rosbag2 v9 offered-QoS profile as a dict (durations in ns, None = infinite)."""
     def duration(ns):
-        return dict(_INFINITE) if ns is None else {'sec': ns // 1_000_000_000,
-                                                   'nsec': ns % 1_000_000_000}
+        if ns is None:
+            return dict(_INFINITE)
+        sec, nsec = divmod(ns, NS_PER_S)
+        return {'sec': sec, 'nsec': nsec}
     return {'history': history, 'depth': depth, 'reliability': reliability,
             'durability': durability, 'deadline': duration(deadline),
             'lifespan': duration(lifespan), 'liveliness': liveliness,
