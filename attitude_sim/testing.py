@@ -36,6 +36,7 @@ import sys
 import tempfile
 import time
 
+from attitude_sim.contract import stamp_of
 import numpy as np
 
 DOMAINS_ENV = 'ATTITUDE_SIM_DOMAINS'
@@ -200,7 +201,7 @@ class CheckResult:
         raise KeyError(name_part)
 
     def __str__(self):
-        from attitude_sim.recording.checker import format_table
+        from attitude_sim.check.checker import format_table
         return '\n'.join(self.notes + [format_table(self.checks)])
 
     __repr__ = __str__
@@ -401,8 +402,7 @@ class Simulation:
         pub = self._command_publisher('_body_pub', Vector3Stamped, 'body_torque_cmd')
         before = self.node.received_commands
         m = Vector3Stamped()
-        m.header.stamp.sec = int(self.t)
-        m.header.stamp.nanosec = int(round((self.t - int(self.t)) * 1e9)) % 1000000000
+        m.header.stamp.sec, m.header.stamp.nanosec = stamp_of(self.t)
         m.vector.x, m.vector.y, m.vector.z = (float(x) for x in torque)
         pub.publish(m)
         self._wait(lambda: self.node.received_commands > before, timeout,
@@ -601,7 +601,7 @@ class Simulation:
         ``result.passed`` is True only if every check passes; ``str(result)`` is the table.
         ``reference``: the DOP853 re-integration (None: for commanded sessions, the default).
         """
-        from attitude_sim.recording import checker
+        from attitude_sim.check import checker
         self._require_open()
         self.finish()
         ctx, checks = checker.check_recording(self.record_path, reference=reference)

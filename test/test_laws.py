@@ -12,9 +12,10 @@ import math
 import subprocess
 import sys
 
+from attitude_sim.check import checker, reader
+from attitude_sim.node.messages import rclpy_decoder
 from attitude_sim.node.sim_node import AttitudeSimNode
 from attitude_sim.recording import bag as bagmod
-from attitude_sim.recording import checker, reader
 from geometry_msgs.msg import Vector3Stamped
 import pytest
 import rclpy
@@ -136,7 +137,7 @@ def test_internal_torques_keep_h_constant(internal_bag):
 def test_unknown_scenario_is_universal_and_laws_in_one_line(gg_bag, tmp_path):
     """A scenario name without book checks: one line says so, exit 0, no FAIL."""
     out = _rewrite(gg_bag, tmp_path / 'named', params={'scenario': 'my_mission_case'})
-    p = subprocess.run([sys.executable, '-m', 'attitude_sim.recording.checker', str(out)],
+    p = subprocess.run([sys.executable, '-m', 'attitude_sim.check.checker', str(out)],
                        capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stdout + p.stderr
     lines = [ln for ln in p.stdout.splitlines() if 'has no book checks' in ln]
@@ -147,7 +148,7 @@ def test_unknown_scenario_is_universal_and_laws_in_one_line(gg_bag, tmp_path):
 
 def _rewrite(src, dst, transform=None, params=None):
     """Copy a recording, transforming messages (topic, i, t, msg) -> (t, msg) or parameters."""
-    rec = reader.read(str(src))
+    rec = reader.read(str(src), decoder=rclpy_decoder)  # written back by BagRecorder.write
     meta = dict(rec.metadata.get('attitude_sim', {}))
     if params:
         p = json.loads(meta['parameters'])

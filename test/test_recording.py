@@ -13,9 +13,10 @@ import subprocess
 import sys
 import time
 
-from attitude_sim.node.sim_node import AttitudeSimNode
+from attitude_sim.check import reader
+from attitude_sim.node.messages import rclpy_decoder
+from attitude_sim.node.sim_node import AttitudeSimNode, COMMAND_QOS, LATCHED_QOS, STATE_QOS
 from attitude_sim.recording import bag as bagmod
-from attitude_sim.recording import reader
 from attitude_sim.recording.writer_process import AsyncRecorder
 from mcap.reader import make_reader
 from mcap.records import Chunk, Message, MessageIndex
@@ -23,9 +24,10 @@ from mcap.stream_reader import StreamReader
 from mcap_ros2.decoder import DecoderFactory
 import pytest
 import rclpy
+from rclpy.duration import Duration
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
-from rclpy.qos import QoSProfile
+from rclpy.qos import HistoryPolicy, LivelinessPolicy, QoSProfile
 from rosbags.highlevel import AnyReader
 from std_msgs.msg import Float64MultiArray
 import yaml
@@ -34,14 +36,7 @@ pytestmark = pytest.mark.ros
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / 'config' / 'scenarios'
-
-
-@pytest.fixture
-def ros_init():
-    """Init and shut down rclpy."""
-    rclpy.init()
-    yield
-    rclpy.shutdown()
+INFINITE = {'sec': 9223372036, 'nsec': 854775807}  # rosbag2's infinite duration
 
 
 def run_node(params_file, out, *params, timeout=300):
@@ -57,7 +52,7 @@ def run_node(params_file, out, *params, timeout=300):
 
 def run_check(path, *extra):
     """Run attitude_sim_check; return (exit code, stdout)."""
-    p = subprocess.run([sys.executable, '-m', 'attitude_sim.recording.checker', str(path),
+    p = subprocess.run([sys.executable, '-m', 'attitude_sim.check.checker', str(path),
                         *extra], capture_output=True, text=True, timeout=300)
     return p.returncode, p.stdout + p.stderr
 
@@ -152,6 +147,52 @@ def test_checker_passes_and_writes_report_and_json(principal_bag, tmp_path):
     assert res['passed'] and res['scenario'] == 'principal_axes'
 
 
+# A child interpreter in which no ROS Python package can be imported: rclpy, the rosidl and rcl
+# layers and every message/service package are refused by a finder put first on sys.meta_path.
+_NO_ROS = """
+import importlib.abc, runpy, sys
+ROS = ('rclpy', 'rpyutils', 'rosidl', 'rcl_', 'rmw', 'ament_index', 'builtin_interfaces')
+
+
+def ros(name):
+    top = name.split('.')[0]
+    return top.startswith(ROS) or top.endswith(('_msgs', '_srvs', '_interfaces'))
+
+
+class NoRos(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path=None, target=None):
+        if ros(name):
+            raise ImportError(f'{name}: no ROS on this machine (test shim)')
+        return None
+
+
+sys.meta_path.insert(0, NoRos())
+try:
+    import rclpy  # noqa: F401
+except ImportError:
+    pass
+else:
+    sys.exit('the shim did not block rclpy')
+sys.argv = ['attitude_sim_check'] + sys.argv[1:]
+try:
+    runpy.run_module('attitude_sim.check.checker', run_name='__main__')
+finally:
+    loaded = sorted(m for m in sys.modules if ros(m))
+    print('ROS modules loaded:', loaded)
+"""
+
+
+def test_checker_runs_without_ros(principal_bag, tmp_path):
+    """attitude_sim_check (reader, checks, report) works where rclpy and messages are absent."""
+    p = subprocess.run([sys.executable, '-c', _NO_ROS, str(principal_bag), '--report',
+                        str(tmp_path / 'rep'), '--reference'],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert 'principal moment J1' in p.stdout and 'FAIL' not in p.stdout
+    assert 'ROS modules loaded: []' in p.stdout
+    assert (tmp_path / 'rep' / 'report.md').is_file()
+
+
 def test_published_equals_recorded_in_process(tmp_path):
     """A clean stop records every published message: count published == count recorded."""
     rclpy.init()
@@ -182,6 +223,30 @@ def test_published_equals_recorded_in_process(tmp_path):
     qos = {t['topic_metadata']['name']: t['topic_metadata']['offered_qos_profiles']
            for t in meta['topics_with_message_count']}
     assert 'transient_local' in str(qos['/orbit']) and 'volatile' in str(qos['/attitude'])
+    # each recorded entry is the node's QoS object of that topic (the MCAP channel says the same)
+    assert qos['/attitude'] == [bagmod.offered_qos(STATE_QOS)]
+    assert qos['/orbit'] == [bagmod.offered_qos(LATCHED_QOS)]
+    assert qos['/wheel_torque_cmd'] == [bagmod.offered_qos(COMMAND_QOS)]
+    with open(reader.mcap_path(str(out)), 'rb') as f:
+        channels = make_reader(f).get_summary().channels.values()
+        by_topic = {c.topic: yaml.safe_load(c.metadata['offered_qos_profiles']) for c in channels}
+    assert all(by_topic[t] == qos[t] for t in qos)
+
+
+def test_offered_qos_follows_the_profile_objects():
+    """rosbag2's offered-QoS dict read off an rclpy QoSProfile, policy by policy."""
+    assert bagmod.offered_qos(STATE_QOS) == {
+        'history': 'keep_last', 'depth': 10, 'reliability': 'reliable', 'durability': 'volatile',
+        'deadline': INFINITE, 'lifespan': INFINITE, 'liveliness': 'automatic',
+        'liveliness_lease_duration': INFINITE, 'avoid_ros_namespace_conventions': False}
+    assert bagmod.offered_qos(COMMAND_QOS)['reliability'] == 'best_effort'
+    latched = bagmod.offered_qos(LATCHED_QOS)
+    assert (latched['durability'], latched['depth']) == ('transient_local', 1)
+    other = QoSProfile(history=HistoryPolicy.KEEP_ALL, depth=3, deadline=Duration(seconds=1.5),
+                       liveliness=LivelinessPolicy.MANUAL_BY_TOPIC)
+    d = bagmod.offered_qos(other)
+    assert d['history'] == 'keep_all' and d['liveliness'] == 'manual_by_topic'
+    assert d['deadline'] == {'sec': 1, 'nsec': 500_000_000} and d['lifespan'] == INFINITE
 
 
 def test_commands_recorded_as_received_rejected_on_their_own_topic(tmp_path):
@@ -224,7 +289,7 @@ def test_commands_recorded_as_received_rejected_on_their_own_topic(tmp_path):
     assert all(t >= 0 for t, _ in rec.messages['/wheel_torque_cmd'])
 
 
-def test_sigkill_leaves_a_file_readable_to_the_last_second(ros_init, tmp_path):
+def test_sigkill_leaves_a_file_readable_to_the_last_second(ros, tmp_path):
     """SIGKILL: messages up to at most the last wall second before the kill are readable."""
     out = tmp_path / 'killed'
     rate = 20.0
@@ -318,7 +383,7 @@ def test_checker_reads_a_truncated_file(tmp_path):
 
 def _rewrite(src, dst, transform=None, params=None, drop=None):
     """Copy a recording, transforming messages (topic, t, msg) -> (t, msg) or parameters."""
-    rec = reader.read(str(src))
+    rec = reader.read(str(src), decoder=rclpy_decoder)  # written back by BagRecorder.write
     meta = dict(rec.metadata.get('attitude_sim', {}))
     if params:
         p = json.loads(meta['parameters'])
@@ -397,19 +462,19 @@ def test_checker_fails_when_book_result_is_not_reproduced(tmp_path):
     _fails(out, 'amplitude')
 
 
-def test_replay_delivers_identical_messages_in_order(ros_init, principal_bag):
+def test_replay_delivers_identical_messages_in_order(ros, principal_bag):
     """attitude_sim_replay republishes every message, per topic identical and in order."""
     node = rclpy.create_node('replay_listener')
     topics = ['/attitude', '/body_rate', '/imu']
     got = {t: [] for t in topics}
-    rec = reader.read(str(principal_bag))
+    rec = reader.read(str(principal_bag), decoder=rclpy_decoder)
     for t in topics:
         node.create_subscription(type(rec.messages[t][0][1]), t, got[t].append,
                                  QoSProfile(depth=1000))
     clock = []
     from rosgraph_msgs.msg import Clock
     node.create_subscription(Clock, '/clock', clock.append, QoSProfile(depth=1000))
-    proc = subprocess.Popen([sys.executable, '-m', 'attitude_sim.recording.replay',
+    proc = subprocess.Popen([sys.executable, '-m', 'attitude_sim.node.replay',
                              str(principal_bag), '--rate', '0', '--topics', *topics, '/clock',
                              '--wait-subscribers', '20'],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

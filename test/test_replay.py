@@ -8,9 +8,9 @@ import subprocess
 import sys
 import time
 
-from attitude_sim.node import sim_node
+from attitude_sim.check import reader
+from attitude_sim.node import replay, sim_node
 from attitude_sim.node.sim_node import AttitudeSimNode
-from attitude_sim.recording import reader, replay
 from geometry_msgs.msg import QuaternionStamped
 import pytest
 import rclpy
@@ -26,7 +26,7 @@ PERIOD = 0.1  # s, publish period of principal_axes.yaml (10 Hz)
 
 
 def _replay(*args, **kwargs):
-    return subprocess.Popen([sys.executable, '-m', 'attitude_sim.recording.replay',
+    return subprocess.Popen([sys.executable, '-m', 'attitude_sim.node.replay',
                              *map(str, args)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kwargs)
 
@@ -41,14 +41,6 @@ def bag_with_clock(tmp_path_factory):
                         f'record.path:={out}'], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr
     return out
-
-
-@pytest.fixture
-def ros():
-    """Init and shut down rclpy."""
-    rclpy.init()
-    yield
-    rclpy.shutdown()
 
 
 # --- topic names (no ROS needed: refused before rclpy starts) --------------------------------

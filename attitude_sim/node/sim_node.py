@@ -17,13 +17,14 @@ import textwrap
 import time
 
 from attitude_sim import config as cfg
+from attitude_sim.cdr import exact as cdr
+from attitude_sim.cdr.fastcdr import StatePacker
 from attitude_sim.engine import CommandRejected, Simulator
 from attitude_sim.node import messages as msgs
 from attitude_sim.node import sensor_messages
-from attitude_sim.node.fastcdr import StatePacker
 from attitude_sim.orbit.circular import MU_EARTH, R_EARTH
 from attitude_sim.recording import bag as bagmod
-from attitude_sim.recording import cdr, msgdefs
+from attitude_sim.recording import msgdefs
 from attitude_sim.recording.writer_process import AsyncRecorder
 from geometry_msgs.msg import Vector3Stamped
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
@@ -512,9 +513,9 @@ class _NodeRecorder:
                                                     node.get_fully_qualified_name()))
         except bagmod.BagError as e:
             raise cfg.ConfigError('record.path', str(e)) from None
-        state_qos = bagmod.qos_dict('reliable', STATE_QOS.depth)
-        latched_qos = bagmod.qos_dict('reliable', LATCHED_QOS.depth, 'transient_local')
-        cmd_qos = bagmod.qos_dict('best_effort', COMMAND_QOS.depth)
+        state_qos = bagmod.offered_qos(STATE_QOS)
+        latched_qos = bagmod.offered_qos(LATCHED_QOS)
+        cmd_qos = bagmod.offered_qos(COMMAND_QOS)
         self.channels = {}
         self._gid = None
         for name, pub in node._pubs.items():

@@ -18,6 +18,7 @@ import json
 import os
 import time
 
+from attitude_sim.contract import NS_PER_S
 from attitude_sim.recording import msgdefs
 from attitude_sim.recording.mcap_lean import LeanWriter
 import yaml
@@ -26,13 +27,46 @@ ROS_DISTRO = 'jazzy'
 _INFINITE = {'sec': 9223372036, 'nsec': 854775807}
 
 
-def qos_dict(reliability='reliable', depth=10, durability='volatile'):
-    """One rosbag2 v9 offered-QoS profile as a dict."""
-    return {'history': 'keep_last', 'depth': depth, 'reliability': reliability,
-            'durability': durability, 'deadline': dict(_INFINITE),
-            'lifespan': dict(_INFINITE), 'liveliness': 'automatic',
-            'liveliness_lease_duration': dict(_INFINITE),
-            'avoid_ros_namespace_conventions': False}
+def qos_dict(reliability='reliable', depth=10, durability='volatile', history='keep_last',
+             deadline=None, lifespan=None, liveliness='automatic', lease=None,
+             avoid_ros_namespace_conventions=False):
+    """One rosbag2 v9 offered-QoS profile as a dict (durations in ns, None = infinite)."""
+    def duration(ns):
+        if ns is None:
+            return dict(_INFINITE)
+        sec, nsec = divmod(ns, NS_PER_S)
+        return {'sec': sec, 'nsec': nsec}
+    return {'history': history, 'depth': depth, 'reliability': reliability,
+            'durability': durability, 'deadline': duration(deadline),
+            'lifespan': duration(lifespan), 'liveliness': liveliness,
+            'liveliness_lease_duration': duration(lease),
+            'avoid_ros_namespace_conventions': avoid_ros_namespace_conventions}
+
+
+# what a publisher offers for a SYSTEM_DEFAULT policy (rmw_fastrtps, Jazzy); a zero duration
+# is the rmw default, infinite
+_SYSTEM_DEFAULT = {'history': 'keep_last', 'reliability': 'reliable', 'durability': 'volatile',
+                   'liveliness': 'automatic'}
+
+
+def offered_qos(profile):
+    """
+    Return the rosbag2 offered-QoS dict of a QoS profile (an ``rclpy.qos.QoSProfile``).
+
+    The recording's QoS entries are derived from the node's profile objects (``STATE_QOS``,
+    ``COMMAND_QOS``, ``LATCHED_QOS``), read by attribute: no rclpy import here.
+    """
+    def policy(kind):
+        name = getattr(profile, kind).name.lower()
+        return _SYSTEM_DEFAULT[kind] if name == 'system_default' else name
+
+    def duration(kind):
+        ns = getattr(profile, kind).nanoseconds
+        return ns or None
+    return qos_dict(policy('reliability'), profile.depth, policy('durability'),
+                    policy('history'), duration('deadline'), duration('lifespan'),
+                    policy('liveliness'), duration('liveliness_lease_duration'),
+                    bool(profile.avoid_ros_namespace_conventions))
 
 
 class _NoAliases(yaml.SafeDumper):
@@ -130,7 +164,7 @@ class BagRecorder:
 
     def write(self, topic, msg, t_ns, qos=None):
         """Serialize and append one ROS message (rclpy needed only here)."""
-        from attitude_sim.recording import cdr
+        from attitude_sim.cdr import exact as cdr
         from rclpy.serialization import serialize_message
         cid = self.channel(topic, msgdefs.type_name(type(msg)), qos)
         self.write_raw(cid, t_ns, cdr.exact(serialize_message(msg), msg))

@@ -28,8 +28,9 @@ defects, estimated per interval by Richardson (re-integrating each interval at d
 import dataclasses
 import math
 
+from attitude_sim import contract
 from attitude_sim.dynamics import torques
-from attitude_sim.recording import sensor_checks
+from attitude_sim.check import sensor_checks
 import numpy as np
 
 EPS = np.finfo(float).eps
@@ -441,7 +442,7 @@ def momentum_state_N(ctx):
 
 def momentum_balance(ctx, inputs):
     """Angular momentum balance and (gyrostat) published H_N = H from the recorded state."""
-    from attitude_sim.recording.checker import at_most, Check
+    from attitude_sim.check.checker import at_most, Check
     s = ctx.s
     b = ctx.batch
     H, from_state = momentum_state_N(ctx)
@@ -484,7 +485,7 @@ def momentum_balance(ctx, inputs):
 
 def work_energy(ctx, inputs):
     """Check work-energy with motor power (gyrostats: slug and rotor states are not recorded)."""
-    from attitude_sim.recording.checker import Check, holds
+    from attitude_sim.check.checker import Check, holds
     s = ctx.s
     if ctx.sim.kind != 'gyrostat':
         return [holds('work-energy', 'T = int P dt', 'gyrostat only',
@@ -599,7 +600,7 @@ def applied_torque(ctx, inputs):
     ``sum z^2`` inside the chi-square(N) bounds at ALPHA (false alarm ALPHA each). Where a limit
     can act the limits are 1-Lipschitz clamps, so ``|effort - expected| <= Z sigma``.
     """
-    from attitude_sim.recording.checker import Check, holds
+    from attitude_sim.check.checker import Check, holds
     from scipy import stats
     s, c = ctx.s, ctx.config
     if not inputs.nw or len(s.t) < 2:
@@ -734,7 +735,7 @@ def first_reset(rec):
             v = (m.quaternion.x, m.quaternion.y, m.quaternion.z, m.quaternion.w) \
                 if hasattr(m, 'quaternion') else (m.vector.x, m.vector.y, m.vector.z)
             if prev is not None and prev[0] == stamp and prev[1] != v:
-                return stamp[0] + 1e-9 * stamp[1]
+                return contract.stamp_s(*stamp)
             prev = (stamp, v)
     return None
 

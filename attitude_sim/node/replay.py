@@ -27,8 +27,8 @@ import math
 import sys
 import time
 
-from attitude_sim.node.messages import clock_message
-from attitude_sim.recording import reader
+from attitude_sim.check import reader
+from attitude_sim.node.messages import clock_message, rclpy_decoder
 import rclpy
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
@@ -240,12 +240,17 @@ class TopicDiff:
 
 def _leaves(msg, prefix=''):
     """Yield (field path, value) for every scalar of a ROS message, recursively."""
-    if hasattr(msg, 'get_fields_and_field_types'):
-        for name in msg.get_fields_and_field_types():
-            yield from _leaves(getattr(msg, name), f'{prefix}.{name}' if prefix else name)
-    elif isinstance(msg, (str, bytes, int, float, bool)):
+    if isinstance(msg, (str, bytes, int, float, bool)):
         yield prefix, msg
-    else:  # sequences, arrays (array.array, numpy)
+        return
+    if hasattr(msg, 'get_fields_and_field_types'):  # an rclpy message
+        names = list(msg.get_fields_and_field_types())
+    else:  # a message of the ROS-free reader (its slots are the field names), or a sequence
+        names = getattr(type(msg), '__slots__', None)
+    if names is not None:
+        for name in names:
+            yield from _leaves(getattr(msg, name), f'{prefix}.{name}' if prefix else name)
+    else:  # sequences, arrays (list, array.array, numpy)
         for i, x in enumerate(msg):
             yield from _leaves(x, f'{prefix}[{i}]')
 
@@ -382,7 +387,7 @@ def main(argv=None):
     if args.loop and args.lockstep:
         return _fail('--loop and --lockstep exclude each other')
     try:
-        rec = reader.read(args.path)
+        rec = reader.read(args.path, decoder=rclpy_decoder)
     except OSError as e:
         return _fail(str(e))
     topics = None
