@@ -27,6 +27,7 @@ setup(
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/config', glob('config/*.yaml')),
         ('share/' + package_name + '/config/scenarios', glob('config/scenarios/*.yaml')),
+        ('share/' + package_name + '/config/campaigns', glob('config/campaigns/*.yaml')),
     ],
     install_requires=['setuptools'],
     zip_safe=True,
@@ -43,6 +44,7 @@ setup(
             'attitude_sim_replay = attitude_sim.recording.replay:main',
             'attitude_sim_sweep = attitude_sim.sweep:main',
             'attitude_sim_demo = attitude_sim.demo:main',
+            'attitude_sim_campaign = attitude_sim.campaign.run:main',
         ],
     },
 )

@@ -8,6 +8,12 @@
 - ``gg-stability``: Fig. 6.9 by simulation: every (k1, k3) of a grid simulated from a small
   attitude offset for some orbits; divergence compared with the analytic regions (6.163),
   (6.168).
+
+Both take ``--dask``: the vectorised batch is cut into chunks of ``--chunk`` spacecraft, one
+Dask task each, on a LocalCluster (``--workers N``) or an existing cluster
+(``--scheduler ADDRESS``), for M >= 1e6 spacecraft. Each spacecraft's integration is
+independent of the others (element-wise numpy arithmetic), so the chunked result equals the
+one-process result exactly, bit for bit (tested).
 """
 
 import argparse
@@ -82,6 +88,59 @@ def gg_stability_map(k1, k3, orbits=10.0, dt=10.0, offset=1e-6, orbit=None):
     return worst / start
 
 
+def gg_chunk(k1, k3, orbits, dt):
+    """
+    One chunk of the gg-stability sweep: (growth, sigma / n, analytically unstable).
+
+    ``sigma`` is the largest analytic growth rate of (6.163)/(6.168) (roll/yaw roots, pitch
+    divergence), divided by the orbit rate n.
+    """
+    growth = gg_stability_map(k1, k3, orbits, dt)
+    n = CircularOrbit.from_altitude(500e3).rate
+    sigma = np.array([max(float(np.max(cf.roll_yaw_roots(a, b, n).real)),
+                          math.sqrt(max(0.0, 3.0 * n * n * (cf.inertia_from_gg_k(a, b)[2]
+                                                            - cf.inertia_from_gg_k(a, b)[0])
+                                        / cf.inertia_from_gg_k(a, b)[1])))
+                      for a, b in zip(k1, k3)]) / n
+    analytic_unstable = np.array([cf.gg_region(a, b) == 'unstable' for a, b in zip(k1, k3)],
+                                 dtype=bool)
+    return growth, sigma, analytic_unstable
+
+
+def chunked(fn, arrays, chunk, *args, scheduler=None, workers=None):
+    """
+    Apply ``fn(*slices, *args)`` to consecutive chunks of ``arrays`` as Dask tasks.
+
+    ``fn`` returns an array or a tuple of arrays (one value per spacecraft); the chunks' results
+    are concatenated in order. Runs on a LocalCluster of ``workers`` processes (1 thread each)
+    unless ``scheduler`` names an existing one.
+    """
+    import logging
+
+    from distributed import Client, LocalCluster
+    m = len(arrays[0])
+    bounds = [(a, min(m, a + chunk)) for a in range(0, m, chunk)]
+    cluster = None
+    if scheduler:
+        client = Client(scheduler, timeout='30s')
+    else:
+        cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
+                               processes=True, dashboard_address=None,
+                               silence_logs=logging.ERROR)
+        client = Client(cluster)
+    try:
+        futures = [client.submit(fn, *[x[a:b] for x in arrays], *args, pure=False)
+                   for a, b in bounds]
+        parts = client.gather(futures)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    if isinstance(parts[0], tuple):
+        return tuple(np.concatenate([p[k] for p in parts]) for k in range(len(parts[0])))
+    return np.concatenate(parts)
+
+
 def _grid(n):
     v = np.linspace(-0.95, 0.95, n)
     k1, k3 = np.meshgrid(v, v)
@@ -92,15 +151,13 @@ def run_gg(args):
     """Fig. 6.9 by simulation against the analytic regions."""
     k1, k3 = _grid(args.grid)
     t0 = time.perf_counter()
-    growth = gg_stability_map(k1, k3, args.orbits, args.dt)
+    if args.dask:
+        growth, sigma, analytic_unstable = chunked(
+            gg_chunk, (k1, k3), args.chunk, args.orbits, args.dt, scheduler=args.scheduler,
+            workers=args.workers)
+    else:
+        growth, sigma, analytic_unstable = gg_chunk(k1, k3, args.orbits, args.dt)
     wall = time.perf_counter() - t0
-    n = CircularOrbit.from_altitude(500e3).rate
-    sigma = np.array([max(float(np.max(cf.roll_yaw_roots(a, b, n).real)),
-                          math.sqrt(max(0.0, 3.0 * n * n * (cf.inertia_from_gg_k(a, b)[2]
-                                                            - cf.inertia_from_gg_k(a, b)[0])
-                                        / cf.inertia_from_gg_k(a, b)[1])))
-                      for a, b in zip(k1, k3)]) / n
-    analytic_unstable = np.array([cf.gg_region(a, b) == 'unstable' for a, b in zip(k1, k3)])
     simulated_unstable = growth > args.threshold
     # near a boundary the growth over a few orbits is too slow to show: 0 < sigma/n < margin
     margin = (1.2 * math.log(args.threshold) / (2.0 * math.pi * args.orbits)
@@ -108,7 +165,7 @@ def run_gg(args):
     decided = ~(analytic_unstable & (sigma < margin))
     agree = (analytic_unstable == simulated_unstable) & decided
     steps = int(round(args.orbits * CircularOrbit.from_altitude(500e3).period / args.dt))
-    print(f'{len(k1)} spacecraft x {steps} RK4 steps in {wall:.1f} s: '
+    print(f'{len(k1)} spacecraft x {steps} RK4 steps in {wall:.1f} s (analysis included): '
           f'{len(k1) * steps / wall:,.0f} spacecraft-steps/s')
     print(f'agreement with (6.163)/(6.168) where decidable: {agree.sum()} / {decided.sum()} '
           f'({100.0 * agree.sum() / decided.sum():.1f} %); '
@@ -146,7 +203,11 @@ def run_slug(args):
     w1 = np.unique(np.concatenate([np.linspace(args.w1_min, args.w1_max, args.points),
                                    [0.1224, 0.125]]))
     t0 = time.perf_counter()
-    final = fuel_slug_map(w1, args.t_end, args.dt)
+    if args.dask:
+        final = chunked(fuel_slug_map, (w1,), args.chunk, args.t_end, args.dt,
+                        scheduler=args.scheduler, workers=args.workers)
+    else:
+        final = fuel_slug_map(w1, args.t_end, args.dt)
     wall = time.perf_counter() - t0
     for a, f in zip(w1, final):
         if a in (0.1224, 0.125) or args.verbose:
@@ -193,7 +254,15 @@ def main(argv=None):
                    help='leave out unstable points whose growth rate / n is below this '
                         '(default: 1.2 ln(threshold) / (2 pi orbits), too slow to show)')
     g.add_argument('--out')
+    for p in (s, g):
+        p.add_argument('--dask', action='store_true',
+                       help='chunk the batch over Dask tasks (LocalCluster unless --scheduler)')
+        p.add_argument('--chunk', type=int, default=100000, help='spacecraft per Dask task')
+        p.add_argument('--workers', type=int, help='LocalCluster workers (default: CPUs)')
+        p.add_argument('--scheduler', metavar='ADDRESS', help='an existing Dask scheduler')
     args = ap.parse_args(argv)
+    if args.chunk < 1:
+        ap.error('--chunk must be >= 1')
     return run_slug(args) if args.cmd == 'fuel-slug' else run_gg(args)
 
 

@@ -1,0 +1,246 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Run one campaign case: a lockstep closed-loop session, recorded, checked, measured.
+
+:func:`run_case` is what a Dask task calls (also usable alone). It never raises for a case
+that goes wrong: an FSW crash, a timeout, a node refusing its parameters, an unreadable
+recording or a checker error make a row with ``status = 'failed'`` and the reason in
+``error``.
+
+FSW modes:
+
+- ``executable``: ``attitude_sim_node`` and the FSW program run as two processes on their own
+  ROS domain (:mod:`.domains`), localhost discovery only. The node gets one self-contained
+  params file, ``DIR/cases/<i>/params.yaml`` (base scenario + overrides + draws,
+  ``lockstep: true``, ``stop_after``, ``record.path``), the FSW its ``args`` and, if the
+  campaign gives FSW parameters, ``--ros-args --params-file DIR/cases/<i>/fsw_params.yaml``.
+  Logs go to ``node.log`` and ``fsw.log`` beside them.
+- ``python``: a ``module:function`` run in-process through ``attitude_sim.testing`` (issue
+  9). Not available in this version: such a case fails with a clear reason.
+
+Afterwards the offline checker (:mod:`attitude_sim.recording.checker`) judges the bag
+(``check.txt``) and :mod:`.metrics` measures it; ``result.json`` is written by the campaign.
+"""
+
+import ctypes
+import os
+import pathlib
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+import traceback
+
+from attitude_sim.campaign import draws
+from attitude_sim.campaign import metrics as metrics_mod
+from attitude_sim.campaign.domains import DomainLease
+from attitude_sim.campaign.spec import PACKAGE_EXECUTABLES, params_yaml
+
+TOKEN_FILE = '.campaign_token'
+"""Written by the campaign in DIR: a worker that reads the same token shares DIR's disk."""
+LOG_TAIL = 600
+"""Characters of a process's log quoted in a failure reason."""
+
+
+class CaseFailed(Exception):
+    """The case did not produce a checked recording; ``str()`` is the reason."""
+
+
+def _worker_name():
+    try:
+        from distributed import get_worker
+        return str(get_worker().name)
+    except (ImportError, ValueError):
+        return f'{socket.gethostname()}:{os.getpid()}'
+
+
+def _die_with_parent():
+    """Preexec: SIGTERM the child if the launching thread dies (Linux; no-op elsewhere)."""
+    os.setsid()
+    try:
+        ctypes.CDLL('libc.so.6', use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+
+
+def _tail(path):
+    try:
+        text = pathlib.Path(path).read_text(errors='replace').strip()
+    except OSError:
+        return ''
+    lines = [ln for ln in text.splitlines() if ln.strip()]
+    out = ' | '.join(lines[-4:])
+    return out[-LOG_TAIL:]
+
+
+def _stop(proc, grace=5.0):
+    """SIGINT the process group, then SIGKILL after ``grace`` s; return the exit code."""
+    if proc is None:
+        return None
+    if proc.poll() is None:
+        try:
+            os.killpg(proc.pid, signal.SIGINT)
+        except ProcessLookupError:
+            pass
+        try:
+            proc.wait(timeout=grace)
+        except subprocess.TimeoutExpired:
+            try:
+                os.killpg(proc.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+            proc.wait()
+    return proc.returncode
+
+
+def fsw_command(fsw, fsw_params_file):
+    """Command line of the FSW under test (executable mode)."""
+    exe = fsw['executable']
+    if exe in PACKAGE_EXECUTABLES:
+        cmd = [sys.executable, '-m', PACKAGE_EXECUTABLES[exe]]
+    else:
+        found = shutil.which(exe)
+        if found is None:
+            raise CaseFailed(f"FSW executable '{exe}' not found on this worker's PATH")
+        cmd = [found]
+    cmd += list(fsw['args'])
+    if fsw_params_file is not None:
+        if '--ros-args' not in cmd:
+            cmd.append('--ros-args')
+        cmd += ['--params-file', str(fsw_params_file)]
+    return cmd
+
+
+def node_command(params_file):
+    """Command line of the simulator with the case's self-contained params file."""
+    return [sys.executable, '-m', 'attitude_sim.node.sim_node', '--ros-args', '--params-file',
+            str(params_file)]
+
+
+def _run_executable(spec, case_dir, node_params, fsw_params, domains, timeout):
+    """Run node + FSW processes until the node stops; return the domain id used."""
+    node_file = case_dir / 'params.yaml'
+    node_file.write_text(params_yaml(node_params))
+    fsw_file = None
+    if fsw_params:
+        fsw_file = case_dir / 'fsw_params.yaml'
+        fsw_file.write_text(params_yaml(fsw_params))
+    fsw_cmd = fsw_command(spec['fsw'], fsw_file)
+    with DomainLease(*domains) as lease:
+        env = dict(os.environ, ROS_DOMAIN_ID=str(lease.domain_id),
+                   ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
+        node = fsw = None
+        with open(case_dir / 'node.log', 'w') as nlog, open(case_dir / 'fsw.log', 'w') as flog:
+            try:
+                t0 = time.monotonic()
+                node = subprocess.Popen(node_command(node_file), stdout=nlog,
+                                        stderr=subprocess.STDOUT, env=env, cwd=case_dir,
+                                        preexec_fn=_die_with_parent)
+                fsw = subprocess.Popen(fsw_cmd, stdout=flog, stderr=subprocess.STDOUT, env=env,
+                                       cwd=case_dir, preexec_fn=_die_with_parent)
+                while node.poll() is None:
+                    if fsw.poll() is not None:
+                        raise CaseFailed(f'FSW exited with code {fsw.returncode} before the '
+                                         f'end of the session: {_tail(case_dir / "fsw.log")}')
+                    if time.monotonic() - t0 > timeout:
+                        raise CaseFailed(f'timeout: the session did not end within {timeout:g} '
+                                         f's of wall time (stop.timeout)')
+                    time.sleep(0.05)
+            finally:
+                _stop(node)
+                _stop(fsw)
+        rc = node.returncode
+        if rc == 2:
+            raise CaseFailed(f'node refused its parameters: {_tail(case_dir / "node.log")}')
+        if rc != 0:
+            raise CaseFailed(f'node exited with code {rc}: {_tail(case_dir / "node.log")}')
+        return lease.domain_id
+
+
+def _run_python(spec, case_dir, node_params, fsw_params, domains, timeout):
+    """In-process FSW through attitude_sim.testing (issue 9): not available in this version."""
+    raise CaseFailed("FSW mode 'python' needs attitude_sim.testing (issue 9), which this "
+                     'version does not have; use fsw.executable')
+
+
+def check_and_measure(spec, bag):
+    """Run the offline checker on a bag and extract the metrics; return a partial row."""
+    from attitude_sim.recording import checker, reader
+    rec = reader.read(str(bag))
+    if not rec.topic('attitude'):
+        raise CaseFailed(f'recording {bag} has no attitude samples ({rec.error or "empty"})')
+    try:
+        ctx, checks = checker.run_checks(rec)
+    except Exception as e:  # noqa: B902 (any checker error is the case's failure, not ours)
+        raise CaseFailed(f'checker error: {type(e).__name__}: {e}') from None
+    checks = checker.count_checks(str(bag), rec) + checks
+    (pathlib.Path(bag).parent / 'check.txt').write_text(checker.format_table(checks) + '\n')
+    failed = [c.name for c in checks if not c.passed]
+    if not rec.complete:
+        failed.append(f'recording unfinished ({rec.error or "no footer"})')
+    wheels = ctx.config.wheels
+    values = metrics_mod.compute(ctx.s, ctx.orbit.rate, [w.max_torque for w in wheels],
+                                 [w.max_momentum for w in wheels], spec['target'],
+                                 spec['metrics'])
+    return {'checker_passed': not failed, 'checker_failures': '; '.join(failed),
+            'samples': int(len(ctx.s.t)), 'sim_time': float(ctx.s.t[-1] - ctx.s.t[0]),
+            **values}
+
+
+def _collect(case_dir):
+    return {str(p.relative_to(case_dir)): p.read_bytes()
+            for p in sorted(case_dir.rglob('*')) if p.is_file()}
+
+
+def run_case(spec, case, out_dir, token=None):
+    """
+    Run case ``case`` of a resolved campaign spec with its artefacts in ``out_dir/cases/<i>``.
+
+    If ``out_dir`` is not this machine's view of the campaign's directory (its token file does
+    not hold ``token``), the case runs in a temporary directory and the row carries its files
+    under ``'_files'`` for the campaign to write. Returns the row (a dict).
+    """
+    t0 = time.perf_counter()
+    shared = token is None or _read(pathlib.Path(out_dir) / TOKEN_FILE) == token
+    tmp = None
+    if shared:
+        case_dir = pathlib.Path(out_dir) / 'cases' / str(case)
+    else:
+        tmp = tempfile.mkdtemp(prefix=f'attitude_sim_case{case}_')
+        case_dir = pathlib.Path(tmp) / str(case)
+    if case_dir.exists():
+        shutil.rmtree(case_dir)  # an earlier, unfinished attempt
+    case_dir.mkdir(parents=True)
+    row = {'case': int(case), 'status': 'ok', 'error': ''}
+    node_params, fsw_params, columns = draws.draw_case(spec, case)
+    row.update(columns)
+    node_params.update({'lockstep': True, 'stop_after': float(spec['stop_after']),
+                        'record.path': str(case_dir / 'bag')})
+    domain = -1
+    try:
+        run = _run_executable if spec['fsw']['mode'] == 'executable' else _run_python
+        domain = run(spec, case_dir, node_params, fsw_params, spec['domains'], spec['timeout'])
+        row.update(check_and_measure(spec, case_dir / 'bag'))
+    except CaseFailed as e:
+        row.update(status='failed', error=str(e))
+    except Exception as e:  # noqa: B902 (a bug must not stop the campaign: recorded, traced)
+        row.update(status='failed', error=f'{type(e).__name__}: {e}')
+        (case_dir / 'traceback.txt').write_text(traceback.format_exc())
+    row['wall_time'] = time.perf_counter() - t0
+    row['domain_id'] = domain
+    row['worker'] = _worker_name()
+    if not shared:
+        row['_files'] = _collect(case_dir)
+        shutil.rmtree(tmp, ignore_errors=True)
+    return row
+
+
+def _read(path):
+    try:
+        return path.read_text()
+    except OSError:
+        return None
