@@ -32,7 +32,7 @@ N = 8
 
 
 def campaign_doc(**changes):
-    """The test campaign: 8 cases; case 7 has an integrator.dt the node refuses."""
+    """Return the test campaign: 8 cases; case 7 has an integrator.dt the node refuses."""
     doc = {
         'name': 'test_campaign',
         'scenario': 'leo_gyrostat',
@@ -64,7 +64,7 @@ def campaign_doc(**changes):
 
 
 def resolved(**changes):
-    """The test campaign resolved."""
+    """Return the test campaign, resolved."""
     return spec.resolve(campaign_doc(**changes), ROOT)
 
 
@@ -80,7 +80,7 @@ def table(out):
 
 
 def deterministic(cols):
-    """The columns that must not depend on scheduling (NaN as 'nan', so that equal compares)."""
+    """Keep the columns that must not depend on scheduling (NaN as 'nan', so that equal compares)."""
     def same(x):
         return 'nan' if isinstance(x, float) and math.isnan(x) else x
     return {k: [same(x) for x in v] for k, v in cols.items() if k not in run.NONDETERMINISTIC}
@@ -280,7 +280,7 @@ def test_case_without_shared_disk_returns_its_files(tmp_path):
 
 @pytest.fixture(scope='module')
 def first(tmp_path_factory):
-    """The 8-case campaign on a LocalCluster of 2 workers: (out dir, table, exit code)."""
+    """Run the 8-case campaign on a LocalCluster of 2 workers: (out dir, table, exit code)."""
     d = tmp_path_factory.mktemp('campaign')
     rc = run.main([write_campaign(d / 'c.yaml'), '--out', str(d / 'a'), '--workers', '2'])
     return d, table(d / 'a'), rc
