@@ -80,7 +80,7 @@ def table(out):
 
 
 def deterministic(cols):
-    """Keep the columns that must not depend on scheduling (NaN as 'nan', so that equal compares)."""
+    """Keep the columns that must not depend on scheduling (NaN as 'nan': equal compares)."""
     def same(x):
         return 'nan' if isinstance(x, float) and math.isnan(x) else x
     return {k: [same(x) for x in v] for k, v in cols.items() if k not in run.NONDETERMINISTIC}
