@@ -65,6 +65,21 @@ def _criterion(crit):
     return ' and '.join(parts) or '(none)'
 
 
+def _limits_in_view(values, crit):
+    """Criteria within a data span of the data (drawn), and a note for those beyond."""
+    if not values.size:
+        return [], ''
+    lo, hi = float(values.min()), float(values.max())
+    span = max(hi - lo, 1e-12 * max(abs(lo), abs(hi), 1.0))
+    shown, beyond = [], []
+    for k in ('min', 'max'):
+        if k in crit:
+            near = lo - span <= crit[k] <= hi + span
+            (shown if near else beyond).append((k, crit[k]))
+    note = ''.join(f'; {k} {x:g} off scale' for k, x in beyond)
+    return shown, note
+
+
 def write(spec, cols, out):
     """Write report.md and its PNGs into ``out``; return the report's path."""
     import matplotlib
@@ -112,7 +127,8 @@ def write(spec, cols, out):
         crit = {k: x for k, x in spec['metrics'][m].items() if k in ('min', 'max')}
         extra = (f' (threshold {spec["metrics"][m]["threshold"]:g} deg)'
                  if m == 'settling_time' else '')
-        lines.append(f'| `{m}` | {spec_mod.METRICS[m]}{extra} | {_criterion(crit)} | '
+        meaning = spec_mod.METRICS[m].replace('|', '\\|')
+        lines.append(f'| `{m}` | {meaning}{extra} | {_criterion(crit)} | '
                      f'{sum(cols[m + "_ok"])} / {n} | ' + ' | '.join(_fmt(x) for x in stats)
                      + ' |')
     lines += ['', 'Mean and std over the finite values; an infinite settling time is a case '
@@ -136,14 +152,14 @@ def write(spec, cols, out):
         if fin.size:
             ax.hist(fin, bins=min(30, max(5, int(math.sqrt(fin.size)) + 1)), color='tab:blue',
                     alpha=0.8)
-        for k in ('min', 'max'):
-            if k in crit:
-                ax.axvline(crit[k], color='tab:red', linestyle='--', label=f'{k} {crit[k]:g}')
-        if any(k in crit for k in ('min', 'max')):
+        shown, off = _limits_in_view(fin, crit)
+        for k, x in shown:
+            ax.axvline(x, color='tab:red', linestyle='--', label=f'{k} {x:g}')
+        if shown:
             ax.legend(loc='best', fontsize=8)
         ax.set_xlabel(m)
         ax.set_ylabel('cases')
-        ax.set_title(f'{m} ({fin.size} finite of {v.size})', fontsize=9)
+        ax.set_title(f'{m} ({fin.size} finite of {v.size}){off}', fontsize=9)
         fig.savefig(figdir / f'hist_{m}.png', dpi=80, bbox_inches='tight')
         plt.close(fig)
         lines += [f'### `{m}`', '', f'![histogram of {m}](report/hist_{m}.png)']
@@ -156,12 +172,12 @@ def write(spec, cols, out):
             yv = np.where(np.isfinite(v), v, np.nan)
             ax.plot(x[ok], yv[ok], 'o', color='tab:green', markersize=4, label='meets criterion')
             ax.plot(x[~ok], yv[~ok], 'x', color='tab:red', markersize=5, label='misses it')
-            for k in ('min', 'max'):
-                if k in crit:
-                    ax.axhline(crit[k], color='tab:red', linestyle='--', linewidth=0.8)
+            shown, off = _limits_in_view(fin, crit)
+            for _, y in shown:
+                ax.axhline(y, color='tab:red', linestyle='--', linewidth=0.8)
             ax.set_xlabel(p)
             ax.set_ylabel(m)
-            ax.set_title(f'{m} against {p} (Spearman rho {rho:+.2f})', fontsize=9)
+            ax.set_title(f'{m} against {p} (Spearman rho {rho:+.2f}){off}', fontsize=9)
             ax.legend(loc='best', fontsize=8)
             fig.savefig(figdir / f'scatter_{m}.png', dpi=80, bbox_inches='tight')
             plt.close(fig)
