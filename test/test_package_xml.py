@@ -31,6 +31,10 @@ PYTHON_KEYS = {
     'pytest': 'python3-pytest',
     'rosbags': 'python3-rosbags-pip',
 }
+# modules that have no rosdep key resolvable on noble at the fixture's commit (no dask,
+# distributed or pyarrow entry in base.yaml / python.yaml): attitude_sim_campaign and
+# attitude_sim_sweep --dask need them from requirements.txt (pip) on a ROS install too
+NO_ROSDEP_KEY = {'dask', 'distributed', 'pyarrow'}
 
 
 @pytest.fixture(scope='module')
@@ -70,7 +74,7 @@ def imported_modules(*dirs):
 def keys_for(mods, ros_packages):
     """Keys that provide the modules; modules with none known are returned apart."""
     keys, unknown = set(), set()
-    for m in mods:
+    for m in mods - NO_ROSDEP_KEY:
         if m in ros_packages:
             keys.add(m)
         elif m in PYTHON_KEYS:
