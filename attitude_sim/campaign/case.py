@@ -121,8 +121,8 @@ def node_command(params_file):
             str(params_file)]
 
 
-def _run_executable(spec, case_dir, node_params, fsw_params, domains, timeout):
-    """Run node + FSW processes until the node stops; return the domain id used."""
+def _run_executable(spec, case_dir, node_params, fsw_params, domains, timeout, used):
+    """Run node + FSW processes until the node stops; ``used['domain_id']`` = the id."""
     node_file = case_dir / 'params.yaml'
     node_file.write_text(params_yaml(node_params))
     fsw_file = None
@@ -131,6 +131,7 @@ def _run_executable(spec, case_dir, node_params, fsw_params, domains, timeout):
         fsw_file.write_text(params_yaml(fsw_params))
     fsw_cmd = fsw_command(spec['fsw'], fsw_file)
     with DomainLease(*domains) as lease:
+        used['domain_id'] = lease.domain_id
         env = dict(os.environ, ROS_DOMAIN_ID=str(lease.domain_id),
                    ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
         node = fsw = None
@@ -158,10 +159,9 @@ def _run_executable(spec, case_dir, node_params, fsw_params, domains, timeout):
             raise CaseFailed(f'node refused its parameters: {_tail(case_dir / "node.log")}')
         if rc != 0:
             raise CaseFailed(f'node exited with code {rc}: {_tail(case_dir / "node.log")}')
-        return lease.domain_id
 
 
-def _run_python(spec, case_dir, node_params, fsw_params, domains, timeout):
+def _run_python(spec, case_dir, node_params, fsw_params, domains, timeout, used):
     """In-process FSW through attitude_sim.testing (issue 9): not available in this version."""
     raise CaseFailed("FSW mode 'python' needs attitude_sim.testing (issue 9), which this "
                      'version does not have; use fsw.executable')
@@ -220,10 +220,10 @@ def run_case(spec, case, out_dir, token=None):
     row.update(columns)
     node_params.update({'lockstep': True, 'stop_after': float(spec['stop_after']),
                         'record.path': str(case_dir / 'bag')})
-    domain = -1
+    used = {'domain_id': -1}
     try:
         run = _run_executable if spec['fsw']['mode'] == 'executable' else _run_python
-        domain = run(spec, case_dir, node_params, fsw_params, spec['domains'], spec['timeout'])
+        run(spec, case_dir, node_params, fsw_params, spec['domains'], spec['timeout'], used)
         row.update(check_and_measure(spec, case_dir / 'bag'))
     except CaseFailed as e:
         row.update(status='failed', error=str(e))
@@ -231,7 +231,7 @@ def run_case(spec, case, out_dir, token=None):
         row.update(status='failed', error=f'{type(e).__name__}: {e}')
         (case_dir / 'traceback.txt').write_text(traceback.format_exc())
     row['wall_time'] = time.perf_counter() - t0
-    row['domain_id'] = domain
+    row['domain_id'] = used['domain_id']
     row['worker'] = _worker_name()
     if not shared:
         row['_files'] = _collect(case_dir)
