@@ -4,10 +4,11 @@
 ROS domain ids for concurrently running cases: one advisory file lock per id, per machine.
 
 Every case takes the first free id of the campaign's range [first, last] by ``flock``-ing
-``<lock dir>/domain_<id>.lock`` (``$ATTITUDE_SIM_DOMAIN_LOCKS``, default
-``<tmp>/attitude_sim_domains``) and holds it until its processes have exited, so that no two
-cases on one machine (from any worker, any campaign) share a domain. A lock dies with its
-process, so a killed worker frees its id.
+``<lock dir>/<id>.lock`` (``$ATTITUDE_SIM_LOCK_DIR``, default ``<tmp>/attitude_sim_domains``)
+and holds it until its processes have exited, so that no two cases on one machine (from any
+worker, any campaign) share a domain. The files are those of ``attitude_sim.testing``'s
+domain reservations (issue 9), so campaign cases and test simulations exclude each other too.
+A lock dies with its process, so a killed worker frees its id.
 """
 
 import errno
@@ -19,8 +20,8 @@ import time
 
 def lock_dir():
     """Directory of the domain locks on this machine."""
-    return os.environ.get('ATTITUDE_SIM_DOMAIN_LOCKS',
-                          os.path.join(tempfile.gettempdir(), 'attitude_sim_domains'))
+    return os.environ.get('ATTITUDE_SIM_LOCK_DIR') or os.path.join(tempfile.gettempdir(),
+                                                                    'attitude_sim_domains')
 
 
 class NoFreeDomain(RuntimeError):
@@ -44,7 +45,7 @@ class DomainLease:
         deadline = time.monotonic() + self.wait
         while True:
             for d in ids:
-                fd = os.open(os.path.join(self.directory, f'domain_{d}.lock'),
+                fd = os.open(os.path.join(self.directory, f'{d}.lock'),
                              os.O_RDWR | os.O_CREAT, 0o666)
                 try:
                     fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
