@@ -242,7 +242,7 @@ def test_domain_leases_never_collide(tmp_path):
 
 @pytest.mark.ros
 def test_case_failures_are_rows_with_reasons(tmp_path):
-    """FSW crash, timeout and the unavailable in-process mode: failed rows, never exceptions."""
+    """An FSW crash and a timeout are failed rows with their reasons, never exceptions."""
     crash = resolved(dispersions={}, fsw=dict(campaign_doc()['fsw'], parameters={
         'crash_at': 10.0}))
     row = case_mod.run_case(crash, 0, str(tmp_path / 'crash'))
@@ -255,9 +255,29 @@ def test_case_failures_are_rows_with_reasons(tmp_path):
     row = case_mod.run_case(hang, 0, str(tmp_path / 'hang'))
     assert row['status'] == 'failed' and row['error'].startswith('timeout'), row['error']
     assert time.monotonic() - t0 < 30
-    py = resolved(dispersions={}, fsw={'python': 'attitude_sim.node.example_controller:main'})
-    row = case_mod.run_case(py, 0, str(tmp_path / 'py'))
-    assert row['status'] == 'failed' and 'attitude_sim.testing' in row['error']
+
+
+@pytest.mark.ros
+def test_python_entry_point_mode(tmp_path, capsys):
+    """In process through attitude_sim.testing where installed; else a clear refusal."""
+    entry = {'python': 'attitude_sim.campaign.fsw:example_controller',
+             'parameters': {'inertia': [100.0, 0.0, 0.0, 0.0, 120.0, 0.0, 0.0, 0.0, 80.0]}}
+    s = resolved(fsw=entry)
+    row = case_mod.run_case(s, 1, str(tmp_path / 'py'))
+    if not spec.python_mode_available():
+        assert row['status'] == 'failed' and 'attitude_sim.testing (issue 9)' in row['error']
+        rc = run.main([write_campaign(tmp_path / 'py.yaml', fsw=entry), '--out',
+                       str(tmp_path / 'out')])
+        assert rc == 2 and 'attitude_sim.testing' in capsys.readouterr().err
+        return
+    assert row['status'] == 'ok', row['error']
+    assert row['checker_passed'] and row['samples'] == 121
+    # the same draws as the executable mode: the case's params file holds them
+    p = yaml.safe_load((tmp_path / 'py' / 'cases' / '1' / 'params.yaml').read_text())
+    assert p['/**']['ros__parameters']['inertia'][0] == row['inertia[0]']
+    missing = resolved(fsw={'python': 'attitude_sim.campaign.fsw:no_such_entry'})
+    row = case_mod.run_case(missing, 0, str(tmp_path / 'missing'))
+    assert row['status'] == 'failed' and 'no_such_entry' in row['error']
 
 
 @pytest.mark.ros

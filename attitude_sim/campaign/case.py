@@ -16,14 +16,17 @@ FSW modes:
   ``lockstep: true``, ``stop_after``, ``record.path``), the FSW its ``args`` and, if the
   campaign gives FSW parameters, ``--ros-args --params-file DIR/cases/<i>/fsw_params.yaml``.
   Logs go to ``node.log`` and ``fsw.log`` beside them.
-- ``python``: a ``module:function`` run in-process through ``attitude_sim.testing`` (issue
-  9). Not available in this version: such a case fails with a clear reason.
+- ``python``: a ``module:function`` entry point run in-process through
+  ``attitude_sim.testing`` (issue 9; :mod:`.fsw` has the example controller's), called as
+  ``function(sim, **fsw.parameters)``. Where ``attitude_sim.testing`` is not installed such a
+  case fails with a clear reason (and ``attitude_sim_campaign`` refuses the file at start).
 
 Afterwards the offline checker (:mod:`attitude_sim.recording.checker`) judges the bag
 (``check.txt``) and :mod:`.metrics` measures it; ``result.json`` is written by the campaign.
 """
 
 import ctypes
+import importlib
 import os
 import pathlib
 import shutil
@@ -161,10 +164,54 @@ def _run_executable(spec, case_dir, node_params, fsw_params, domains, timeout, u
             raise CaseFailed(f'node exited with code {rc}: {_tail(case_dir / "node.log")}')
 
 
+def _entry_point(text):
+    module, _, name = text.partition(':')
+    try:
+        return getattr(importlib.import_module(module), name)
+    except (ImportError, AttributeError) as e:
+        raise CaseFailed(f"FSW entry point '{text}' cannot be loaded on this worker: "
+                         f'{type(e).__name__}: {e}') from None
+
+
 def _run_python(spec, case_dir, node_params, fsw_params, domains, timeout, used):
-    """In-process FSW through attitude_sim.testing (issue 9): not available in this version."""
-    raise CaseFailed("FSW mode 'python' needs attitude_sim.testing (issue 9), which this "
-                     'version does not have; use fsw.executable')
+    """
+    Run the FSW entry point in this process through ``attitude_sim.testing.Simulation``.
+
+    The simulation reads the case's params file, records into ``bag/`` and takes its ROS
+    domain from the campaign's range (``ATTITUDE_SIM_DOMAINS``, same lock files as
+    :mod:`.domains`); the entry point attaches the FSW, then the session runs to stop.after.
+    """
+    try:
+        from attitude_sim import testing
+    except ImportError:
+        raise CaseFailed("FSW mode 'python' needs attitude_sim.testing (issue 9), which this "
+                         'installation does not have; use fsw.executable') from None
+    from attitude_sim import config as cfg
+    entry = _entry_point(spec['fsw']['python'])
+    params_file = case_dir / 'params.yaml'
+    params_file.write_text(params_yaml(node_params))
+    keys = ('ATTITUDE_SIM_DOMAINS', 'ROS_AUTOMATIC_DISCOVERY_RANGE')
+    saved = {k: os.environ.get(k) for k in keys}
+    os.environ['ATTITUDE_SIM_DOMAINS'] = f'{domains[0]}-{domains[1]}'
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    try:
+        with testing.Simulation(str(params_file), record=str(case_dir / 'bag')) as sim:
+            used['domain_id'] = sim.domain_id
+            entry(sim, **fsw_params)
+            sim.run_until(float(spec['stop_after']), timeout=timeout)
+            sim.finish()
+    except testing.SimulationTimeout as e:
+        raise CaseFailed(f'timeout: {e}') from None
+    except testing.SimulationError as e:
+        raise CaseFailed(f'simulation error: {e}') from None
+    except cfg.ConfigError as e:
+        raise CaseFailed(f'node refused its parameters: {e}') from None
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
 
 
 def check_and_measure(spec, bag):

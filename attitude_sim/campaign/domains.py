@@ -20,8 +20,8 @@ import time
 
 def lock_dir():
     """Directory of the domain locks on this machine."""
-    return os.environ.get('ATTITUDE_SIM_LOCK_DIR') or os.path.join(tempfile.gettempdir(),
-                                                                    'attitude_sim_domains')
+    default = os.path.join(tempfile.gettempdir(), 'attitude_sim_domains')
+    return os.environ.get('ATTITUDE_SIM_LOCK_DIR') or default
 
 
 class NoFreeDomain(RuntimeError):
