@@ -25,7 +25,6 @@ Afterwards the offline checker (:mod:`attitude_sim.recording.checker`) judges th
 (``check.txt``) and :mod:`.metrics` measures it; ``result.json`` is written by the campaign.
 """
 
-import ctypes
 import importlib
 import os
 import pathlib
@@ -61,13 +60,28 @@ def _worker_name():
         return f'{socket.gethostname()}:{os.getpid()}'
 
 
-def _die_with_parent():
-    """Preexec: SIGTERM the child if the launching thread dies (Linux; no-op elsewhere)."""
-    os.setsid()
-    try:
-        ctypes.CDLL('libc.so.6', use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
-    except (OSError, AttributeError):
-        pass
+_LAUNCHER = """
+import ctypes, os, signal, sys
+try:
+    ctypes.CDLL(None).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG (Linux)
+except (OSError, AttributeError):
+    pass
+if os.getppid() != int(sys.argv[1]):
+    sys.exit(70)  # the launching worker died already
+os.execvp(sys.argv[2], sys.argv[2:])
+"""
+
+
+def _launch(cmd, **kwargs):
+    """
+    Start ``cmd`` in a new session; it gets SIGTERM if this worker dies (Linux).
+
+    A tiny launcher sets PR_SET_PDEATHSIG and execs the command (a ``preexec_fn`` would run
+    Python between fork and exec, unsafe in a threaded Dask worker), so that a killed worker
+    leaves no simulator waiting in lockstep for ever.
+    """
+    return subprocess.Popen([sys.executable, '-S', '-c', _LAUNCHER, str(os.getpid())]
+                            + [str(c) for c in cmd], start_new_session=True, **kwargs)
 
 
 def _tail(path):
@@ -141,11 +155,10 @@ def _run_executable(spec, case_dir, node_params, fsw_params, domains, timeout, u
         with open(case_dir / 'node.log', 'w') as nlog, open(case_dir / 'fsw.log', 'w') as flog:
             try:
                 t0 = time.monotonic()
-                node = subprocess.Popen(node_command(node_file), stdout=nlog,
-                                        stderr=subprocess.STDOUT, env=env, cwd=case_dir,
-                                        preexec_fn=_die_with_parent)
-                fsw = subprocess.Popen(fsw_cmd, stdout=flog, stderr=subprocess.STDOUT, env=env,
-                                       cwd=case_dir, preexec_fn=_die_with_parent)
+                node = _launch(node_command(node_file), stdout=nlog,
+                               stderr=subprocess.STDOUT, env=env, cwd=case_dir)
+                fsw = _launch(fsw_cmd, stdout=flog, stderr=subprocess.STDOUT, env=env,
+                              cwd=case_dir)
                 while node.poll() is None:
                     if fsw.poll() is not None:
                         raise CaseFailed(f'FSW exited with code {fsw.returncode} before the '
