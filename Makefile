@@ -4,7 +4,7 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: all venv test demo bench clean
+.PHONY: all venv test test-reverse demo bench clean
 
 all: test
 
@@ -18,7 +18,11 @@ $(STAMP): requirements.txt setup.py package.xml
 venv: $(STAMP)
 
 test: $(STAMP)
-	$(PY) -m pytest -q test
+	$(PY) -m pytest -q test examples
+
+# the same suite in reverse order (pytest-reverse): proves the tests do not depend on their order
+test-reverse: $(STAMP)
+	$(PY) -m pytest -q --reverse test
 
 demo: $(STAMP)
 	$(PY) -m attitude_sim.demo
@@ -40,4 +44,4 @@ bench: $(BENCH_STAMP)
 	$(BENCH_VENV)/bin/python bench/campaign.py
 
 clean:
-	rm -rf $(VENV) $(BENCH_VENV) build *.egg-info demo_output
+	rm -rf $(VENV) $(BENCH_VENV) build *.egg-info demo_output .cache

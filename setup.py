@@ -46,5 +46,8 @@ setup(
             'attitude_sim_demo = attitude_sim.demo:main',
             'attitude_sim_campaign = attitude_sim.campaign.run:main',
         ],
+        'pytest11': [
+            'attitude_sim = attitude_sim.pytest_plugin',
+        ],
     },
 )

@@ -7,8 +7,8 @@ import math
 from attitude_sim import config as cfg
 from attitude_sim.dynamics import invariants
 from attitude_sim.kinematics import quaternion as quat
-from attitude_sim.node.messages import STATE_TOPICS
-from attitude_sim.node.sim_node import AttitudeSimNode
+from attitude_sim.node.messages import LATCHED_TOPICS, STATE_TOPICS
+from attitude_sim.node.sim_node import AttitudeSimNode, LATCHED_QOS
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Vector3Stamped
 import numpy as np
@@ -63,6 +63,9 @@ class Harness:
                                             QoSProfile(depth=1000))
         self.client.create_subscription(Clock, '/clock', self.received['/clock'].append,
                                         QoSProfile(depth=1000))
+        for name, t in LATCHED_TOPICS.items():
+            self.received[name] = []
+            self.client.create_subscription(t, name, self.received[name].append, LATCHED_QOS)
         self.client.create_subscription(DiagnosticArray, '/diagnostics',
                                         self.received['/diagnostics'].append,
                                         QoSProfile(depth=100))
@@ -357,12 +360,14 @@ def test_jacobi_invariant_in_diagnostics(ros):
         h.close()
 
 
-def test_rate_factor_is_the_only_writable_parameter(ros):
+def test_physical_parameters_read_only_rate_factor_writable(ros):
     """Physical parameters are read-only; rate_factor can change and is validated."""
     h = Harness(lockstep=False, start_paused=True)
     try:
-        res = h.node.set_parameters([Parameter('orbit.altitude', value=600000.0)])
-        assert not res[0].successful
+        for name, value in (('orbit.altitude', 600000.0), ('inertia', [1.0] * 9),
+                            ('wheels.initial_momentum', [0.1, 0.0, 0.0]), ('lockstep', False)):
+            res = h.node.set_parameters([Parameter(name, value=value)])
+            assert not res[0].successful, name
         res = h.node.set_parameters([Parameter('rate_factor', value=-1.0)])
         assert not res[0].successful
         res = h.node.set_parameters([Parameter('rate_factor', value=5.0)])
@@ -427,6 +432,7 @@ def test_fast_cdr_packing_equals_rclpy_messages(names):
     n = len(names)
     s = Sample(t=12.3456789, q_NB=(0.1, 0.2, 0.3, 0.9), q_AB=(0.01, -0.02, 0.03, 0.99),
                rpy=(0.1, 0.2, 0.3), omega_BN_B=(1e-3, -2e-3, 3e-3),
+               omega_BA_B=(2e-3, -1e-3, 4e-3),
                h=tuple(0.1 * i for i in range(n)), wheel_angle=tuple(1.0 + i for i in range(n)),
                wheel_speed=tuple(2.0 + i for i in range(n)),
                u_applied=tuple(0.01 * i for i in range(n)), H_N=(4.0, 5.0, 6.0),
@@ -438,3 +444,268 @@ def test_fast_cdr_packing_equals_rclpy_messages(names):
     for name, msg in expected.items():
         assert deserialize_message(packed[name], type(msg)) == msg, name
         assert len(packed[name]) == payload_length(msg), name
+
+
+def _kv(status):
+    return {v.key: v.value for v in status.values}
+
+
+def test_body_rate_lvlh_is_omega_BA_in_body_axes(ros):
+    """body_rate_lvlh = omega^{B/N} - C^{B/A} (0, -n, 0) (6.138), from the same-stamp topics."""
+    h = Harness(**{'initial.quaternion': [0.3, -0.2, 0.1, 0.9],
+                   'initial.body_rate': [0.01, -0.02, 0.005], 'initial.rate_frame': 'lvlh'})
+    try:
+        for _ in range(20):
+            h.command([0.02, -0.01, 0.03])
+        h.wait_current(['attitude', 'body_rate', 'body_rate_lvlh'])
+        n = h.node.config.orbit.rate
+        by_stamp = {}
+        for name in ('attitude', 'body_rate', 'body_rate_lvlh'):
+            for m in h.received[name]:
+                by_stamp.setdefault((m.header.stamp.sec, m.header.stamp.nanosec), {})[name] = m
+        checked = 0
+        for key, group in by_stamp.items():
+            if len(group) < 3:
+                continue
+            assert group['body_rate_lvlh'].header.frame_id == 'body'
+            q = group['attitude'].quaternion
+            x, y, z, w = q.x, q.y, q.z, q.w
+            # C^{B/A} = R(q_AB)^T written out (independent of the quaternion module)
+            r = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                          [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                          [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+            v = group['body_rate'].vector
+            expected = np.array([v.x, v.y, v.z]) - r.T @ np.array([0.0, -n, 0.0])
+            got = group['body_rate_lvlh'].vector
+            # 1e-15 rad/s: a few roundings of rates of 2e-2 rad/s (unit-norm q to 1e-12)
+            assert np.max(np.abs(np.array([got.x, got.y, got.z]) - expected)) < 1e-15
+            checked += 1
+        assert checked >= 10
+    finally:
+        h.close()
+    # at t = 0 an lvlh initial rate comes back as given (to rounding)
+    h0 = Harness(**{'initial.body_rate': [0.01, -0.02, 0.005], 'initial.rate_frame': 'lvlh'})
+    try:
+        s = h0.node.sim.sample()
+        assert s.omega_BA_B == pytest.approx((0.01, -0.02, 0.005), abs=1e-17)
+    finally:
+        h0.close()
+
+
+def test_latched_orbit_and_wheel_set_reach_a_late_subscriber(ros):
+    """The orbit and wheel_set descriptions are latched: a late subscriber gets them, exact."""
+    h = Harness(**{'wheels.axes': [2.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 3.0],
+                   'orbit.altitude': 700000.0, 'orbit.inclination': 0.9,
+                   'orbit.raan': 0.3, 'orbit.arg_latitude': -1.2})
+    try:
+        for _ in range(5):
+            h.command([0.01, 0.0, 0.0])
+        late = {name: [] for name in LATCHED_TOPICS}
+        for name, t in LATCHED_TOPICS.items():
+            h.client.create_subscription(t, name, late[name].append, LATCHED_QOS)
+        h.wait_for(lambda: all(late.values()))
+        h.spin(20)
+        assert [len(v) for v in late.values()] == [1, 1]
+        orbit = late['orbit'][0]
+        assert orbit.header.frame_id == 'eci' and orbit.header.stamp.sec == 0
+        st = orbit.status[0]
+        assert st.name == 'orbit' and 'a3 toward the Earth' in st.message
+        kv = {k: float(v) for k, v in _kv(st).items()}
+        r = 6378137.0 + 700000.0
+        assert kv['radius'] == r
+        assert kv['rate'] == math.sqrt(3.986004418e14 / r ** 3)  # exact: repr round-trips
+        assert kv['period'] == 2 * math.pi / kv['rate']
+        assert (kv['inclination'], kv['raan'], kv['arg_latitude']) == (0.9, 0.3, -1.2)
+        ws = late['wheel_set'][0]
+        assert ws.header.frame_id == 'body'
+        assert [s.name for s in ws.status] == ['wx', 'wy', 'wz']
+        axes = [[float(_kv(s)[k]) for k in ('axis_x', 'axis_y', 'axis_z')] for s in ws.status]
+        assert axes == [[1.0, 0.0, 0.0], [0.0, 1 / math.sqrt(2.0), 1 / math.sqrt(2.0)],
+                        [0.0, 0.0, 1.0]]
+        assert [float(_kv(s)['spin_inertia']) for s in ws.status] == [0.05] * 3
+        assert [float(_kv(s)['max_torque']) for s in ws.status] == [0.2] * 3
+        assert [float(_kv(s)['max_momentum']) for s in ws.status] == [1.0] * 3
+        assert [int(_kv(s)['index']) for s in ws.status] == [0, 1, 2]
+    finally:
+        h.close()
+
+
+def test_wheel_momentum_follows_from_stamped_topics_and_wheel_set(harness):
+    """h_i = Js_i (Omega_i + g_i . omega) from wheel_state, body_rate, wheel_set: exact."""
+    h = harness
+    for _ in range(10):
+        h.command([0.05, -0.03, 0.02])
+    h.wait_current(['wheel_state', 'body_rate'])
+    h.wait_for(lambda: h.received['wheel_set'] and len(h.received['wheel_momentum']) >= 10)
+    ws = h.received['wheel_set'][0]
+    g = np.array([[float(_kv(s)[k]) for k in ('axis_x', 'axis_y', 'axis_z')] for s in ws.status])
+    js = np.array([float(_kv(s)['spin_inertia']) for s in ws.status])
+    rates = {(m.header.stamp.sec, m.header.stamp.nanosec): m.vector
+             for m in h.received['body_rate']}
+    # wheel_momentum (unstamped) is published right after wheel_state of the same sample
+    states = h.received['wheel_state'][-10:]
+    momenta = h.received['wheel_momentum'][-10:]
+    for st, hm in zip(states, momenta):
+        v = rates[(st.header.stamp.sec, st.header.stamp.nanosec)]
+        derived = js * (np.array(st.velocity) + g @ np.array([v.x, v.y, v.z]))
+        # 1e-15 N m s: h ~ 0.05, one rounding of Omega = h/Js - g.omega and back
+        assert np.max(np.abs(derived - np.array(hm.data))) < 1e-15
+
+
+def test_two_commands_before_an_update_each_drive_their_own_period(harness):
+    """Lockstep: one period per command, with that command, even if both arrive together."""
+    h = harness
+    h.cmd.publish(Float64MultiArray(data=[0.1, 0.0, 0.0]))
+    h.cmd.publish(Float64MultiArray(data=[0.0, 0.0, -0.05]))
+    import time
+    t0 = time.monotonic()
+    while h.node.received_commands < 2:   # no node.update() in between
+        h.ex.spin_once(timeout_sec=0.01)
+        assert time.monotonic() - t0 < 10.0
+    assert h.node.sim.steps == 2
+    # exact: RK4 integrates the constant torque of each 0.1 s period exactly
+    assert h.node.sim.y[7] == pytest.approx(0.1 * 0.1, abs=1e-15)
+    assert h.node.sim.y[9] == pytest.approx(-0.05 * 0.1, abs=1e-15)
+
+
+def test_lockstep_heartbeat_is_published_but_not_recorded(ros, tmp_path, monkeypatch):
+    """A controller joining late: the t = 0 sample is republished, yet recorded only once."""
+    import time
+    from attitude_sim.node import sim_node
+    from attitude_sim.recording import reader
+    monkeypatch.setattr(sim_node, 'LOCKSTEP_HEARTBEAT', 0.05)
+    h = Harness(**{'record.path': str(tmp_path / 'late')})
+    try:
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 0.8:  # nobody answers: ~15 heartbeats of t = 0
+            h.spin(1)
+        assert h.node.heartbeats >= 5
+        h.wait_for(lambda: len([m for m in h.received['attitude']
+                                if m.header.stamp.nanosec == 0]) >= 5)
+        for _ in range(5):  # the controller joins
+            h.command([0.01, 0.0, 0.0])
+        h.spin(5)
+        assert h.node.sim.steps == 5
+    finally:
+        h.node.finish()
+        h.close()
+    rec = reader.read(str(tmp_path / 'late'))
+    for topic in ('/attitude', '/body_rate', '/clock', '/wheel_state'):
+        stamps = [t for t, _ in rec.messages[topic]]
+        assert stamps == [int(round(k * 1e8)) for k in range(6)], topic
+
+
+def _sim_time_fsw(period):
+    """Make an FSW on sim time: a create_timer answers with a wheel command every period."""
+    fsw = rclpy.create_node('timer_fsw', parameter_overrides=[
+        Parameter('use_sim_time', value=True)])
+    pub = fsw.create_publisher(Float64MultiArray, 'wheel_torque_cmd', QoSProfile(depth=10))
+    fsw.sent = []
+
+    def tick():
+        fsw.sent.append(fsw.get_clock().now().nanoseconds)
+        pub.publish(Float64MultiArray(data=[0.001, 0.0, 0.0]))
+    fsw.create_timer(period, tick)
+    return fsw, pub
+
+
+@pytest.mark.parametrize('timeout', [0.0, 0.3])
+def test_lockstep_timeout_unblocks_an_fsw_on_sim_time_timers(ros, timeout):
+    """Timer-driven FSW with use_sim_time: deadlock at lockstep_timeout 0, runs with 0.3 s."""
+    import time
+    h = Harness(lockstep_timeout=timeout)
+    fsw, pub = _sim_time_fsw(0.1)
+    h.ex.add_node(fsw)
+    try:
+        h.wait_for(lambda: pub.get_subscription_count() > 0)
+        t0 = time.monotonic()
+        limit = 2.0 if timeout == 0.0 else 30.0
+        while time.monotonic() - t0 < limit and h.node.sim.t < 3.0 - 1e-9:
+            h.spin(1)
+        print(f'lockstep_timeout {timeout}: t = {h.node.sim.t:.1f} s after '
+              f'{time.monotonic() - t0:.2f} s wall, {len(fsw.sent)} FSW commands, '
+              f'{h.node.lockstep_timeouts} timeouts')
+        if timeout == 0.0:
+            # the FSW's timer waits for /clock to reach 0.1 s, the node for a command
+            assert fsw.sent == [] and h.node.sim.t == 0.0
+        else:
+            assert h.node.sim.t == pytest.approx(3.0)
+            # after the first timeout the FSW's timer answers every sample (a few more
+            # timeouts only if a load spike delays an answer past 0.3 s)
+            assert h.node.lockstep_timeouts <= 3
+            assert len(fsw.sent) >= 30 - 3
+            assert h.node.received_commands == len(fsw.sent)
+    finally:
+        h.ex.remove_node(fsw)
+        fsw.destroy_node()
+        h.close()
+
+
+def _q(m):
+    return np.array([m.x, m.y, m.z, m.w])
+
+
+def _v(m):
+    return np.array([m.x, m.y, m.z])
+
+
+def test_initial_conditions_set_at_run_time_applied_by_reset(harness):
+    """Several initial conditions without a restart: set initial.*, call ~/reset, check."""
+    h = harness
+    cases = [
+        # frame, quaternion, rate frame, rate
+        ('lvlh', [0.1, -0.2, 0.3, 0.9], 'lvlh', [0.01, -0.002, 0.003]),
+        ('eci', [0.5, 0.5, -0.5, 0.5], 'eci', [0.0, 0.02, -0.01]),
+        ('lvlh', [0.0, 0.0, 0.0, -1.0], 'eci', [0.0, 0.0, 0.0]),
+    ]
+    for frame, q, rate_frame, rate in cases:
+        for _ in range(3):
+            h.command([0.02, 0.0, -0.01])
+        y_before = list(h.node.sim.y)
+        res = h.node.set_parameters([Parameter('initial.frame', value=frame),
+                                     Parameter('initial.quaternion', value=q),
+                                     Parameter('initial.rate_frame', value=rate_frame),
+                                     Parameter('initial.body_rate', value=rate)])
+        assert all(r.successful for r in res)
+        assert h.node.sim.y == y_before  # applied by ~/reset only
+        t = h.node.sim.t
+        assert h.call(Trigger, 'attitude_sim/reset', Trigger.Request()).success
+        assert h.node.sim.t == t  # time keeps running
+        h.wait_current(['attitude', 'attitude_inertial', 'body_rate', 'body_rate_lvlh'])
+        qn = np.array(q) / np.linalg.norm(q)
+        qn = qn if qn[3] >= 0 else -qn
+        got_q = _q(h.received['attitude' if frame == 'lvlh' else 'attitude_inertial'][-1]
+                   .quaternion)
+        # 1e-12: the quaternion product with q_NA(t) and back, unit norm to 1e-12
+        assert np.max(np.abs(got_q - qn)) < 1e-12
+        got_w = _v(h.received['body_rate_lvlh' if rate_frame == 'lvlh' else 'body_rate'][-1]
+                   .vector)
+        # 1e-15 rad/s: omega^{A/N} (n ~ 1e-3) added at reset and subtracted when published,
+        # a few roundings of rates <= 2e-2 rad/s
+        assert np.max(np.abs(got_w - np.array(rate))) < 1e-15
+        assert list(h.node.sim.y[7:10]) == [0.0, 0.0, 0.0] and h.node.sim.u_cmd == (0.0, 0.0, 0.0)
+
+
+@pytest.mark.parametrize('name,value,rule', [
+    ('initial.quaternion', [0.0, 0.0, 0.0, 0.0], 'non-zero norm'),
+    ('initial.quaternion', [0.0, 0.0, 1.0], 'must have 4 elements'),
+    ('initial.quaternion', [0.0, 0.0, float('nan'), 1.0], 'finite'),
+    ('initial.frame', 'ecef', "'lvlh' or 'eci'"),
+    ('initial.rate_frame', 'body', "'lvlh' or 'eci'"),
+    ('initial.body_rate', [0.1, 0.0], 'must have 3 elements'),
+    ('initial.body_rate', [0.1, float('inf'), 0.0], 'finite'),
+])
+def test_invalid_initial_conditions_rejected_with_reason(harness, name, value, rule):
+    """An invalid initial.* is refused with the rule; the value and the next reset keep."""
+    h = harness
+    before = h.node.get_parameter(name).value
+    res = h.node.set_parameters([Parameter(name, value=value)])
+    assert not res[0].successful
+    assert f"'{name}'" in res[0].reason and rule in res[0].reason
+    after = h.node.get_parameter(name).value
+    assert list(after) == list(before) if isinstance(before, (list, tuple)) or hasattr(
+        before, 'tolist') else after == before
+    h.command([0.05, 0.0, 0.0])
+    assert h.call(Trigger, 'attitude_sim/reset', Trigger.Request()).success
+    assert h.node.sim.y == h.node.sim.initial_state(h.node.sim.t)
+    assert h.node.sim.y[4:7] == pytest.approx([0.0, -h.node.config.orbit.rate, 0.0], abs=1e-18)

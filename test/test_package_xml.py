@@ -31,10 +31,15 @@ PYTHON_KEYS = {
     'pytest': 'python3-pytest',
     'rosbags': 'python3-rosbags-pip',
 }
-# modules that have no rosdep key resolvable on noble at the fixture's commit (no dask,
-# distributed or pyarrow entry in base.yaml / python.yaml): attitude_sim_campaign and
-# attitude_sim_sweep --dask need them from requirements.txt (pip) on a ROS install too
-NO_ROSDEP_KEY = {'dask', 'distributed', 'pyarrow'}
+# imported modules that have no rosdep key for Jazzy at all (checked against the fixture), with
+# the reason they may still be imported; rosdep cannot install them, so the README must say how
+NO_ROSDEP_KEY = {
+    # no dask, distributed or pyarrow entry in base.yaml / python.yaml at the fixture's commit:
+    # attitude_sim_campaign and attitude_sim_sweep --dask need them from requirements.txt (pip)
+    'dask': 'Monte Carlo campaigns on Dask (README: Monte Carlo campaigns, pip install)',
+    'distributed': 'Monte Carlo campaigns on Dask (README: Monte Carlo campaigns, pip install)',
+    'pyarrow': 'results.parquet of campaigns (README: Monte Carlo campaigns, pip install)',
+}
 
 
 @pytest.fixture(scope='module')
@@ -74,7 +79,9 @@ def imported_modules(*dirs):
 def keys_for(mods, ros_packages):
     """Keys that provide the modules; modules with none known are returned apart."""
     keys, unknown = set(), set()
-    for m in mods - NO_ROSDEP_KEY:
+    for m in mods:
+        if m in NO_ROSDEP_KEY:
+            continue
         if m in ros_packages:
             keys.add(m)
         elif m in PYTHON_KEYS:
@@ -112,3 +119,11 @@ def test_test_only_imports_are_test_depends(rosdistro):
     assert not missing, f'package.xml lacks test_depend {missing}'
     extra = sorted((test - run) & deps['exec_depend'])
     assert not extra, f'test-only dependencies declared as exec_depend: {extra}'
+
+
+def test_modules_listed_without_key_really_have_none(rosdistro):
+    """An entry of NO_ROSDEP_KEY is only allowed while rosdistro has no key for it."""
+    rosdep_keys, packages = rosdistro
+    for m in NO_ROSDEP_KEY:
+        names = {m, f'python3-{m}', f'python3-{m}-pip', m.replace('_', '-')}
+        assert not names & (rosdep_keys | packages), (m, names & (rosdep_keys | packages))
