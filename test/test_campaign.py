@@ -88,6 +88,16 @@ def deterministic(cols):
 
 # --- draws -----------------------------------------------------------------------------------
 
+def test_shipped_campaigns_resolve():
+    """Every file of config/campaigns/ is valid: its scenario, parameter and metric names."""
+    files = sorted((ROOT / 'config' / 'campaigns').glob('*.yaml'))
+    assert files
+    for f in files:
+        s = spec.load(f)
+        assert s['cases'] >= 1 and s['dispersions']
+        draws.draw_case(s, 0)
+
+
 def test_draws_depend_only_on_seed_and_case():
     """Case i's draws are the same in any order, alone, and with another dispersion added."""
     s = resolved()

@@ -88,7 +88,7 @@ def test_check_known_names_every_unknown_on_one_line():
 
 
 def test_shipped_params_files_name_only_declared_parameters():
-    """Every key of config/ and config/scenarios/ is a declared parameter."""
+    """Every key of config/ and config/scenarios/ is a declared parameter (campaigns: apart)."""
     names = {p.name for p in cfg.PARAMETERS}
 
     def flat(d, prefix=''):
@@ -97,7 +97,9 @@ def test_shipped_params_files_name_only_declared_parameters():
                 yield from flat(v, f'{prefix}{k}.')
             else:
                 yield prefix + k
-    files = sorted((ROOT / 'config').rglob('*.yaml'))
+    # config/campaigns/ holds campaign files, not params files: test_campaign.py resolves them,
+    # which refuses any parameter name that is not declared
+    files = sorted(f for f in (ROOT / 'config').rglob('*.yaml') if 'campaigns' not in f.parts)
     assert files
     for f in files:
         for section in yaml.safe_load(f.read_text()).values():

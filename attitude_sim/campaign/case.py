@@ -230,15 +230,20 @@ def _run_python(spec, case_dir, node_params, fsw_params, domains, timeout, used)
 def check_and_measure(spec, bag):
     """Run the offline checker on a bag and extract the metrics; return a partial row."""
     from attitude_sim.recording import checker, reader
-    rec = reader.read(str(bag))
-    if not rec.topic('attitude'):
-        raise CaseFailed(f'recording {bag} has no attitude samples ({rec.error or "empty"})')
     try:
-        ctx, checks = checker.run_checks(rec)
+        # the checker's own verdict, as attitude_sim_check gives it (DOP853 reference included
+        # for commanded sessions)
+        ctx, checks = checker.check_recording(str(bag))
     except Exception as e:  # noqa: B902 (any checker error is the case's failure, not ours)
+        rec = reader.read(str(bag)) if pathlib.Path(bag).exists() else None
+        if rec is None or not rec.topic('attitude'):
+            why = rec.error or 'empty' if rec is not None else 'missing'
+            raise CaseFailed(f'recording {bag} has no attitude samples ({why})') from None
         raise CaseFailed(f'checker error: {type(e).__name__}: {e}') from None
-    checks = checker.count_checks(str(bag), rec) + checks
-    (pathlib.Path(bag).parent / 'check.txt').write_text(checker.format_table(checks) + '\n')
+    rec = ctx.rec
+    notes = list(getattr(ctx, 'notes', []))
+    (pathlib.Path(bag).parent / 'check.txt').write_text(
+        '\n'.join(notes + [checker.format_table(checks)]) + '\n')
     failed = [c.name for c in checks if not c.passed]
     if not rec.complete:
         failed.append(f'recording unfinished ({rec.error or "no footer"})')
