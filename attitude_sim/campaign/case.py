@@ -277,6 +277,12 @@ def run_case(spec, case, out_dir, token=None):
     else:
         tmp = tempfile.mkdtemp(prefix=f'attitude_sim_case{case}_')
         case_dir = pathlib.Path(tmp) / str(case)
+    done = case_dir / 'result.json'
+    if shared and done.exists():
+        # finished and recorded by the campaign already (a task run twice by the cluster):
+        # keep it, never rewrite a finished case's directory
+        import json
+        return dict(json.loads(done.read_text()), _duplicate=True)
     if case_dir.exists():
         shutil.rmtree(case_dir)  # an earlier, unfinished attempt
     case_dir.mkdir(parents=True)

@@ -114,6 +114,8 @@ def _prepare(spec, out):
 
 def _write_row(out, row):
     d = _case_dir(out, row['case'])
+    if row.pop('_duplicate', False):
+        return
     files = row.pop('_files', None)
     if files is not None:  # a worker without our disk: its files came with the row
         import shutil
@@ -135,7 +137,7 @@ def _client(scheduler, workers):
         return Client(scheduler, timeout='30s'), None
     n = workers or os.cpu_count() or 1
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.ERROR)
+                           dashboard_address=None, silence_logs=logging.WARNING)
     return Client(cluster), cluster
 
 
@@ -144,13 +146,15 @@ def run_cases(spec, out, todo, scheduler=None, workers=None, progress=None):
     from distributed import as_completed
     out = pathlib.Path(out).resolve()
     token = (out / case_mod.TOKEN_FILE).read_text()
+    for i in todo:  # a case run again (--retry-failed) is unfinished until it reports
+        (_case_dir(out, i) / 'result.json').unlink(missing_ok=True)
     client, cluster = _client(scheduler, workers)
     try:
         futures = {client.submit(case_mod.run_case, spec, i, str(out), token, pure=False,
                                  key=f'attitude_sim-case-{i}-{secrets.token_hex(4)}'): i
                    for i in todo}
         for fut in as_completed(futures):
-            i = futures[fut]
+            i = futures.pop(fut)
             try:
                 row = fut.result()
             except Exception as e:  # noqa: B902 (a lost worker: that case failed, go on)
@@ -158,6 +162,9 @@ def run_cases(spec, out, todo, scheduler=None, workers=None, progress=None):
                        f'{type(e).__name__}: {e}', 'wall_time': float('nan'),
                        'domain_id': -1, 'worker': ''}
                 row.update(draws.draw_case(spec, i)[2])
+            # forget the result on the cluster at once: a worker lost later must not make the
+            # scheduler run a finished case again (it would rewrite the case's directory)
+            fut.release()
             _write_row(out, row)
             if progress is not None:
                 progress.update(row)
