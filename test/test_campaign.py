@@ -377,6 +377,42 @@ def test_resumed_campaign(first, capsys):
 
 
 @pytest.mark.ros
+def test_worker_killed_mid_case_campaign_completes(tmp_path):
+    """SIGKILL of a worker running a case: its case runs again elsewhere, nothing is lost."""
+    import threading
+
+    import psutil
+    out = tmp_path / 'killed'
+    killed, orphans = [], []
+
+    def kill_a_busy_worker():
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and not killed:
+            if len(list(out.glob('cases/*/result.json'))) >= 1:
+                for w in psutil.Process().children():
+                    sims = [g for g in w.children()
+                            if 'attitude_sim.node.sim_node' in ' '.join(g.cmdline())]
+                    if sims:
+                        orphans.extend(w.children())  # the case's simulator and FSW
+                        w.kill()  # our own LocalCluster's worker process
+                        killed.append(w.pid)
+                        return
+            time.sleep(0.1)
+
+    t = threading.Thread(target=kill_a_busy_worker)
+    t.start()
+    rc = run.main([write_campaign(tmp_path / 'c.yaml', cases=5, dispersions={}), '--out',
+                   str(out), '--workers', '2'])
+    t.join()
+    assert killed, 'no worker was busy with a case'
+    cols = table(out)
+    assert rc == 0 and cols['status'] == ['ok'] * 5 and cols['case'] == list(range(5))
+    # the killed worker's simulator and FSW got SIGTERM (PR_SET_PDEATHSIG) and are gone
+    time.sleep(1.0)
+    assert not [p.pid for p in orphans if p.is_running() and p.status() != 'zombie']
+
+
+@pytest.mark.ros
 def test_campaign_on_separate_scheduler_and_workers(first, tmp_path):
     """``dask scheduler`` and ``dask worker`` as processes on localhost: same rows."""
     d, cols, _ = first
