@@ -194,7 +194,7 @@ def main(argv=None):
         f'{"met" if statistics.median(over_total) <= 20 else "**missed**"} with start-up). '
         f'Inside a worker a case takes {fmt(in_case, 2)} s (its own `wall_time`).'
         + (' A negative overhead is within the noise of this shared machine (the worker also '
-           'keeps the checker\'s imports warm from case to case).'
+           "keeps the checker's imports warm from case to case)."
            if statistics.median(over_steady) < 0 else ''),
         '',
     ]
