@@ -25,16 +25,19 @@ SPEC_FILES = [
 ]
 CLOSED_LOOP = ['leo_slew']
 """Scenarios for a flight-software node in lockstep (make demo); no book checks of their own."""
+# scenarios beyond the book's (issue 12): checked by the sensor and friction checks
+MODEL_FILES = ['leo_sensors']
 
 
 def test_catalogue_matches_spec():
-    """The SPEC 6 files and the closed loop, each naming its scenario, stop_after, citation."""
-    assert sorted(p.stem for p in DIR.glob('*.yaml')) == sorted(SPEC_FILES + CLOSED_LOOP)
-    assert sorted(CHECKS) == sorted(SPEC_FILES)
+    """The SPEC 6 files, the closed loop and the model files, each with scenario, stop_after."""
+    assert sorted(p.stem for p in DIR.glob('*.yaml')) == sorted(
+        SPEC_FILES + CLOSED_LOOP + MODEL_FILES)
+    assert sorted(CHECKS) == sorted(SPEC_FILES + MODEL_FILES)
     for name in CLOSED_LOOP:
         params = yaml.safe_load((DIR / f'{name}.yaml').read_text())['/**']['ros__parameters']
         assert params['lockstep'] is True and params['wheels']['names']
-    for name in SPEC_FILES + CLOSED_LOOP:
+    for name in SPEC_FILES + CLOSED_LOOP + MODEL_FILES:
         text = (DIR / f'{name}.yaml').read_text()
         params = yaml.safe_load(text)['/**']['ros__parameters']
         assert params['scenario'] == name
@@ -43,7 +46,7 @@ def test_catalogue_matches_spec():
         assert 'Wie' in text.splitlines()[0]
 
 
-@pytest.mark.parametrize('name', SPEC_FILES)
+@pytest.mark.parametrize('name', SPEC_FILES + MODEL_FILES)
 def test_scenario_passes_the_checker(name, tmp_path):
     """Run the scenario as fast as possible with recording; attitude_sim_check exits 0."""
     out = tmp_path / name
@@ -56,6 +59,7 @@ def test_scenario_passes_the_checker(name, tmp_path):
                         '--json', str(res)], capture_output=True, text=True, timeout=600)
     assert c.returncode == 0, c.stdout + c.stderr
     result = json.loads(res.read_text())
-    book = [x for x in result['checks'] if x['family'] == 'book']
+    family = 'sensors' if name in MODEL_FILES else 'book'
+    book = [x for x in result['checks'] if x['family'] == family]
     assert book and all(x['passed'] for x in result['checks'])
     assert result['complete']

@@ -15,6 +15,13 @@ reproducible bit for bit). Control law (body axes, target q_AB = identity, LVLH 
 with ``kp = J wn^2``, ``kd = 2 zeta wn J`` per axis and ``H_B = R(q_NB)^T H_N`` the total
 momentum (body and wheels). It needs the inertia, the wheel axes and the orbit rate, as a flight
 computer would be configured: :func:`parameters_for` derives them from a simulator config.
+
+``use_measured: true`` feeds back the measured topics instead: ``sensors/imu`` (rate; one
+command per gyro sample, so in lockstep set the gyro rate to the publish rate) and the latest
+``sensors/star_tracker`` q_NB, turned into q_AB with the configured orbit (``orbit_*``); the
+feed-forward's momentum is then ``J omega + sum h g`` with the wheel momenta from
+``sensors/wheel_speed`` (``h = Js (Omega + g . omega)``) when ``wheel_spin_inertia`` is given,
+else from ``wheel_momentum``.
 """
 
 import math
@@ -31,6 +38,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
+from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Float64MultiArray
 
 TOPICS = ('attitude', 'body_rate', 'attitude_inertial', 'angular_momentum')
@@ -89,10 +97,58 @@ class ExampleController(Node):
         self.last_error_deg = float('nan')
         qos = QoSProfile(depth=10)
         self._pub = self.create_publisher(Float64MultiArray, 'wheel_torque_cmd', qos)
+        self.use_measured = p('use_measured', False, 'feed back sensors/imu and '
+                              'sensors/star_tracker (measured) instead of the truth topics')
+        if self.use_measured:
+            self._setup_measured(p, altitude, rate, qos)
+            return
         for name, msg_type in (('attitude', QuaternionStamped), ('body_rate', Vector3Stamped),
                                ('attitude_inertial', QuaternionStamped),
                                ('angular_momentum', Vector3Stamped)):
             self.create_subscription(msg_type, name, self._on_sample(name), qos)
+
+    # --- measured feedback (use_measured) --------------------------------------------------
+
+    def _setup_measured(self, p, altitude, rate, qos):
+        self.orbit = CircularOrbit.from_altitude(
+            altitude, rate, p('orbit_inclination', 0.0, 'orbit inclination, rad'),
+            p('orbit_raan', 0.0, 'orbit RAAN, rad'),
+            p('orbit_arg_latitude', 0.0, 'argument of latitude at t = 0, rad'))
+        self._q_NB = None
+        self.h = np.zeros(self.G.shape[1])
+        self.js = np.array(p('wheel_spin_inertia', [0.0], 'wheel spin inertias, kg m^2 (to '
+                             'use sensors/wheel_speed; [0.0] = use wheel_momentum)'))
+        self._speeds = None
+        self.create_subscription(QuaternionStamped, 'sensors/star_tracker', self._on_star, qos)
+        self.create_subscription(Imu, 'sensors/imu', self._on_imu, qos)
+        self.create_subscription(Float64MultiArray, 'wheel_momentum', self._on_h, qos)
+        if self.js.size == self.G.shape[1] and np.all(self.js > 0.0):
+            self.create_subscription(JointState, 'sensors/wheel_speed', self._on_speed, qos)
+
+    def _on_star(self, msg):
+        q = msg.quaternion
+        self._q_NB = (q.x, q.y, q.z, q.w)
+
+    def _on_speed(self, msg):
+        if len(msg.velocity) == self.G.shape[1]:
+            self._speeds = np.array(msg.velocity)
+
+    def _on_h(self, msg):
+        if len(msg.data) == self.h.size:
+            self.h = np.array(msg.data)
+
+    def _on_imu(self, msg):
+        if self._q_NB is None:
+            return
+        stamp = (msg.header.stamp.sec, msg.header.stamp.nanosec)
+        t = stamp[0] + 1e-9 * stamp[1]
+        w = np.array((msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z))
+        if self._speeds is not None:
+            self.h = self.js * (self._speeds + self.G.T @ w)
+        q_AB = quat.multiply(quat.conjugate(self.orbit.q_NA(t)), self._q_NB)
+        self._command(stamp, q_AB, tuple(w), self.inertia @ w + self.G @ self.h)
+
+    # --- truth feedback ------------------------------------------------------------------
 
     def _on_sample(self, name):
         def callback(msg):
@@ -113,21 +169,24 @@ class ExampleController(Node):
         stamp = got['attitude'][0]
         if any(v[0] != stamp for v in got.values()):
             return  # wait until the four topics of one sample have arrived
+        H = quat.rotate_inverse(got['attitude_inertial'][1], got['angular_momentum'][1])
+        self._command(stamp, got['attitude'][1], got['body_rate'][1], np.array(H))
+
+    def _command(self, stamp, q_AB, omega, H_B):
+        """Publish the command for one sample (once per stamp): PD + gyroscopic feed-forward."""
         now = time.monotonic()
         if stamp == self._done_stamp and now - self._done_wall < 0.5:
             return  # answered already; a repeat after 0.5 s is a lockstep heartbeat
         self._done_stamp = stamp
         self._done_wall = now
-        self.omega = got['body_rate'][1]
-        q_AB = got['attitude'][1]
+        self.omega = omega
         self.last_error_deg = math.degrees(quat.angle_between(q_AB, quat.IDENTITY))
         w_AN_B = quat.rotate_inverse(q_AB, (0.0, -self.n, 0.0))
         w_BA = np.array(self.omega) - np.array(w_AN_B)
         sign = 1.0 if q_AB[3] >= 0.0 else -1.0
         qv = sign * np.array(q_AB[:3])
         w = np.array(self.omega)
-        H = np.array(quat.rotate_inverse(got['attitude_inertial'][1], got['angular_momentum'][1]))
-        torque = -2.0 * self.kp * qv - self.kd * w_BA + np.cross(w, H)
+        torque = -2.0 * self.kp * qv - self.kd * w_BA + np.cross(w, H_B)
         u = -self.G_pinv @ torque
         u = np.clip(u, -self.max_torque, self.max_torque)
         out = Float64MultiArray()

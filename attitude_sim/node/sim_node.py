@@ -19,6 +19,7 @@ import time
 from attitude_sim import config as cfg
 from attitude_sim.engine import CommandRejected, Simulator
 from attitude_sim.node import messages as msgs
+from attitude_sim.node import sensor_messages
 from attitude_sim.node.fastcdr import StatePacker
 from attitude_sim.orbit.circular import MU_EARTH, R_EARTH
 from attitude_sim.recording import bag as bagmod
@@ -43,6 +44,7 @@ from std_srvs.srv import SetBool, Trigger
 _TYPES = {
     'double': (ParameterType.PARAMETER_DOUBLE, None),
     'bool': (ParameterType.PARAMETER_BOOL, None),
+    'int': (ParameterType.PARAMETER_INTEGER, None),
     'string': (ParameterType.PARAMETER_STRING, None),
     'double[]': (ParameterType.PARAMETER_DOUBLE_ARRAY, Parameter.Type.DOUBLE_ARRAY),
     'string[]': (ParameterType.PARAMETER_STRING_ARRAY, Parameter.Type.STRING_ARRAY),
@@ -145,6 +147,11 @@ class AttitudeSimNode(Node):
                                                            STATE_QOS)
         for name, t in msgs.LATCHED_TOPICS.items():
             self._pubs[name] = self.create_publisher(t, name, LATCHED_QOS)
+        # measured sensors (when enabled): published and recorded through _emit
+        self._sensor_msgs = sensor_messages.SensorMessages(
+            self.sim.sensor_names, self.sim.wheel_names, self.sim.gyro_variance())
+        for topic, cls in self._sensor_msgs.topics.values():
+            self._pubs[topic] = self.create_publisher(cls, topic, STATE_QOS)
         self.create_subscription(Float64MultiArray, 'wheel_torque_cmd', self._on_wheel_cmd,
                                  COMMAND_QOS)
         self.create_subscription(Vector3Stamped, 'body_torque_cmd', self._on_body_cmd,
@@ -332,6 +339,8 @@ class AttitudeSimNode(Node):
             self.recorder.write_sample(out, msgs.stamp_ns(s.t))
         self.published += 1
         self._last_publish = time.monotonic()
+        if self._sensor_msgs.topics:
+            self._publish_sensors(s.t, record)
         return s
 
     def publish_descriptions(self):
@@ -339,6 +348,14 @@ class AttitudeSimNode(Node):
         name = self.get_fully_qualified_name()
         self._emit({'orbit': msgs.orbit_message(self.config.orbit, name, R_EARTH, MU_EARTH),
                     'wheel_set': msgs.wheel_set_message(self.config.wheels, name)}, 0.0)
+
+    def _publish_sensors(self, t, record=True):
+        """Publish the sensor readings due at t (or, at a repeated t, the last ones again)."""
+        readings = self.sim.read_sensors()
+        out = (self._sensor_msgs.build(readings, t) if readings
+               else self._sensor_msgs.repeat(t))
+        if out:
+            self._emit(out, t, record)
 
     # --- diagnostics ---------------------------------------------------------------------
 
@@ -391,9 +408,9 @@ class AttitudeSimNode(Node):
         error = self.recorder.error
         return 'ok' if error is None else f'failed: {error}'
 
-    def _emit(self, out, t):
+    def _emit(self, out, t, record=True):
         """Publish messages objects; when recording, serialize once, publish and record."""
-        if self.recorder is None:
+        if self.recorder is None or not record:
             for name, m in out.items():
                 self._pubs[name].publish(m)
             return
