@@ -376,12 +376,31 @@ def test_resumed_campaign(first, capsys):
     assert deterministic(table(d / 'r')) == deterministic(cols)
 
 
+def _children(pid):
+    """Return the child process ids (pgrep)."""
+    p = subprocess.run(['pgrep', '-P', str(pid)], capture_output=True, text=True)
+    return [int(x) for x in p.stdout.split()]
+
+
+def _cmdline(pid):
+    try:
+        return pathlib.Path(f'/proc/{pid}/cmdline').read_bytes().replace(b'\0', b' ').decode()
+    except OSError:
+        return ''
+
+
+def _alive(pid):
+    """Tell whether a process runs (and is not a zombie)."""
+    try:
+        return pathlib.Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()[0] != 'Z'
+    except OSError:
+        return False
+
+
 @pytest.mark.ros
 def test_worker_killed_mid_case_campaign_completes(tmp_path):
     """SIGKILL of a worker running a case: its case runs again elsewhere, nothing is lost."""
     import threading
-
-    import psutil
     out = tmp_path / 'killed'
     killed, orphans = [], []
 
@@ -389,13 +408,12 @@ def test_worker_killed_mid_case_campaign_completes(tmp_path):
         deadline = time.monotonic() + 120
         while time.monotonic() < deadline and not killed:
             if len(list(out.glob('cases/*/result.json'))) >= 1:
-                for w in psutil.Process().children():
-                    sims = [g for g in w.children()
-                            if 'attitude_sim.node.sim_node' in ' '.join(g.cmdline())]
-                    if sims:
-                        orphans.extend(w.children())  # the case's simulator and FSW
-                        w.kill()  # our own LocalCluster's worker process
-                        killed.append(w.pid)
+                for w in _children(os.getpid()):
+                    kids = _children(w)
+                    if any('attitude_sim.node.sim_node' in _cmdline(k) for k in kids):
+                        orphans.extend(kids)  # the case's simulator and FSW
+                        os.kill(w, signal.SIGKILL)  # our own LocalCluster's worker process
+                        killed.append(w)
                         return
             time.sleep(0.1)
 
@@ -409,7 +427,7 @@ def test_worker_killed_mid_case_campaign_completes(tmp_path):
     assert rc == 0 and cols['status'] == ['ok'] * 5 and cols['case'] == list(range(5))
     # the killed worker's simulator and FSW got SIGTERM (PR_SET_PDEATHSIG) and are gone
     time.sleep(1.0)
-    assert not [p.pid for p in orphans if p.is_running() and p.status() != 'zombie']
+    assert not [p for p in orphans if _alive(p)]
 
 
 @pytest.mark.ros
