@@ -172,7 +172,10 @@ def main(argv=None):
         f'{s["base"]["publish_rate"]:g} Hz lockstep, example controller, recorded and checked), '
         f'{n} cases per campaign, {args.repeats} repeats; medians (min-max). Load average '
         f'{load0[0]:.1f} before, {load1[0]:.1f} after (the machine is shared: {os.cpu_count()} '
-        f'cores). Cases that ran and passed the checker: {min(passed)}..{max(passed)} of {n}.',
+        f'cores). Cases that ran and passed the checker: {min(passed)}..{max(passed)} of {n}.'
+        + (' Other work kept more than every core busy during the run: the times are upper '
+           'bounds, and a second worker (or Dask task) finds no idle core to run on.'
+           if max(load0[0], load1[0]) > (os.cpu_count() or 1) else ''),
         '',
         '| run | wall time | cases per minute |', '| --- | --- | --- |',
         f'| one case alone, checker as the `attitude_sim_check` process | '
