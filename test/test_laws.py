@@ -212,3 +212,65 @@ def test_a_reset_session_is_checked_up_to_the_reset(tmp_path):
     assert any('session reset (~/reset) at t = 12 s' in n for n in ctx.notes), ctx.notes
     assert all(c.passed for c in checks.values()), checker.format_table(list(checks.values()))
     assert len(ctx.law_series.t) == 121
+
+
+MODELS = {
+    'gravity_gradient': True, 'command_timeout': 3.025,
+    # one integrator step (dt 0.05 s, two per period): a command switches inside a period
+    'command_latency': 0.05,
+    # Coulomb on wheel 1 only: its speed stays above 5 rad/s (never crosses zero, where RK4's
+    # own error at the tanh turn is above the reference tolerance, see README)
+    'wheels.coulomb_friction': [5e-4, 0.0, 0.0, 0.0],
+    'wheels.viscous_friction': [2e-6, 2e-6, 2e-6, 2e-6],
+    'wheels.torque_noise': [2e-5, 2e-5, 2e-5, 2e-5],
+    # wheel 3 (u = -0.03 N m from 2 rad/s) reaches -10 rad/s at t ~ 20 s
+    'wheels.max_speed': [0.0, 0.0, 10.0, 0.0],
+    'sensors.seed': 5,
+}
+
+
+@pytest.fixture(scope='module')
+def models_bag(tmp_path_factory):
+    """Record the gg session with friction, torque noise, a speed limit, command latency."""
+    out = tmp_path_factory.mktemp('laws') / 'models'
+    return record(out, MODELS, 300, _body)
+
+
+def test_laws_hold_with_friction_noise_speed_limit_and_latency(models_bag):
+    """Every law, friction and reference check passes; the session exercised each model."""
+    ctx, checks = _checks(models_bag)
+    failed = [c for c in checks.values() if not c.passed]
+    assert not failed, checker.format_table(list(checks.values()))
+    inputs = ctx.inputs
+    assert inputs.latency_steps == 1 and inputs.mixed_body.any()   # body switch mid-period
+    assert inputs.momentum_limited[:, 2].any()                      # wheel 3 at max_speed
+    assert inputs.published_mean.all()
+    assert 'sum (u - f) Omega' in checks['work-energy'].expected
+    assert 'applied u - command' in checks                         # the chi-square row
+    # friction is internal: the momentum balance needs nothing for it and holds to 1e-9
+    assert checks['angular momentum balance'].error < 1e-9
+
+
+def _with_params(src, dst, **params):
+    return _rewrite(src, dst, params={k.replace('__', '.'): v for k, v in params.items()})
+
+
+def test_friction_stated_wrong_fails_work_energy(models_bag, tmp_path):
+    """Coulomb friction of wheel 1 stated 1.2x: its dissipation (~0.09 J) is missed."""
+    bad = _with_params(models_bag, tmp_path / 'f',
+                       wheels__coulomb_friction=[6e-4, 0.0, 0.0, 0.0])
+    failed = _failed(bad)
+    assert {'work-energy', 'wheel momentum dh = sum u dt over the steps'} <= failed, failed
+
+
+def test_latency_stated_wrong_fails_applied_torque(models_bag, tmp_path):
+    """command_latency stated 0.1 s instead of 0.05 s: the replayed commands are late."""
+    failed = _failed(_with_params(models_bag, tmp_path / 'lat', command_latency=0.1))
+    assert 'applied u = last valid command through the limits' in failed, failed
+
+
+def test_torque_noise_stated_wrong_fails_the_chi_square(models_bag, tmp_path):
+    """wheels.torque_noise stated 1.5x: sum z^2 / N falls below its chi-square band."""
+    failed = _failed(_with_params(models_bag, tmp_path / 'noise',
+                                  wheels__torque_noise=[3e-5, 3e-5, 3e-5, 3e-5]))
+    assert 'applied u - command' in failed, failed

@@ -504,14 +504,15 @@ def reference_checks(ctx):
     inputs = getattr(ctx, 'inputs', None) or laws.Inputs(ctx)
     tau0 = np.array(ctx.config.body_torque, dtype=float)
     for i in range(len(s.t) - 1):
-        partial = 0.0 < inputs.frac_body[i] < 1.0
+        partial = 0.0 < inputs.frac_body[i] < 1.0 or inputs.mixed_body[i]
         if ctx.sim.kind == 'gyrostat' and (partial or not inputs.uniform[i]):
             # the inputs change between the interval's integrator steps (a limit reached, a
-            # command timing out): integrate step by step with each step's inputs
+            # command timing out, a command_latency switch): integrate step by step with each
+            # step's inputs (with torque noise: the replayed steps shifted to the recorded
+            # period mean, laws.Inputs.u_acting)
             for m in range(inputs.k):
-                on = inputs.frac_body[i] * inputs.k > m
-                tau = tuple(tau0 + (inputs.cmd_body[i] if on else 0.0))
-                u = tuple(inputs.u_steps[i, m]) if inputs.nw else ()
+                tau = tuple(tau0 + inputs.body_steps[i, m])
+                u = tuple(inputs.u_acting[i, m]) if inputs.nw else ()
                 y = integrators.dop853_step(model.rhs, s.t[i] + m * inputs.step_dt, y,
                                             inputs.step_dt, (u, tau), rtol=1e-12, atol=1e-13)
         else:

@@ -71,7 +71,8 @@ class Inputs:
         self._receipt, self._due = [], []     # integrator steps of every valid command
         body = self._steps_schedule(ctx.rec.topic('body_torque_cmd'), s.t, 3,
                                     lambda m: (m.vector.x, m.vector.y, m.vector.z), c)
-        self.cmd_body, self.frac_body = self._prefix_form(body)
+        self.body_steps = body
+        self.cmd_body, self.frac_body, self.mixed_body = self._prefix_form(body)
         self.tau_B = np.mean(body, axis=1) + np.array(c.body_torque)
         nw = ctx.sim.n_wheels if ctx.sim.kind == 'gyrostat' else 0
         self.nw = nw
@@ -135,6 +136,13 @@ class Inputs:
                                                 eff - self.u_expected, 0.0)[:, None, :]
         self.uniform = np.all(self.u_acting == self.u_acting[:, :1, :], axis=(1, 2)) if nw \
             else np.ones(ni, bool)
+        # a torque that changes inside a period (any wheel's, or the body's: the wheels
+        # couple through w) puts a kink into every wheel's speed there
+        inside = (self.frac_body > 0.0) & (self.frac_body < 1.0)
+        self.kinked = ~self.uniform | self.mixed_body | inside
+        if nw and ni and self.kinked.any():
+            _, self.friction_bound = sensor_checks.friction_integral(
+                ctx, np.repeat(self.kinked[:, None], nw, axis=1))
 
     def _steps_schedule(self, msgs, t, width, get, c):
         """
@@ -178,24 +186,25 @@ class Inputs:
 
     def _prefix_form(self, steps):
         """
-        Return (held command, fraction of the steps) with the command held over a prefix.
+        Return (held command, fraction of the steps, mixed) per interval.
 
-        An interval whose command changes between two non-zero values inside it (a latency
-        not a multiple of the publish period) is given its mean over the whole interval.
+        The command is held over a prefix of the interval's steps (a timeout inside it), or
+        the interval is ``mixed``: it changes between values inside it (a command_latency not
+        a multiple of the publish period), integrated step by step from ``body_steps``.
         """
         ni, k = steps.shape[:2]
-        cmd = steps[:, 0, :].copy() if ni else np.zeros((0, steps.shape[2]))
+        cmd = np.zeros((ni, steps.shape[2]))
         frac = np.zeros(ni)
-        for i in range(ni):
+        mixed = np.zeros(ni, bool)
+        for i in np.nonzero(np.any(steps != 0.0, axis=(1, 2)))[0]:
             on = np.any(steps[i] != 0.0, axis=1)
             cnt = int(np.sum(on))
-            if cnt and np.all(on[:cnt]) and np.all(steps[i, :cnt] == steps[i, 0]):
+            if np.all(on[:cnt]) and np.all(steps[i, :cnt] == steps[i, 0]):
                 frac[i] = cnt / k
                 cmd[i] = steps[i, 0]
-            elif cnt:
-                frac[i] = 1.0
-                cmd[i] = np.mean(steps[i], axis=0)
-        return cmd, frac
+            else:
+                mixed[i] = True
+        return cmd, frac, mixed
 
 
 def _rotate(q, v):
@@ -354,6 +363,26 @@ def _balance(ctx, inputs, value, ydot, partial=None, extra=None):
         err = err + np.where(full, np.linalg.norm(pc, axis=1),
                              a * dt * np.linalg.norm(gb - ga, axis=1))
         mag += float(np.sum(a * dt * np.linalg.norm(ga, axis=1)))
+    mixed = inputs.mixed_body
+    if partial is not None and np.any(mixed):
+        # the command changes between two values inside the interval (command_latency not a
+        # multiple of the period): step by step, the integrand linear in t over the interval,
+        # int = dt (g_a(c0 - c1) + g_b(c1)) with c0 = mean tau_m, c1 = mean tau_m (m + 1/2) / k
+        # (g is linear in the command); first-order bound dt mean |g_b(tau_m) - g_a(tau_m)|
+        r = np.nonzero(mixed)[0]
+        k = inputs.k
+        steps = inputs.body_steps[r]
+        mid = (np.arange(k) + 0.5) / k
+        c0 = np.mean(steps, axis=1)
+        c1 = np.mean(steps * mid[None, :, None], axis=1)
+
+        def pv(tt, yy, cmd):
+            return np.asarray(partial(tt, yy, r, cmd), dtype=float).reshape(len(r), -1)
+        inc[r] += dt[r, None] * (pv(ta[r], ya[r], c0 - c1) + pv(tb[r], yb[r], c1))
+        for m in range(k):
+            d = pv(tb[r], yb[r], steps[:, m]) - pv(ta[r], ya[r], steps[:, m])
+            err[r] += dt[r] * np.linalg.norm(d, axis=1) / k
+        mag += float(np.sum(dt[r] * np.linalg.norm(pv(ta[r], ya[r], c0), axis=1)))
     if extra is not None:
         for i in range(n - 1):
             e_inc, e_err = extra(i)
@@ -386,11 +415,10 @@ def _interval_inputs(ctx, inputs, m=None):
     """Rows of (u, tau) over the intervals: at step m, or their means over the steps."""
     tau0 = np.array(ctx.config.body_torque, dtype=float)
     if m is None:
-        tau = tau0 + inputs.frac_body[:, None] * inputs.cmd_body
+        tau = tau0 + np.mean(inputs.body_steps, axis=1)
         u = np.mean(inputs.u_acting, axis=1) if inputs.nw else np.zeros((inputs.n - 1, 0))
     else:
-        active = (inputs.frac_body * inputs.k > m)[:, None]
-        tau = tau0 + np.where(active, inputs.cmd_body, 0.0)
+        tau = tau0 + inputs.body_steps[:, m]
         u = inputs.u_acting[:, m, :]
     return u, tau
 
@@ -450,8 +478,8 @@ def momentum_balance(ctx, inputs):
     def value(t, y, rows):
         return _rotate(y[:, :4], b.gravity_gradient(t, y[:, :4]) + tau0)
 
-    def partial(t, y, rows):
-        return _rotate(y[:, :4], inputs.cmd_body[rows])
+    def partial(t, y, rows, cmd=None):
+        return _rotate(y[:, :4], inputs.cmd_body[rows] if cmd is None else cmd)
 
     def ydot(t, y, rows):
         d = np.zeros_like(y)
@@ -509,8 +537,8 @@ def work_energy(ctx, inputs):
             p = p + np.sum((u[rows] - b.friction(y)) * b.speeds(y), axis=1)
         return p
 
-    def partial(t, y, rows):
-        return np.sum(y[:, 4:7] * inputs.cmd_body[rows], axis=1)
+    def partial(t, y, rows, cmd=None):
+        return np.sum(y[:, 4:7] * (inputs.cmd_body[rows] if cmd is None else cmd), axis=1)
 
     def ydot(t, y, rows):
         return b.rhs(t, y, u_mean[rows], tau_mean[rows])

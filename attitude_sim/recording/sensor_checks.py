@@ -89,13 +89,20 @@ def friction_torques(ctx):
     return f
 
 
-def friction_integral(ctx):
+def friction_integral(ctx, kinked=None):
     """
     Per publish period and wheel: the trapezoid integral of f (N m s) and its error bound.
 
     Returns ``(F, bound)``, shape (periods, wheels): ``F = P (f_k + f_{k+1}) / 2`` from the
-    recorded speeds and ``bound = P x`` the per-period bound of :func:`friction_checks`
-    (second differences of f, the friction's own relaxation rate, rounding of h).
+    recorded speeds and ``bound = P x`` the estimate from second differences of f plus the
+    friction's own relaxation rate (:func:`friction_checks`). Where f is not smooth at the
+    samples' scale the second differences say nothing: a speed within ``3 Omega_s`` of zero or
+    changing sign (the Coulomb tanh turns there, over a fraction of a period when the wheel is
+    driven), or ``kinked`` (periods, wheels; the motor torque changes between the period's
+    integrator steps: a limit reached, a command_latency switch). There the bound is the
+    trapezoid's exact bound for a monotone integrand, ``P |f_{k+1} - f_k| / 2`` (f is monotone
+    in Omega, and Omega is monotone over a period: ``Omega' ~ (u - f(Omega)) / Js'``, a scalar
+    relaxation with u held, or driven through zero by |u| > c).
     """
     s = ctx.s
     f = friction_torques(ctx)
@@ -115,6 +122,16 @@ def friction_integral(ctx):
             d2[0], d2[-1] = d2[1], d2[-2]
         bound[:, i] = (2.0 * np.maximum(d2[1:], d2[:-1]) / 12.0
                        + lam * dt * np.abs(np.diff(f[:, i])) / 6.0) * dt
+        om = s.wheel_speed[:, i]
+        rough = np.zeros(len(dt), bool)
+        if w.coulomb_friction > 0.0:
+            slow = np.minimum(np.abs(om[1:]), np.abs(om[:-1])) < 3.0 * w.coulomb_speed
+            rough |= (om[1:] * om[:-1] <= 0.0) | slow
+        if kinked is not None:
+            rough |= kinked[:, i]
+        bound[:, i] = np.where(rough, np.maximum(bound[:, i],
+                                                 0.5 * dt * np.abs(np.diff(f[:, i]))),
+                               bound[:, i])
     return F, bound
 
 
@@ -287,28 +304,26 @@ def friction_checks(ctx):
     estimate from second differences, 2 |f_{k+1} - 2 f_k + f_{k-1}| / 12, plus twice its error
     on a speed relaxing at the friction's own rate lambda = (df/dOmega) (1/Js + g.J'^-1 g)
     within the period (a noisy motor torque changes every step, so the samples cannot show
-    that curvature), lambda P |f_{k+1} - f_k| / 6, plus rounding (64 ulp of |h| / P).
+    that curvature), lambda P |f_{k+1} - f_k| / 6, plus rounding (64 ulp of |h| / P); where f
+    is not smooth at the samples' scale, the monotone bound of :func:`friction_integral`.
     """
     s = ctx.s
     if len(s.t) < 3 or not s.h.size:
         return []
-    f = friction_torques(ctx)
+    inputs = getattr(ctx, 'inputs', None)
+    kinked = None
+    if inputs is not None and len(inputs.dt) == len(s.t) - 1:
+        kinked = np.repeat(inputs.kinked[:, None], len(ctx.model.wheels), axis=1)
+    F, bound = friction_integral(ctx, kinked)
     out = []
     dt = np.diff(s.t)
-    j_inv = np.array(ctx.model.J_rate_inv)
     for i, w in enumerate(ctx.model.wheels):
-        g = np.array(w.axis)
-        slope = w.viscous_friction + (w.coulomb_friction / w.coulomb_speed
-                                      if w.coulomb_speed > 0.0 else 0.0)
-        lam = slope * (1.0 / w.spin_inertia + float(g @ j_inv @ g))
         dh = np.diff(s.h[:, i]) / dt
-        fbar = 0.5 * (f[1:, i] + f[:-1, i])
-        err = np.abs(dh - (s.effort[1:, i] - fbar))
-        d2 = np.zeros_like(f[:, i])
-        d2[1:-1] = np.abs(f[2:, i] - 2.0 * f[1:-1, i] + f[:-2, i])
-        d2[0], d2[-1] = d2[1], d2[-2]
-        tol = (2.0 * np.maximum(d2[1:], d2[:-1]) / 12.0
-               + lam * dt * np.abs(np.diff(f[:, i])) / 6.0
+        # the period's mean motor torque: the laws' replay where it differs from the
+        # published one (a limit reached inside a period whose last step's torque is published)
+        u = np.mean(inputs.u_acting[:, :, i], axis=1) if kinked is not None else s.effort[1:, i]
+        err = np.abs(dh - (u - F[:, i] / dt))
+        tol = (bound[:, i] / dt
                + 64 * np.finfo(float).eps * (np.abs(s.h[1:, i]) + np.abs(s.h[:-1, i])) / dt)
         ratio = float(np.max(err / tol))
         out.append(_check(f'friction dh/dt = u - f, wheel {w.name}', 'SPEC 7 (Coulomb + '
