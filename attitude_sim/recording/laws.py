@@ -8,10 +8,13 @@ From the recorded samples, the recorded commands and the recorded parameters onl
 - angular momentum balance ``H_N(t) - H_N(0) = int R(q_NB) (M_gg + M_body) dt`` (Wie (6.7); the
   wheel torques are internal, (6.169)-(6.170)), with ``H_N = R(q_NB) (J' w + sum h_i g_i)``
   recomputed from the recorded state;
-- work-energy ``T(t) - T(0) = int (w . (M_gg + M_body) + sum u_i Omega_i) dt`` with
-  ``T = 1/2 w.J'w + sum h_i^2 / (2 Js_i)`` (body and wheels) and ``u_i Omega_i`` the motor power;
-- applied torque = the last valid command received, through the limits of SPEC section 1;
-  ``dh_i/dt = u_i``; no limit exceeded.
+- work-energy ``T(t) - T(0) = int (w . (M_gg + M_body) + sum (u_i - f_i) Omega_i) dt`` with
+  ``T = 1/2 w.J'w + sum h_i^2 / (2 Js_i)`` (body and wheels), ``u_i Omega_i`` the motor power
+  and ``f_i Omega_i`` the wheel friction's dissipation (friction is internal: the momentum
+  balance has no term for it);
+- applied torque = the last valid command received (acting from receipt + command_latency),
+  through the limits of SPEC section 1 and ``wheels.max_speed``; with torque noise a
+  statistical check (:func:`applied_torque`); ``dh_i/dt = u_i - f_i``; no limit exceeded.
 
 The integrals are trapezoid sums over the publish intervals, each interval with the inputs
 held over it (a zero-order hold, as the engine applies them). The trapezoid's error on an
