@@ -97,9 +97,9 @@ def friction_integral(ctx, kinked=None):
     recorded speeds and ``bound = P x`` the estimate from second differences of f plus the
     friction's own relaxation rate (:func:`friction_checks`). Where f is not smooth at the
     samples' scale the second differences say nothing: a speed within ``3 Omega_s`` of zero or
-    changing sign (the Coulomb tanh turns there, over a fraction of a period when the wheel is
-    driven), or ``kinked`` (periods, wheels; the motor torque changes between the period's
-    integrator steps: a limit reached, a command_latency switch). There the bound is the
+    changing sign that moves by more than ``Omega_s`` in the period (the Coulomb tanh turns
+    there, within a fraction of the period), or ``kinked`` (periods, wheels; a torque changes
+    between the period's integrator steps: a limit reached, a command_latency switch). There the bound is the
     trapezoid's exact bound for a monotone integrand, ``P |f_{k+1} - f_k| / 2`` (f is monotone
     in Omega, and Omega is monotone over a period: ``Omega' ~ (u - f(Omega)) / Js'``, a scalar
     relaxation with u held, or driven through zero by |u| > c).
@@ -125,8 +125,11 @@ def friction_integral(ctx, kinked=None):
         om = s.wheel_speed[:, i]
         rough = np.zeros(len(dt), bool)
         if w.coulomb_friction > 0.0:
-            slow = np.minimum(np.abs(om[1:]), np.abs(om[:-1])) < 3.0 * w.coulomb_speed
-            rough |= (om[1:] * om[:-1] <= 0.0) | slow
+            # the period's speeds meet the turn (|Omega| < 3 Omega_s) and step over more than
+            # Omega_s: the samples do not resolve it (a wheel at rest moves far less)
+            near = (np.minimum(np.abs(om[1:]), np.abs(om[:-1])) < 3.0 * w.coulomb_speed) | (
+                om[1:] * om[:-1] <= 0.0)
+            rough |= near & (np.abs(np.diff(om)) > w.coulomb_speed)
         if kinked is not None:
             rough |= kinked[:, i]
         bound[:, i] = np.where(rough, np.maximum(bound[:, i],
