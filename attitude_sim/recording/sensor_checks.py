@@ -95,13 +95,13 @@ def friction_integral(ctx, kinked=None):
 
     Returns ``(F, bound)``, shape (periods, wheels): ``F = P (f_k + f_{k+1}) / 2`` from the
     recorded speeds and ``bound = P x`` the estimate from second differences of f plus the
-    friction's own relaxation rate (:func:`friction_checks`). Where f is not smooth at the
-    samples' scale the second differences say nothing: a speed within ``3 Omega_s`` of zero or
-    changing sign that moves by more than ``Omega_s`` in the period (the Coulomb tanh turns
-    there, within a fraction of the period), or ``kinked`` (periods, wheels; a torque changes
-    between the period's integrator steps: a limit reached, a command_latency switch). There
-    the bound is the trapezoid's exact bound for a monotone integrand, ``P |f_{k+1} - f_k| / 2`` (f is monotone
-    in Omega, and Omega is monotone over a period: ``Omega' ~ (u - f(Omega)) / Js'``, a scalar
+    friction's own relaxation rate (:func:`friction_checks`). Where f is not smooth at the samples'
+    scale the second differences say nothing: a speed within ``3 Omega_s`` of zero or changing sign
+    that moves by more than ``Omega_s`` in the period (the Coulomb tanh turns there, within a
+    fraction of the period), or ``kinked`` (periods, wheels; a torque changes between the period's
+    integrator steps: a limit reached, a command_latency switch). There the bound is the
+    trapezoid's exact bound for a monotone integrand, ``P |f_{k+1} - f_k| / 2`` (f is monotone in
+    Omega, and Omega is monotone over a period: ``Omega' ~ (u - f(Omega)) / Js'``, a scalar
     relaxation with u held, or driven through zero by |u| > c).
     """
     s = ctx.s
