@@ -96,6 +96,8 @@ class Simulator:
             self.model = models.Gyrostat(_matrix(config.inertia), wheels, orbit=config.orbit,
                                          gravity_gradient=config.gravity_gradient)
         self.kind = kind
+        # which state entries hold what (q_NB, omega_BN_B, h_W, ...)
+        self.layout = self.model.layout
         # the gyrostat's hot path: a fused RK4 step generated for this model (same results)
         self._fast_step = codegen.make_rk4_step(self.model) if kind == 'gyrostat' else None
         self.n_wheels = len(config.wheels)
@@ -288,9 +290,9 @@ class Simulator:
             self._sensor_last[name] = n
             y = self.y
             if name == 'gyro':
-                out[name] = model.measure(tuple(y[4:7]))
+                out[name] = model.measure(tuple(y[self.layout.omega_BN_B]))
             elif name == 'star_tracker':
-                out[name] = model.measure(tuple(y[:4]))
+                out[name] = model.measure(tuple(y[self.layout.q_NB]))
             else:
                 out[name] = model.measure(self.model.wheel_speeds(y))
         return out
@@ -326,8 +328,9 @@ class Simulator:
                 self.saturated = self._no_sat
                 return (self.u_applied, tau_B)
             applied, sat = [], []
+            h0 = self.layout.h_W.start
             for i, w in enumerate(c.wheels):
-                u, s = torques.limit_wheel_torque(u_cmd[i], self.y[7 + i], w.max_torque,
+                u, s = torques.limit_wheel_torque(u_cmd[i], self.y[h0 + i], w.max_torque,
                                                   w.max_momentum, dt)
                 if self._speed_limited and w.max_speed > 0.0:
                     u, s2 = torques.limit_wheel_speed(u, self.model.wheel_speeds(self.y)[i],
@@ -421,8 +424,9 @@ class Simulator:
         if not culprits:
             return True
         w_max = self.omega_max
-        w = math.hypot(y[4], y[5], y[6])
-        if w > w_max and w > math.hypot(y0[4], y0[5], y0[6]):
+        rate = self.layout.omega_BN_B
+        w = math.hypot(*y[rate])
+        if w > w_max and w > math.hypot(*y0[rate]):
             return False
         # wheel torques are internal: only an external torque changes H
         if 'body_torque_cmd' in culprits:
@@ -522,16 +526,16 @@ class Simulator:
     def sample(self):
         """Snapshot of the published quantities at the current time."""
         y = self.y
-        q_NB = quat.canonical(y[:4])
+        lay = self.layout
+        q_NB = quat.canonical(y[lay.q_NB])
         q_AB = quat.canonical(quat.multiply(quat.conjugate(self.orbit.q_NA(self.t)), q_NB))
-        n = self.n_wheels
         if self.kind == 'gyrostat':
-            h = tuple(y[7:7 + n])
-            ang = tuple(y[7 + n:7 + 2 * n])
+            h = tuple(y[lay.h_W])
+            ang = tuple(y[lay.wheel_angle])
             spd = tuple(self.model.wheel_speeds(y))
         else:
             h = ang = spd = ()
-        w = tuple(y[4:7])
+        w = tuple(y[lay.omega_BN_B])
         w_AN_B = quat.rotate_inverse(q_AB, self.orbit.omega_AN_A())
         return Sample(t=self.t, q_NB=q_NB, q_AB=q_AB, rpy=euler.roll_pitch_yaw(q_AB),
                       omega_BN_B=w, h=h, wheel_angle=ang, wheel_speed=spd,

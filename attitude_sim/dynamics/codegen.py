@@ -1,108 +1,210 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-A fused RK4 step for one :class:`attitude_sim.dynamics.models.Gyrostat`, generated as code.
+The fused RK4 step of a :class:`attitude_sim.dynamics.models.Gyrostat`, generated as code.
 
-The generic path (``Gyrostat.rhs`` + ``integrators.rk4_step``) loops over wheels, indexes
-tuples and allocates a list per stage. Here the model's constants (inertia, its inverse, wheel
-axes, 1/Js, orbit plane vectors) are written into the source as literals, zero terms are
-dropped, and the four stages are unrolled on local variables: the same equations (6.146),
-(6.169)-(6.170) and the same RK4, evaluated in a different order, so results agree with the
-generic path to rounding (tested). Like ``sympy.lambdify``, but for one fixed model. Wheel
-friction, when configured, is evaluated in every stage (lines only generated then: without
-friction the source is the same as before friction existed).
+The equations are not written here: :func:`attitude_sim.dynamics.equations.gyrostat` (the one
+definition, also evaluated on floats by ``Gyrostat.rhs`` and on arrays by :mod:`batch`) is run
+once on :class:`Sym` symbols, which record every operation. The recorded expressions are
+written out as Python source with the model's constants (its public
+:class:`~attitude_sim.dynamics.equations.GyrostatParameters`) as literals, products with a
+constant 0 and additions of them dropped, a constant 1 or -1 factor dropped, and a
+subexpression used twice computed once. The four RK4 stages are unrolled on local variables
+(same stages, weights and renormalisation as :func:`attitude_sim.dynamics.integrators.rk4_step`).
+
+Every rewrite is exact in IEEE arithmetic (``a + (-b) = a - b``, ``(-a) b = -(a b)``, ``a + b = b
++ a``, ``1 a = a``) except dropping ``0 * x`` terms, which differ only for an infinite or NaN x
+or in the sign of a zero: on finite states the generated step agrees with
+``integrators.rk4_step(model.rhs, ...)`` bit for bit (tested on every scenario). Like
+``sympy.lambdify`` with common-subexpression elimination, for one fixed model.
 """
 
 import math
 
+from attitude_sim.dynamics import equations
 
-def _lin(coeffs, names):
-    """Source of sum(c * v), zero coefficients dropped ('0.0' if all vanish)."""
-    terms = []
-    for c, v in zip(coeffs, names):
-        if c == 0.0:
-            continue
-        if c == 1.0:
-            terms.append(v)
-        elif c == -1.0:
-            terms.append(f'-{v}')
+
+class Sym:
+    """
+    A symbolic float: an operation on other symbols, a named variable or a constant.
+
+    ``op`` is 'var', 'const', 'neg', 'call' or one of '+', '-', '*', '/'. Arithmetic with
+    Python floats and other symbols returns symbols; nothing is evaluated.
+    """
+
+    __slots__ = ('op', 'args', 'value')
+
+    def __init__(self, op, args=(), value=None):
+        self.op = op
+        self.args = args
+        self.value = value
+
+    @staticmethod
+    def var(name):
+        """Return a variable of the generated code."""
+        return Sym('var', value=name)
+
+    @staticmethod
+    def const(x):
+        """Return a constant (written as its repr, exact)."""
+        return Sym('const', value=float(x))
+
+    def call(self, name):
+        """``name(self)``: cos, sin, tanh or sign (a function of the generated code)."""
+        return Sym('call', (self,), name)
+
+    def _is(self, c):
+        return self.op == 'const' and self.value == c
+
+    def __neg__(self):
+        if self.op == 'neg' and self.args[0].op != 'const':
+            return self.args[0]
+        return Sym('neg', (self,))
+
+    def __add__(self, other):
+        b = _sym(other)
+        if b._is(0.0):
+            return self
+        if self._is(0.0):
+            return b
+        if self.op == 'const' and b.op == 'const':
+            return Sym.const(self.value + b.value)
+        if _negated(b):
+            return Sym('-', (self, b.args[0]))
+        if _negated(self):
+            return Sym('-', (b, self.args[0]))
+        return Sym('+', (self, b))
+
+    def __radd__(self, other):
+        return _sym(other) + self
+
+    def __sub__(self, other):
+        b = _sym(other)
+        if b._is(0.0):
+            return self
+        if self.op == 'const' and b.op == 'const':
+            return Sym.const(self.value - b.value)
+        if _negated(b):
+            return self + b.args[0]
+        return Sym('-', (self, b))
+
+    def __rsub__(self, other):
+        return _sym(other) - self
+
+    def __mul__(self, other):
+        b = _sym(other)
+        for x, y in ((self, b), (b, self)):
+            if x._is(0.0):
+                return Sym.const(0.0)
+            if x._is(1.0):
+                return y
+            if x._is(-1.0):
+                return -y
+        if self.op == 'const' and b.op == 'const':
+            return Sym.const(self.value * b.value)
+        if _negated(self):
+            return -(self.args[0] * b)
+        if _negated(b):
+            return -(self * b.args[0])
+        return Sym('*', (self, b))
+
+    def __rmul__(self, other):
+        return _sym(other) * self
+
+    def __truediv__(self, other):
+        b = _sym(other)
+        if b._is(1.0):
+            return self
+        if self.op == 'const' and b.op == 'const':
+            return Sym.const(self.value / b.value)
+        return Sym('/', (self, b))
+
+    def __rtruediv__(self, other):
+        return _sym(other) / self
+
+    def __bool__(self):
+        raise TypeError('a symbol has no truth value (a branch on a state in the equations)')
+
+
+def _sym(x):
+    if isinstance(x, Sym):
+        return x
+    if isinstance(x, (int, float)) and not isinstance(x, bool):
+        return Sym.const(x)
+    raise TypeError(f'cannot mix {type(x).__name__} with a symbol')
+
+
+def _negated(s):
+    """Tell ``-x`` of a non-constant x (a negated constant stays a run-time value)."""
+    return s.op == 'neg' and s.args[0].op != 'const'
+
+
+class Emitter:
+    """Writes expressions as assignments; a subexpression used more than once gets a name."""
+
+    def __init__(self, prefix):
+        self.prefix = prefix
+        self.lines = []
+        self._names = {}
+        self._uses = {}
+
+    def _count(self, roots):
+        stack = list(roots)
+        while stack:
+            s = stack.pop()
+            k = id(s)
+            n = self._uses.get(k, 0)
+            self._uses[k] = n + 1
+            if n == 0 and s.op not in ('var', 'const'):
+                stack.extend(s.args)
+
+    def assign(self, targets_exprs):
+        """Append ``target = expr`` for each pair, shared subexpressions named first."""
+        exprs = [_sym(e) for _, e in targets_exprs]
+        self._count(exprs)
+        for target, e in zip((t for t, _ in targets_exprs), exprs):
+            self.lines.append(f'{target} = {self._src(e, top=True)}')
+
+    def _src(self, s, top=False):
+        op = s.op
+        if op == 'var':
+            return s.value
+        if op == 'const':
+            return repr(s.value) if s.value >= 0.0 or top else f'({s.value!r})'
+        k = id(s)
+        if k in self._names:
+            return self._names[k]
+        if op == 'neg':
+            text = f'-{self._src(s.args[0])}'
+        elif op == 'call':
+            text = f'{s.value}({self._src(s.args[0], top=True)})'
         else:
-            terms.append(f'{c!r} * {v}')
-    if not terms:
-        return '0.0'
-    return ' + '.join(terms).replace('+ -', '- ')
+            text = f'{self._src(s.args[0])} {op} {self._src(s.args[1])}'
+        if self._uses.get(k, 0) > 1:
+            name = f'{self.prefix}{len(self._names)}'
+            self.lines.append(f'{name} = {text}')
+            self._names[k] = name
+            return name
+        return text if top else f'({text})'
 
 
-def _rhs_lines(model, s, k, tname):
-    """Lines computing derivatives k* of the state variables s* at time tname."""
-    nw = model.n_wheels
-    jr, ji, jb = model.J_rate, model.J_rate_inv, model.J_B
-    axes = model._axes
-    w = [f'{s}w{i}' for i in range(3)]
-    L = []
-    u = [f'u{j}' for j in range(nw)]
-    if model.has_friction:
-        # net torque on each wheel: motor minus friction of its speed relative to the body
-        u = [f'v{j}' for j in range(nw)]
-        for j in range(nw):
-            L.append(f'O{j} = {model._inv_js[j]!r} * {s}h{j} - ({_lin(axes[j], w)})')
-            c, b, sp = model.friction[j]
-            f = []
-            if b > 0.0:
-                f.append(f'{b!r} * O{j}')
-            if c > 0.0 and sp > 0.0:
-                f.append(f'{c!r} * tanh(O{j} / {sp!r})')
-            elif c > 0.0:
-                f.append(f'({c!r} if O{j} > 0.0 else -{c!r} if O{j} < 0.0 else 0.0)')
-            L.append(f'v{j} = u{j} - ({" + ".join(f)})' if f else f'v{j} = u{j}')
-    for i, comp in enumerate('xyz'):
-        hs = _lin(list(jr[i]) + [a[i] for a in axes], w + [f'{s}h{j}' for j in range(nw)])
-        L.append(f'H{comp} = {hs}')
-    for i, comp in enumerate('xyz'):
-        L.append(f'm{comp} = tau{i}' + ''.join(
-            f' - {a[i]!r} * {u[j]}' for j, a in enumerate(axes) if a[i] != 0.0))
-    if model.gravity_gradient:
-        px, py, pz, qx, qy, qz = model._pq
-        L.append(f'ang = {model._u0!r} + {model._n!r} * {tname}')
-        L.append('c = cos(ang)')
-        L.append('sn = sin(ang)')
-        for comp, p, q in (('x', px, qx), ('y', py, qy), ('z', pz, qz)):
-            L.append(f'n{comp} = -(' + _lin([p, q], ['c', 'sn']) + ')')
-        qx_, qy_, qz_, qw_ = (f'{s}q{i}' for i in range(4))
-        L.append(f'tx = 2.0 * ({qz_} * ny - {qy_} * nz)')
-        L.append(f'ty = 2.0 * ({qx_} * nz - {qz_} * nx)')
-        L.append(f'tz = 2.0 * ({qy_} * nx - {qx_} * ny)')
-        L.append(f'ax = nx + {qw_} * tx - {qy_} * tz + {qz_} * ty')
-        L.append(f'ay = ny + {qw_} * ty - {qz_} * tx + {qx_} * tz')
-        L.append(f'az = nz + {qw_} * tz - {qx_} * ty + {qy_} * tx')
-        for i, comp in enumerate('xyz'):
-            L.append(f'j{comp} = ' + _lin(list(jb[i]), ['ax', 'ay', 'az']))
-        kgg = 3.0 * model._n * model._n
-        L.append(f'mx += {kgg!r} * (ay * jz - az * jy)')
-        L.append(f'my += {kgg!r} * (az * jx - ax * jz)')
-        L.append(f'mz += {kgg!r} * (ax * jy - ay * jx)')
-    w0, w1, w2 = w
-    L.append(f'rx = mx - ({w1} * Hz - {w2} * Hy)')
-    L.append(f'ry = my - ({w2} * Hx - {w0} * Hz)')
-    L.append(f'rz = mz - ({w0} * Hy - {w1} * Hx)')
-    q0, q1, q2, q3 = (f'{s}q{i}' for i in range(4))
-    L.append(f'{k}q0 = 0.5 * ({q3} * {w0} + {q1} * {w2} - {q2} * {w1})')
-    L.append(f'{k}q1 = 0.5 * ({q3} * {w1} + {q2} * {w0} - {q0} * {w2})')
-    L.append(f'{k}q2 = 0.5 * ({q3} * {w2} + {q0} * {w1} - {q1} * {w0})')
-    L.append(f'{k}q3 = -0.5 * ({q0} * {w0} + {q1} * {w1} + {q2} * {w2})')
-    for i in range(3):
-        L.append(f'{k}w{i} = ' + _lin(list(ji[i]), ['rx', 'ry', 'rz']))
-    for j in range(nw):
-        L.append(f'{k}h{j} = {u[j]}')
-        if model.has_friction:
-            L.append(f'{k}p{j} = O{j}')
-        else:
-            L.append(f'{k}p{j} = {model._inv_js[j]!r} * {s}h{j} - ({_lin(axes[j], w)})')
-    return L
+def _rhs_lines(params, s, k, tname):
+    """Lines computing the derivatives k* of the stage state s* at time tname."""
+    nw = params.n_wheels
+    q = tuple(Sym.var(f'{s}q{i}') for i in range(4))
+    w = tuple(Sym.var(f'{s}w{i}') for i in range(3))
+    h = [Sym.var(f'{s}h{j}') for j in range(nw)]
+    u = [Sym.var(f'u{j}') for j in range(nw)]
+    tau = tuple(Sym.var(f'tau{i}') for i in range(3))
+    dq, dw, dh, dphi = equations.gyrostat(params, Sym.var(tname), q, w, h, u, tau)
+    em = Emitter(f'_{k}')
+    em.assign([(f'{k}q{i}', dq[i]) for i in range(4)] + [(f'{k}w{i}', dw[i]) for i in range(3)]
+              + [(f'{k}h{j}', dh[j]) for j in range(nw)]
+              + [(f'{k}p{j}', dphi[j]) for j in range(nw)])
+    return em.lines
 
 
-def _names(model, prefix):
-    nw = model.n_wheels
+def _names(nw, prefix):
     return ([f'{prefix}q{i}' for i in range(4)] + [f'{prefix}w{i}' for i in range(3)]
             + [f'{prefix}h{j}' for j in range(nw)] + [f'{prefix}p{j}' for j in range(nw)])
 
@@ -112,12 +214,18 @@ def make_rk4_step(model):
     Return ``step(t, y, dt, u, tau_B) -> list``: one RK4 step of the gyrostat, inputs held.
 
     Same contract as ``integrators.rk4_step(model.rhs, t, y, dt, (u, tau_B))``, quaternion
-    renormalised; ``u`` has one torque per wheel (N m), ``tau_B`` three (N m).
+    renormalised; ``u`` has one torque per wheel (N m), ``tau_B`` three (N m). Generated from
+    ``model.parameters`` (:class:`~attitude_sim.dynamics.equations.GyrostatParameters`) and the
+    state order of ``model.layout``; the source is ``step.source``.
     """
-    nw = model.n_wheels
-    y = _names(model, 'y')
+    params = model.parameters
+    nw = params.n_wheels
+    lay = model.layout
+    assert (lay.q_NB, lay.omega_BN_B, lay.h_W.stop, lay.size) == (
+        slice(0, 4), slice(4, 7), 7 + nw, 7 + 2 * nw), 'state order of _names'
+    y = _names(nw, 'y')
     src = ['def step(t, y, dt, u, tau_B):']
-    body = [f'{", ".join(y)}, = y' if y else 'pass']
+    body = [f'{", ".join(y)}, = y']
     if nw:
         body.append(f'{", ".join(f"u{j}" for j in range(nw))}, = u')
     body.append('tau0, tau1, tau2 = tau_B')
@@ -128,14 +236,14 @@ def make_rk4_step(model):
     for idx, (s, k, tname) in enumerate(stages):
         if idx > 0:
             prev_k = stages[idx - 1][1]
-            h = 'dt' if idx == 3 else 'h2'
-            for yn, pk, sn in zip(y, _names(model, prev_k), _names(model, s)):
-                body.append(f'{sn} = {yn} + {h} * {pk}')
-        body.extend(_rhs_lines(model, s, k, tname))
+            hh = 'dt' if idx == 3 else 'h2'
+            for yn, pk, sn in zip(y, _names(nw, prev_k), _names(nw, s)):
+                body.append(f'{sn} = {yn} + {hh} * {pk}')
+        body.extend(_rhs_lines(params, s, k, tname))
     body.append('h6 = dt / 6.0')
     out = []
-    for yn, a, b, d, g in zip(y, _names(model, 'a'), _names(model, 'c_'), _names(model, 'e'),
-                              _names(model, 'g')):
+    for yn, a, b, d, g in zip(y, _names(nw, 'a'), _names(nw, 'c_'), _names(nw, 'e'),
+                              _names(nw, 'g')):
         out.append(f'{yn} + h6 * ({a} + 2.0 * ({b} + {d}) + {g})')
     body.append('r = [' + ', '.join(out) + ']')
     body.append('nq = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3])')
@@ -150,7 +258,7 @@ def make_rk4_step(model):
     src += ['    ' + ln for ln in body]
     from attitude_sim.dynamics.integrators import IntegrationError
     namespace = {'cos': math.cos, 'sin': math.sin, 'sqrt': math.sqrt, 'tanh': math.tanh,
-                 'IntegrationError': IntegrationError}
+                 'sign': equations.sign, 'IntegrationError': IntegrationError}
     code = '\n'.join(src)
     exec(compile(code, f'<rk4 step of {type(model).__name__}>', 'exec'), namespace)  # noqa: S102
     step = namespace['step']

@@ -17,8 +17,10 @@ the body in ECI and ``omega_BN_B`` (rad/s). Inertia kg m^2, torque N m, momentum
 from dataclasses import dataclass
 import math
 
+from attitude_sim.dynamics import equations, torques
 from attitude_sim.dynamics import inertia as inertia_mod
 from attitude_sim.dynamics.sensors import friction_torque
+from attitude_sim.dynamics.state import DUAL_SPIN, FUEL_SLUG, StateLayout
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
 
@@ -86,21 +88,17 @@ class Gyrostat:
         self.J_rate_inv = _rows(np.linalg.inv(jr))
         self.orbit = orbit
         self.gravity_gradient = bool(gravity_gradient) and orbit is not None
-        self.size = 7 + 2 * self.n_wheels
-        if orbit is not None:
-            p, q, _ = orbit.plane_axes()
-            self._pq = p + q
-            self._n = orbit.rate
-            self._u0 = orbit.arg_latitude
-        else:
-            self._pq = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0)
-            self._n = 0.0
-            self._u0 = 0.0
-        self._axes = tuple(w.axis for w in self.wheels)
-        self._inv_js = tuple(1.0 / w.spin_inertia for w in self.wheels)
+        self.layout = StateLayout(n_wheels=self.n_wheels)
+        self.size = self.layout.size
         self.friction = tuple((w.coulomb_friction, w.viscous_friction, w.coulomb_speed)
                               for w in self.wheels)
-        self.has_friction = any(c > 0.0 or b > 0.0 for c, b, _ in self.friction)
+        self.parameters = equations.GyrostatParameters(
+            J_B=self.J_B, J_rate=self.J_rate, J_rate_inv=self.J_rate_inv,
+            axes=tuple(w.axis for w in self.wheels),
+            inv_js=tuple(1.0 / w.spin_inertia for w in self.wheels), friction=self.friction,
+            orbit=equations.OrbitPlane.of(orbit), gravity_gradient=self.gravity_gradient)
+        """The public description the laws and the code generator read."""
+        self.has_friction = self.parameters.has_friction
 
     def friction_torques(self, y):
         """Friction torque f_i of each wheel (N m; ``dh_i/dt = u_i - f_i``) at state y."""
@@ -118,107 +116,37 @@ class Gyrostat:
 
     def a3_B(self, t, q):
         """Nadir unit vector (LVLH a3) in body components at time t for ``q = q_NB``."""
-        u = self._u0 + self._n * t
-        c = math.cos(u)
-        s = math.sin(u)
-        px, py, pz, qx, qy, qz = self._pq
-        return quat.rotate_inverse(q, (-(c * px + s * qx), -(c * py + s * qy),
-                                       -(c * pz + s * qz)))
+        return equations.nadir_B(self.parameters.orbit, t, q)
+
+    def gravity_gradient_torque_B(self, t, q):
+        """Gravity-gradient torque (6.146) at time t for ``q = q_NB``, body axes, N m."""
+        return torques.gravity_gradient(self.parameters.orbit.rate, self.a3_B(t, q), self.J_B)
 
     def rhs(self, t, y, u=(), tau_B=(0.0, 0.0, 0.0)):
-        """Time derivative of the state (see class doc)."""
-        qx, qy, qz, qw, wx, wy, wz = y[0], y[1], y[2], y[3], y[4], y[5], y[6]
-        jr = self.J_rate
-        hx = jr[0][0] * wx + jr[0][1] * wy + jr[0][2] * wz
-        hy = jr[1][0] * wx + jr[1][1] * wy + jr[1][2] * wz
-        hz = jr[2][0] * wx + jr[2][1] * wy + jr[2][2] * wz
-        mx, my, mz = tau_B
-        nw = self.n_wheels
-        if self.has_friction:
-            u = self._net_torques(y, u)
-        dphi = []
-        for i in range(nw):
-            gx, gy, gz = self._axes[i]
-            hi = y[7 + i]
-            hx += hi * gx
-            hy += hi * gy
-            hz += hi * gz
-            if u:
-                ui = u[i]
-                mx -= ui * gx
-                my -= ui * gy
-                mz -= ui * gz
-            dphi.append(hi * self._inv_js[i] - (gx * wx + gy * wy + gz * wz))
-        if self.gravity_gradient:
-            ang = self._u0 + self._n * t
-            c = math.cos(ang)
-            s = math.sin(ang)
-            px, py, pz, q2x, q2y, q2z = self._pq
-            nx, ny, nz = -(c * px + s * q2x), -(c * py + s * q2y), -(c * pz + s * q2z)
-            # a3_B = R(q)^T a3_N
-            tx = 2.0 * (-qy * nz + qz * ny)
-            ty = 2.0 * (-qz * nx + qx * nz)
-            tz = 2.0 * (-qx * ny + qy * nx)
-            ax = nx + qw * tx - qy * tz + qz * ty
-            ay = ny + qw * ty - qz * tx + qx * tz
-            az = nz + qw * tz - qx * ty + qy * tx
-            jb = self.J_B
-            jx = jb[0][0] * ax + jb[0][1] * ay + jb[0][2] * az
-            jy = jb[1][0] * ax + jb[1][1] * ay + jb[1][2] * az
-            jz = jb[2][0] * ax + jb[2][1] * ay + jb[2][2] * az
-            k = 3.0 * self._n * self._n
-            mx += k * (ay * jz - az * jy)
-            my += k * (az * jx - ax * jz)
-            mz += k * (ax * jy - ay * jx)
-        # - w x H
-        rx = mx - (wy * hz - wz * hy)
-        ry = my - (wz * hx - wx * hz)
-        rz = mz - (wx * hy - wy * hx)
-        ji = self.J_rate_inv
-        out = [0.5 * (qw * wx + qy * wz - qz * wy),
-               0.5 * (qw * wy + qz * wx - qx * wz),
-               0.5 * (qw * wz + qx * wy - qy * wx),
-               -0.5 * (qx * wx + qy * wy + qz * wz),
-               ji[0][0] * rx + ji[0][1] * ry + ji[0][2] * rz,
-               ji[1][0] * rx + ji[1][1] * ry + ji[1][2] * rz,
-               ji[2][0] * rx + ji[2][1] * ry + ji[2][2] * rz]
-        if nw:
-            out.extend(u if u else [0.0] * nw)
-            out.extend(dphi)
-        return out
-
-    def _net_torques(self, y, u):
-        wx, wy, wz = y[4], y[5], y[6]
-        out = []
-        for i in range(self.n_wheels):
-            gx, gy, gz = self._axes[i]
-            om = y[7 + i] * self._inv_js[i] - (gx * wx + gy * wy + gz * wz)
-            c, b, s = self.friction[i]
-            out.append((u[i] if u else 0.0) - friction_torque(om, c, b, s))
-        return out
+        """Time derivative of the state: :func:`attitude_sim.dynamics.equations.gyrostat`."""
+        lay = self.layout
+        dq, dw, dh, dphi = equations.gyrostat(self.parameters, t, y[0:4], y[4:7], y[lay.h_W],
+                                              u, tau_B)
+        return [*dq, *dw, *dh, *dphi]
 
     def angular_momentum_B(self, y):
         """Total angular momentum ``H = J' w + sum h_i g_i`` (6.169) in body axes, N m s."""
-        w = y[4:7]
-        h = [sum(self.J_rate[i][k] * w[k] for k in range(3)) for i in range(3)]
-        for i, g in enumerate(self._axes):
-            for k in range(3):
-                h[k] += y[7 + i] * g[k]
-        return tuple(h)
+        return equations.gyrostat_momentum_B(self.parameters, y[4:7], y[self.layout.h_W])
 
     def kinetic_energy(self, y):
         """``T = 1/2 w.J'w + sum h_i^2 / (2 Js_i)``, J."""
         w = y[4:7]
         t = 0.5 * sum(w[i] * self.J_rate[i][k] * w[k] for i in range(3) for k in range(3))
-        for i in range(self.n_wheels):
-            t += 0.5 * y[7 + i] ** 2 * self._inv_js[i]
+        inv_js = self.parameters.inv_js
+        for i, h in enumerate(y[self.layout.h_W]):
+            t += 0.5 * h ** 2 * inv_js[i]
         return t
 
     def wheel_speeds(self, y):
         """Wheel speeds relative to the body ``Omega_i = h_i / Js_i - g_i . w``, rad/s."""
         w = y[4:7]
-        return [y[7 + i] * self._inv_js[i] - sum(g[k] * w[k] for k in range(3))
-                for i, g in enumerate(self._axes)]
+        p = self.parameters
+        return [equations.wheel_speed(p, i, h, w) for i, h in enumerate(y[self.layout.h_W])]
 
     def potential_energy(self, t, y):
         """Gravity-gradient potential ``V = 3/2 n^2 a3.J a3`` (J); 0 without gravity gradient."""
@@ -226,7 +154,8 @@ class Gyrostat:
             return 0.0
         a = self.a3_B(t, y[0:4])
         jb = self.J_B
-        return 1.5 * self._n ** 2 * sum(a[i] * jb[i][k] * a[k] for i in range(3) for k in range(3))
+        n = self.parameters.orbit.rate
+        return 1.5 * n ** 2 * sum(a[i] * jb[i][k] * a[k] for i in range(3) for k in range(3))
 
 
 class FuelSlug:
@@ -256,7 +185,8 @@ class FuelSlug:
             raise inertia_mod.InertiaError('inertia minus the slug inertia must be positive '
                                            'definite')
         self._jr_inv = _rows(np.linalg.inv(jr))
-        self.size = 10
+        self.layout = StateLayout(FUEL_SLUG)
+        self.size = self.layout.size
 
     def initial_state(self, q_NB, omega_BN_B, sigma=(0.0, 0.0, 0.0)):
         """Flat state."""
@@ -264,29 +194,10 @@ class FuelSlug:
             [float(x) for x in sigma]
 
     def rhs(self, t, y, tau_B=(0.0, 0.0, 0.0)):
-        """Time derivative of the state (class doc)."""
-        qx, qy, qz, qw, wx, wy, wz, sx, sy, sz = y[:10]
-        jb = self.J_B
-        hx = jb[0][0] * wx + jb[0][1] * wy + jb[0][2] * wz
-        hy = jb[1][0] * wx + jb[1][1] * wy + jb[1][2] * wz
-        hz = jb[2][0] * wx + jb[2][1] * wy + jb[2][2] * wz
-        mu = self.mu
-        rx = tau_B[0] - (wy * hz - wz * hy) + mu * sx
-        ry = tau_B[1] - (wz * hx - wx * hz) + mu * sy
-        rz = tau_B[2] - (wx * hy - wy * hx) + mu * sz
-        ji = self._jr_inv
-        dwx = ji[0][0] * rx + ji[0][1] * ry + ji[0][2] * rz
-        dwy = ji[1][0] * rx + ji[1][1] * ry + ji[1][2] * rz
-        dwz = ji[2][0] * rx + ji[2][1] * ry + ji[2][2] * rz
-        c = mu / self.J
-        return [0.5 * (qw * wx + qy * wz - qz * wy),
-                0.5 * (qw * wy + qz * wx - qx * wz),
-                0.5 * (qw * wz + qx * wy - qy * wx),
-                -0.5 * (qx * wx + qy * wy + qz * wz),
-                dwx, dwy, dwz,
-                -dwx - c * sx - (wy * sz - wz * sy),
-                -dwy - c * sy - (wz * sx - wx * sz),
-                -dwz - c * sz - (wx * sy - wy * sx)]
+        """Time derivative of the state: :func:`attitude_sim.dynamics.equations.fuel_slug`."""
+        dq, dw, ds = equations.fuel_slug(self.J_B, self._jr_inv, self.J, self.mu, y[0:4],
+                                         y[4:7], y[7:10], tau_B)
+        return [*dq, *dw, *ds]
 
     def angular_momentum_B(self, y):
         """``H = J_B w + J sigma`` (Problem 6.8 note), N m s."""
@@ -336,7 +247,8 @@ class DualSpinner:
         self.k = float(stiffness)
         self.c = float(damping)
         self.mp = self.m * (1.0 - self.m / self.M)
-        self.size = 10
+        self.layout = StateLayout(DUAL_SPIN)
+        self.size = self.layout.size
 
     def initial_state(self, q_NB, omega_BN_B, rotor_rate, z=0.0, zdot=0.0):
         """Flat state."""
@@ -384,8 +296,5 @@ class DualSpinner:
             -self.c * zd - self.k * z + mp * (w1 * w1 + w2 * w2) * z - ml * w1 * w3,
         ])
         acc = np.linalg.solve(self.mass_matrix(y), b)
-        return [0.5 * (qw * w1 + qy * w3 - qz * w2),
-                0.5 * (qw * w2 + qz * w1 - qx * w3),
-                0.5 * (qw * w3 + qx * w2 - qy * w1),
-                -0.5 * (qx * w1 + qy * w2 + qz * w3),
+        return [*quat.derivative((qx, qy, qz, qw), (w1, w2, w3)),
                 float(acc[0]), float(acc[1]), float(acc[2]), float(acc[3]), zd, float(acc[4])]

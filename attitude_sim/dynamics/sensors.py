@@ -46,6 +46,7 @@ Basilisk's reactionWheelStateEffector).
 import math
 import zlib
 
+from attitude_sim.dynamics import equations
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
 
@@ -72,14 +73,15 @@ def friction_torque(omega, coulomb, viscous, coulomb_speed):
     Friction torque magnitude with the sign of ``omega`` (N m); it acts as ``-f`` on the wheel.
 
     ``f = viscous omega + coulomb tanh(omega / coulomb_speed)`` (``sign`` if coulomb_speed <=
-    0). ``omega`` is the wheel speed relative to the body, rad/s.
+    0). ``omega`` is the wheel speed relative to the body, rad/s: a float, a numpy array or a
+    :mod:`codegen` symbol (the law of :mod:`equations`, written once).
     """
     f = viscous * omega
     if coulomb > 0.0:
         if coulomb_speed > 0.0:
-            f += coulomb * math.tanh(omega / coulomb_speed)
-        elif omega != 0.0:
-            f += coulomb if omega > 0.0 else -coulomb
+            f += coulomb * equations.tanh(omega / coulomb_speed)
+        else:
+            f += equations.sign(omega) * coulomb
     return f
 
 
