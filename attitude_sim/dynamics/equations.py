@@ -158,7 +158,7 @@ def gyrostat_momentum_B(p, w, h):
 
 def gyrostat(p, t, q, w, h, u, tau_B):
     """
-    Return the derivatives of the gyrostat (6.169)-(6.170) in a circular orbit.
+    Return the derivatives of a gyrostat in a circular orbit, Wie (6.169)-(6.170).
 
     Returns ``(dq, dw, dh, dphi)``. ``q`` = q_NB, ``w`` = omega_BN_B, ``h`` the wheel momenta,
     ``u`` the motor torques (one per wheel, may be empty: none), ``tau_B`` the external body
