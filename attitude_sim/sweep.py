@@ -33,18 +33,11 @@ def fuel_slug_map(w1_values, t_end=4000.0, dt=0.02):
     w1 = np.asarray(w1_values, dtype=float)
     model = batch.BatchFuelSlug((2000.0, 1500.0, 1000.0), 18.0, 30.0)
     y = _identity(len(w1), 10)
-    y[4] = w1
-    y[6] = 2.99
+    rate = model.layout.omega_BN_B
+    y[rate.start] = w1
+    y[rate.start + 2] = 2.99
     _, y = batch.rk4(model, 0.0, y, dt, int(round(t_end / dt)))
-    return y[4:7].T
-
-
-def _q_conj_mul(a, b):
-    """Multiply conj(a) * b for one quaternion a (4,) and a batch b (4, M)."""
-    ax, ay, az, aw = -a[0], -a[1], -a[2], a[3]
-    bx, by, bz, bw = b
-    return (aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz)
+    return y[rate].T
 
 
 def gg_stability_map(k1, k3, orbits=10.0, dt=10.0, offset=1e-6, orbit=None):
@@ -66,15 +59,17 @@ def gg_stability_map(k1, k3, orbits=10.0, dt=10.0, offset=1e-6, orbit=None):
     q_AB = quat.from_rotation_vector((offset, offset, offset))
     q_NB = quat.multiply(orbit.q_NA(0.0), q_AB)
     w = quat.rotate_inverse(q_AB, orbit.omega_AN_A())
-    y = np.zeros((7, m))
-    y[0:4] = np.array(q_NB)[:, None]
-    y[4:7] = np.array(w)[:, None]
+    y = np.zeros((model.layout.size, m))
+    y[model.layout.q_NB] = np.array(q_NB)[:, None]
+    y[model.layout.omega_BN_B] = np.array(w)[:, None]
     start = 2.0 * math.asin(min(1.0, math.sqrt(3.0) * math.sin(0.5 * offset)))
     worst = np.zeros(m)
     steps = int(round(orbits * orbit.period / dt))
 
     def track(t, yy):
-        dx, dy, dz, dw = _q_conj_mul(np.array(orbit.q_NA(t)), yy[0:4])
+        # q_AB = q_NA^* q_NB, the quaternion module's product on numpy rows
+        q_NB = tuple(yy[model.layout.q_NB])
+        dx, dy, dz, dw = quat.multiply(quat.conjugate(orbit.q_NA(t)), q_NB)
         ang = 2.0 * np.arctan2(np.sqrt(dx * dx + dy * dy + dz * dz), np.abs(dw))
         np.maximum(worst, ang, out=worst)
 

@@ -20,8 +20,10 @@ or in the sign of a zero: on finite states the generated step agrees with
 """
 
 import math
+import re
 
 from attitude_sim.dynamics import equations
+import numpy as np
 
 
 class Sym:
@@ -57,8 +59,10 @@ class Sym:
         return self.op == 'const' and self.value == c
 
     def __neg__(self):
-        if self.op == 'neg' and self.args[0].op != 'const':
+        if self.op == 'neg':
             return self.args[0]
+        if self.op == 'const':
+            return Sym.const(-self.value)
         return Sym('neg', (self,))
 
     def __add__(self, other):
@@ -135,8 +139,8 @@ def _sym(x):
 
 
 def _negated(s):
-    """Tell ``-x`` of a non-constant x (a negated constant stays a run-time value)."""
-    return s.op == 'neg' and s.args[0].op != 'const'
+    """Tell ``-x`` of a non-constant x."""
+    return s.op == 'neg'
 
 
 class Emitter:
@@ -188,20 +192,96 @@ class Emitter:
         return text if top else f'({text})'
 
 
-def _rhs_lines(params, s, k, tname):
-    """Lines computing the derivatives k* of the stage state s* at time tname."""
+def _rhs_lines(params, s, k, tname, tau=None, targets=None):
+    """
+    Lines computing the derivatives k* of the stage state s* at time tname.
+
+    ``tau``: the body torque (default the variables tau0..tau2); ``targets``: the names the
+    derivatives are assigned to (default k + state name).
+    """
     nw = params.n_wheels
     q = tuple(Sym.var(f'{s}q{i}') for i in range(4))
     w = tuple(Sym.var(f'{s}w{i}') for i in range(3))
     h = [Sym.var(f'{s}h{j}') for j in range(nw)]
     u = [Sym.var(f'u{j}') for j in range(nw)]
-    tau = tuple(Sym.var(f'tau{i}') for i in range(3))
+    if tau is None:
+        tau = tuple(Sym.var(f'tau{i}') for i in range(3))
     dq, dw, dh, dphi = equations.gyrostat(params, Sym.var(tname), q, w, h, u, tau)
     em = Emitter(f'_{k}')
-    em.assign([(f'{k}q{i}', dq[i]) for i in range(4)] + [(f'{k}w{i}', dw[i]) for i in range(3)]
-              + [(f'{k}h{j}', dh[j]) for j in range(nw)]
-              + [(f'{k}p{j}', dphi[j]) for j in range(nw)])
+    em.assign(list(zip(targets or _names(nw, k), [*dq, *dw, *dh, *dphi])))
     return em.lines
+
+
+def _free_temporaries(lines, prefix):
+    """Insert ``del`` of each temporary after its last use (numpy: big arrays leave the cache)."""
+    pat = re.compile(rf'\b{re.escape(prefix)}\d+\b')
+    last = {}
+    for i, ln in enumerate(lines):
+        for name in pat.findall(ln):
+            last[name] = i
+    out = []
+    for i, ln in enumerate(lines):
+        out.append(ln)
+        dead = sorted(n for n, j in last.items() if j == i and not ln.startswith(f'{n} ='))
+        if dead:
+            out.append(f'del {", ".join(dead)}')
+    return out
+
+
+def _compile(src, name, namespace):
+    code = '\n'.join(src)
+    exec(compile(code, f'<{name}>', 'exec'), namespace)  # noqa: S102
+    fn = namespace[src[0].split()[1].split('(')[0]]
+    fn.source = code
+    return fn
+
+
+def make_batch_rigid_rhs(gravity_gradient, orbit):
+    """
+    Return ``rhs(t, y, J, J_inv) -> out`` for M torque-free rigid bodies (numpy rows).
+
+    Generated from :func:`attitude_sim.dynamics.equations.gyrostat` without wheels and with
+    the diagonal inertia ``J`` (shape (3, M), kg m^2) and its inverse as run-time arrays:
+    the off-diagonal zeros are dropped as in the scalar step. ``y`` and ``out`` have shape
+    (7, M) in the order of :class:`attitude_sim.dynamics.state.StateLayout`.
+    """
+    j = [Sym.var(f'J{i}') for i in range(3)]
+    k = [Sym.var(f'K{i}') for i in range(3)]
+    zero = 0.0
+    rows = ((j[0], zero, zero), (zero, j[1], zero), (zero, zero, j[2]))
+    inv = ((k[0], zero, zero), (zero, k[1], zero), (zero, zero, k[2]))
+    params = equations.GyrostatParameters(
+        J_B=rows, J_rate=rows, J_rate_inv=inv, axes=(), inv_js=(), friction=(),
+        orbit=orbit, gravity_gradient=gravity_gradient)
+    body = [f'{", ".join(_names(0, "y"))}, = y', 'J0, J1, J2 = J', 'K0, K1, K2 = J_inv',
+            'out = empty_like(y)']
+    body += _free_temporaries(_rhs_lines(params, 'y', 'd', 't', tau=(0.0, 0.0, 0.0),
+                                         targets=[f'out[{i}]' for i in range(7)]), '_d')
+    body.append('return out')
+    src = ['def rhs(t, y, J, J_inv):'] + ['    ' + ln for ln in body]
+    namespace = {'cos': math.cos, 'sin': math.sin, 'tanh': np.tanh, 'sign': np.sign,
+                 'empty_like': np.empty_like}
+    return _compile(src, 'batch rigid rhs', namespace)
+
+
+def make_batch_fuel_slug_rhs(model):
+    """
+    Return ``rhs(t, y) -> out`` for M copies of a :class:`models.FuelSlug` (numpy rows).
+
+    Generated from :func:`attitude_sim.dynamics.equations.fuel_slug` with the model's constants
+    as literals; ``y`` and ``out`` have shape (10, M), torque-free.
+    """
+    q = tuple(Sym.var(f'yq{i}') for i in range(4))
+    w = tuple(Sym.var(f'yw{i}') for i in range(3))
+    sg = tuple(Sym.var(f'ys{i}') for i in range(3))
+    dq, dw, ds = equations.fuel_slug(model.J_B, model.J_rate_inv, model.J, model.mu, q, w, sg,
+                                     (0.0, 0.0, 0.0))
+    em = Emitter('_d')
+    em.assign([(f'out[{i}]', e) for i, e in enumerate([*dq, *dw, *ds])])
+    body = ['yq0, yq1, yq2, yq3, yw0, yw1, yw2, ys0, ys1, ys2 = y', 'out = empty_like(y)']
+    body += _free_temporaries(em.lines, '_d') + ['return out']
+    src = ['def rhs(t, y):'] + ['    ' + ln for ln in body]
+    return _compile(src, 'batch fuel slug rhs', {'empty_like': np.empty_like})
 
 
 def _names(nw, prefix):
@@ -259,8 +339,4 @@ def make_rk4_step(model):
     from attitude_sim.dynamics.integrators import IntegrationError
     namespace = {'cos': math.cos, 'sin': math.sin, 'sqrt': math.sqrt, 'tanh': math.tanh,
                  'sign': equations.sign, 'IntegrationError': IntegrationError}
-    code = '\n'.join(src)
-    exec(compile(code, f'<rk4 step of {type(model).__name__}>', 'exec'), namespace)  # noqa: S102
-    step = namespace['step']
-    step.source = code
-    return step
+    return _compile(src, f'rk4 step of {type(model).__name__}', namespace)

@@ -184,7 +184,8 @@ class FuelSlug:
         if np.linalg.eigvalsh(jr)[0] <= 0.0:
             raise inertia_mod.InertiaError('inertia minus the slug inertia must be positive '
                                            'definite')
-        self._jr_inv = _rows(np.linalg.inv(jr))
+        self.J_rate_inv = _rows(np.linalg.inv(jr))
+        """(J_B - J I)^-1, rows."""
         self.layout = StateLayout(FUEL_SLUG)
         self.size = self.layout.size
 
@@ -195,7 +196,7 @@ class FuelSlug:
 
     def rhs(self, t, y, tau_B=(0.0, 0.0, 0.0)):
         """Time derivative of the state: :func:`attitude_sim.dynamics.equations.fuel_slug`."""
-        dq, dw, ds = equations.fuel_slug(self.J_B, self._jr_inv, self.J, self.mu, y[0:4],
+        dq, dw, ds = equations.fuel_slug(self.J_B, self.J_rate_inv, self.J, self.mu, y[0:4],
                                          y[4:7], y[7:10], tau_B)
         return [*dq, *dw, *ds]
 
