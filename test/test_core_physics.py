@@ -3,8 +3,10 @@
 """Inertia, orbit, torques, models, integrators and invariants against closed forms."""
 
 import math
+from types import SimpleNamespace
 
-from attitude_sim.dynamics import inertia, integrators, invariants, models, torques
+from attitude_sim.dynamics import codegen, inertia, integrators, invariants, models, torques
+from attitude_sim.dynamics.state import StateLayout
 from attitude_sim.kinematics import quaternion as quat
 from attitude_sim.orbit.circular import CircularOrbit, MU_EARTH, R_EARTH
 import numpy as np
@@ -14,6 +16,19 @@ J_BOOK_6_3 = [[1500.0, 0.0, -1000.0], [0.0, 2700.0, 0.0], [-1000.0, 0.0, 3000.0]
 J_LEO = [[120.0, 2.0, -1.5], [2.0, 100.0, 0.8], [-1.5, 0.8, 80.0]]
 J_STABLE = [[100.0, 1.0, -0.5], [1.0, 120.0, 0.3], [-0.5, 0.3, 80.0]]
 LEO = CircularOrbit.from_altitude(500e3, inclination=0.9, raan=0.4, arg_latitude=0.3)
+
+
+W = StateLayout().omega_BN_B
+
+
+def generated_rk4(model, y0, dt, steps, u=None, tau=(0.0, 0.0, 0.0), t0=0.0):
+    """Run the engine's hot path, the step generated for ``model``, from t0; return (t, y)."""
+    step = codegen.make_rk4_step(model)
+    u = (0.0,) * model.n_wheels if u is None else u
+    y = list(y0)
+    for k in range(steps):
+        y = step(t0 + k * dt, y, dt, u, tau)
+    return t0 + steps * dt, y
 
 
 def three_wheels(js=0.05):
@@ -129,7 +144,13 @@ def test_gravity_gradient_against_independent_formula():
     np.testing.assert_allclose(ours, truth, rtol=1e-12, atol=1e-18)
     # and the model's rhs applies it: with w = 0 and no wheels dw/dt = J^-1 M
     y = model.initial_state(q_NB, (0.0, 0.0, 0.0))
-    np.testing.assert_allclose(model.rhs(t, y)[4:7], np.linalg.solve(J_LEO, truth), rtol=1e-12)
+    np.testing.assert_allclose(model.rhs(t, y)[W], np.linalg.solve(J_LEO, truth), rtol=1e-12)
+    # and so does the generated step: one tiny step from rest, w(dt) = J^-1 M dt + O(dt^2)
+    dt = 1e-3
+    _, y1 = generated_rk4(model, y, dt, 1, t0=t - 0.5 * dt)
+    # centred on t: (w(t + dt/2) - 0) / dt = dw/dt(t) + O(dt^2); the torque's time and
+    # attitude scales are the orbit (1/n ~ 900 s), so the relative error is ~(n dt)^2 ~ 1e-12
+    np.testing.assert_allclose(np.array(y1[W]) / dt, np.linalg.solve(J_LEO, truth), rtol=1e-9)
 
 
 def test_gravity_gradient_zero_at_principal_lvlh():
@@ -162,14 +183,14 @@ def _gyrostat_case():
 
 
 def test_rk4_observed_order_is_four():
-    """Errors against DOP853 (rtol 1e-13) at dt, dt/2, dt/4: log2 ratio = 4 +- 0.25."""
+    """Generated step's errors against DOP853 (rtol 1e-13) at dt, dt/2, dt/4: order 4 +- 0.25."""
     model, y0 = _gyrostat_case()
     t_end = 200.0
     ref = np.array(integrators.dop853(model.rhs, 0.0, y0, t_end, rtol=1e-13, atol=1e-14).y[:, -1])
     errs = []
     for dt in (4.0, 2.0, 1.0):
-        _, y = integrators.rk4(model.rhs, 0.0, y0, dt, int(round(t_end / dt)))
-        errs.append(np.max(np.abs(np.array(y[4:7]) - ref[4:7])))
+        _, y = generated_rk4(model, y0, dt, int(round(t_end / dt)))
+        errs.append(np.max(np.abs(np.array(y[W]) - ref[W])))
     orders = [math.log2(errs[i] / errs[i + 1]) for i in range(2)]
     for p in orders:
         assert abs(p - 4.0) <= 0.25, orders
@@ -177,13 +198,13 @@ def test_rk4_observed_order_is_four():
 
 @pytest.mark.parametrize('n_wheels', [0, 3])
 def test_torque_free_momentum_and_energy_5400s(n_wheels):
-    """Torque-free rigid body and gyrostat, 5400 s at dt 0.1 s: |H|, T drift <= 1e-10."""
+    """Torque-free rigid body and gyrostat, 5400 s, generated step dt 0.1 s: H, T drift <= 1e-10."""
     wheels = three_wheels()[:n_wheels]
     model = models.Gyrostat(J_LEO, wheels)
     y0 = model.initial_state(quat.IDENTITY, (0.02, -0.01, 0.03), h=[0.3, -0.1, 0.2][:n_wheels])
     h0 = np.array(invariants.angular_momentum_N(model, y0))
     t0 = model.kinetic_energy(y0)
-    _, y = integrators.rk4(model.rhs, 0.0, y0, 0.1, 54000)
+    _, y = generated_rk4(model, y0, 0.1, 54000)
     h1 = np.array(invariants.angular_momentum_N(model, y))
     assert abs(np.linalg.norm(h1) - np.linalg.norm(h0)) / np.linalg.norm(h0) <= 1e-10
     assert np.linalg.norm(h1 - h0) / np.linalg.norm(h0) <= 1e-10  # the vector, not only |H|
@@ -196,14 +217,15 @@ def test_wheel_spin_up_closed_form():
     model = models.Gyrostat(np.diag([10.0, 10.0, 8.0]), [wheel])
     y0 = model.initial_state(quat.IDENTITY, (0.0, 0.0, 0.0), h=(0.0,))
     u, t_end = 0.01, 100.0
-    _, y = integrators.rk4(model.rhs, 0.0, y0, 0.1, 1000, args=((u,),))
-    assert y[7] == pytest.approx(u * t_end, rel=1e-12)
+    lay = model.layout
+    _, y = generated_rk4(model, y0, 0.1, 1000, u=(u,))
+    assert y[lay.h(0)] == pytest.approx(u * t_end, rel=1e-12)
     # H_total = 0 = J' w3 + h ; J' = 8 - 0.1
-    assert y[6] == pytest.approx(-u * t_end / 7.9, rel=1e-10)
+    assert y[W][2] == pytest.approx(-u * t_end / 7.9, rel=1e-10)
     # wheel speed relative to the body: Omega = h/Js - w3; angle exact (RK4 on a quadratic)
     omega_rel = u * t_end / 0.1 + u * t_end / 7.9
     assert model.wheel_speeds(y)[0] == pytest.approx(omega_rel, rel=1e-10)
-    assert y[8] == pytest.approx(0.5 * omega_rel * t_end, rel=1e-10)
+    assert y[lay.wheel_angle][0] == pytest.approx(0.5 * omega_rel * t_end, rel=1e-10)
     # the body's attitude about z: angle = -1/2 u t^2 / J'
     ang = 2.0 * math.atan2(y[2], y[3])
     wrapped = (ang + 0.5 * u * t_end ** 2 / 7.9 + math.pi) % (2.0 * math.pi) - math.pi
@@ -211,13 +233,13 @@ def test_wheel_spin_up_closed_form():
 
 
 def test_jacobi_energy_constant_over_an_orbit():
-    """Rotating-frame energy E = T + V + n a2.H with idle wheels, one orbit: <= 1e-9 relative."""
+    """Jacobi energy E = T + V + n a2.H, idle wheels, one orbit (generated step): <= 1e-9."""
     model = models.Gyrostat(J_LEO, three_wheels(), orbit=LEO, gravity_gradient=True)
     q_NB = quat.multiply(LEO.q_NA(0.0), quat.normalize((0.05, -0.1, 0.02, 1.0)))
     y0 = model.initial_state(q_NB, (0.001, -LEO.rate + 0.0005, -0.0007), h=(0.2, -0.5, 0.1))
     e0 = invariants.jacobi_energy(model, LEO, 0.0, y0)
     steps = int(LEO.period / 0.5)
-    t, y = integrators.rk4(model.rhs, 0.0, y0, 0.5, steps)
+    t, y = generated_rk4(model, y0, 0.5, steps)
     e1 = invariants.jacobi_energy(model, LEO, t, y)
     scale = model.kinetic_energy(y0)
     assert abs(e1 - e0) / scale <= 1e-9
@@ -229,7 +251,7 @@ def test_jacobi_energy_constant_over_an_orbit():
 
 def test_rk4_and_dop853_agree_gyrostat_with_gravity_gradient():
     """
-    Same one-orbit case through both integrators: rates agree to 1e-9 rad/s.
+    The generated step against scipy's DOP853 over one orbit: rates agree to 1e-9 rad/s.
 
     A Lagrange-stable inertia (k1 = 0.4, k3 = 0.25), so errors are not amplified exponentially.
     """
@@ -238,26 +260,33 @@ def test_rk4_and_dop853_agree_gyrostat_with_gravity_gradient():
     steps = int(LEO.period / 0.1)
     t_end = steps * 0.1
     ref = integrators.dop853(model.rhs, 0.0, y0, t_end, rtol=1e-12, atol=1e-13).y[:, -1]
-    _, y = integrators.rk4(model.rhs, 0.0, y0, 0.1, steps)
-    assert np.max(np.abs(np.array(y[4:7]) - ref[4:7])) < 1e-9
-    assert quat.angle_between(y[:4], ref[:4]) < 1e-7
+    _, y = generated_rk4(model, y0, 0.1, steps)
+    lay = model.layout
+    assert np.max(np.abs(np.array(y[W]) - ref[W])) < 1e-9
+    assert quat.angle_between(y[lay.q_NB], ref[lay.q_NB]) < 1e-7
+    # wheel momenta are constant with idle wheels; the wheel angles integrate Omega
+    np.testing.assert_array_equal(y[lay.h_W], y0[lay.h_W])
+    assert np.max(np.abs(np.array(y[lay.wheel_angle]) - ref[lay.wheel_angle])) < 1e-6
 
 
 def test_dop853_step_renormalises():
     """dop853_step returns a unit quaternion and the same state as one long dop853 call."""
     model, y0 = _gyrostat_case()
     y = integrators.dop853_step(model.rhs, 0.0, y0, 5.0)
-    assert abs(quat.norm(y[:4]) - 1.0) < 1e-15
+    assert abs(quat.norm(y[model.layout.q_NB]) - 1.0) < 1e-15
     ref = integrators.dop853(model.rhs, 0.0, y0, 5.0).y[:, -1]
-    np.testing.assert_allclose(y[4:], ref[4:], atol=1e-12)
+    rest = slice(W.start, model.layout.size)
+    np.testing.assert_allclose(y[rest], ref[rest], atol=1e-12)
 
 
 def test_integration_error_on_nan():
     """A non-finite state raises instead of returning garbage."""
     model, y0 = _gyrostat_case()
-    y0[4] = float('nan')
+    y0[W.start] = float('nan')
     with pytest.raises(integrators.IntegrationError):
         integrators.rk4_step(model.rhs, 0.0, y0, 0.1)
+    with pytest.raises(integrators.IntegrationError):
+        generated_rk4(model, y0, 0.1, 1)
 
 
 def test_wheel_inertia_must_leave_body_positive_definite():
@@ -281,7 +310,8 @@ def test_fuel_slug_matches_book_component_equations():
             -dw1 - mu / J * s1 - w2 * s3 + w3 * s2,
             -dw2 - mu / J * s2 - w3 * s1 + w1 * s3,
             -dw3 - mu / J * s3 - w1 * s2 + w2 * s1]
-    np.testing.assert_allclose(d[4:10], book, rtol=1e-13)
+    lay = m.layout
+    np.testing.assert_allclose(list(d[lay.omega_BN_B]) + list(d[lay.sigma_B]), book, rtol=1e-13)
 
 
 def test_fuel_slug_energy_decreases_momentum_constant():
@@ -310,10 +340,11 @@ def test_dual_spinner_damper_equation_6_192():
     y = d.initial_state(quat.IDENTITY, (0.05, -0.03, 0.01), rotor_rate=6.0, z=0.02, zdot=-0.01)
     f = d.rhs(0.0, y)
     m, mp, ell, c, k = d.m, d.mp, d.arm, d.c, d.k
-    w1, w2, w3 = y[4:7]
-    z, zd = y[8], y[9]
-    residual = (mp * f[9] + c * zd + k * z - mp * (w1 ** 2 + w2 ** 2) * z
-                + m * ell * w1 * w3 - m * ell * f[5])
+    lay = d.layout
+    w1, w2, w3 = y[lay.omega_BN_B]
+    z, zd = y[lay.damper_z], y[lay.damper_zdot]
+    residual = (mp * f[lay.damper_zdot] + c * zd + k * z - mp * (w1 ** 2 + w2 ** 2) * z
+                + m * ell * w1 * w3 - m * ell * f[lay.omega_BN_B][1])
     assert abs(residual) < 1e-12
 
 
@@ -331,7 +362,8 @@ def test_dual_spinner_power_balance_and_momentum():
     dt, dissipated = 1e-3, 0.0
     for k in range(5000):
         y1 = integrators.rk4_step(d.rhs, k * dt, y, dt)
-        dissipated += 0.5 * dt * d.c * (y[9] ** 2 + y1[9] ** 2)
+        zd = d.layout.damper_zdot
+        dissipated += 0.5 * dt * d.c * (y[zd] ** 2 + y1[zd] ** 2)
         y = y1
     assert dissipated > 0.0
     assert d.kinetic_energy(y) - e0 == pytest.approx(-dissipated, rel=1e-5)
@@ -340,23 +372,69 @@ def test_dual_spinner_power_balance_and_momentum():
     assert np.linalg.norm(h1 - h0) / np.linalg.norm(h0) < 1e-10
 
 
-@pytest.mark.parametrize('J,gg,n_wheels', [
-    (J_LEO, True, 3), (J_STABLE, True, 3), (np.diag([100.0, 120.0, 80.0]), True, 1),
-    (J_LEO, False, 0), (np.diag([3.0, 2.0, 1.0]), False, 2),
-])
-def test_generated_rk4_step_equals_generic(J, gg, n_wheels):
-    """The code-generated fused RK4 step reproduces rk4_step(model.rhs) to rounding (1e-15)."""
-    from attitude_sim.dynamics import codegen
-    model = models.Gyrostat(J, three_wheels()[:n_wheels], orbit=LEO, gravity_gradient=gg)
+def friction_wheels(dt=0.1):
+    """three_wheels with Coulomb and viscous friction (tanh sign, as the engine sets it)."""
+    from attitude_sim.dynamics.sensors import coulomb_speed
+    return [models.Wheel(w.axis, w.spin_inertia, name=w.name, coulomb_friction=c,
+                         viscous_friction=b, coulomb_speed=coulomb_speed(c, w.spin_inertia, dt))
+            for w, c, b in zip(three_wheels(), (5e-4, 0.0, 2e-4), (2e-6, 1e-5, 0.0))]
+
+
+@pytest.mark.parametrize('J,gg,wheels', [
+    (J_LEO, True, three_wheels()), (J_STABLE, True, three_wheels()),
+    (np.diag([100.0, 120.0, 80.0]), True, three_wheels()[:1]), (J_LEO, False, []),
+    (np.diag([3.0, 2.0, 1.0]), False, three_wheels()[:2]), (J_LEO, True, friction_wheels()),
+], ids=['leo', 'stable', 'diag-1wheel', 'rigid', 'diag-2wheels', 'friction'])
+def test_generated_rk4_step_equals_generic_bit_for_bit(J, gg, wheels):
+    """
+    The generated step equals rk4_step(model.rhs) exactly: both evaluate equations.gyrostat.
+
+    The generator's rewrites are exact in IEEE arithmetic except dropping products with a
+    constant 0, which changes only the sign of a zero (equal under ==): no tolerance.
+    """
+    model = models.Gyrostat(J, wheels, orbit=LEO, gravity_gradient=gg)
+    n = len(wheels)
     step = codegen.make_rk4_step(model)
     y0 = model.initial_state(quat.normalize((0.1, 0.2, -0.3, 0.9)), (0.05, -0.03, 0.08),
-                             h=[0.5, -0.2, 0.3][:n_wheels])
-    u, tau = tuple([0.01, -0.02, 0.005][:n_wheels]), (0.001, 0.0, -0.002)
+                             h=[0.5, -0.2, 0.3][:n])
+    u, tau = tuple([0.01, -0.02, 0.005][:n]), (0.001, 0.0, -0.002)
     a, b = list(y0), list(y0)
     for k in range(500):
         a = step(k * 0.1, a, 0.1, u, tau)
         b = integrators.rk4_step(model.rhs, k * 0.1, b, 0.1, (u, tau))
-    assert max(abs(x - y) for x, y in zip(a, b)) <= 1e-15 * max(1.0, max(abs(x) for x in b))
+    assert a == b
+
+
+def test_codegen_reads_only_the_public_description():
+    """make_rk4_step needs nothing but ``parameters`` and ``layout`` of the model."""
+    model = models.Gyrostat(J_LEO, friction_wheels(), orbit=LEO, gravity_gradient=True)
+    public = SimpleNamespace(parameters=model.parameters, layout=model.layout)
+    y0 = model.initial_state(quat.normalize((0.1, 0.2, -0.3, 0.9)), (0.05, -0.03, 0.08),
+                             h=(0.5, -0.2, 0.3))
+    args = (0.0, y0, 0.1, (0.01, 0.0, -0.01), (0.0, 0.0, 0.0))
+    assert codegen.make_rk4_step(public)(*args) == codegen.make_rk4_step(model)(*args)
+
+
+def test_generated_friction_spins_a_wheel_down_as_the_closed_form():
+    """
+    Viscous friction alone on a free wheel: its relative speed decays as exp(-t/tau).
+
+    Body and wheel share the momentum H = J' w + h (constant); with Omega = h/Js - w the
+    relative speed obeys dOmega/dt = -b Omega (1/Js + 1/J') (a single axis), tau = 1/that.
+    RK4 at dt = 0.01 tau: relative error ~ (dt/tau)^4/120 per step, 1e-9 after 1000 steps.
+    """
+    js, jb, b = 0.1, 8.0, 0.01
+    wheel = models.Wheel((0.0, 0.0, 1.0), js, viscous_friction=b)
+    model = models.Gyrostat(np.diag([10.0, 10.0, jb]), [wheel])
+    jp = jb - js
+    rate = b * (1.0 / js + 1.0 / jp)
+    dt = 0.01 / rate
+    omega0 = 100.0
+    y0 = model.initial_state(quat.IDENTITY, (0.0, 0.0, 0.0), h=(js * omega0,))
+    t, y = generated_rk4(model, y0, dt, 1000)
+    assert model.wheel_speeds(y)[0] == pytest.approx(omega0 * math.exp(-rate * t), rel=1e-9)
+    # the total angular momentum about b3 is unchanged by the internal friction
+    assert model.angular_momentum_B(y)[2] == pytest.approx(js * omega0, rel=1e-12)
 
 
 def test_q_NA_closed_form_equals_triad():
