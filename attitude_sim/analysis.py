@@ -106,6 +106,7 @@ def lvlh_linearization(model, orbit, state_extra=(), tau=None, eps=1e-6, dt=None
     ``tau`` for fast modes such as the nutation of a bias-momentum gyrostat.
     """
     from attitude_sim.dynamics import integrators
+    from attitude_sim.dynamics.state import OMEGA_BN_B, Q_NB
     from attitude_sim.kinematics import quaternion as quat
 
     n = orbit.rate
@@ -122,10 +123,10 @@ def lvlh_linearization(model, orbit, state_extra=(), tau=None, eps=1e-6, dt=None
         return list(q_NB) + [x[3 + i] + w_AN_B[i] for i in range(3)] + list(state_extra)
 
     def from_state(y, t):
-        q_AB = quat.multiply(quat.conjugate(orbit.q_NA(t)), y[:4])
+        q_AB = quat.multiply(quat.conjugate(orbit.q_NA(t)), y[Q_NB])
         w_AN_B = quat.rotate_inverse(q_AB, w_AN_A)
-        return np.array(list(quat.to_rotation_vector(q_AB))
-                        + [y[4 + i] - w_AN_B[i] for i in range(3)])
+        w = y[OMEGA_BN_B]
+        return np.array(list(quat.to_rotation_vector(q_AB)) + [w[i] - w_AN_B[i] for i in range(3)])
 
     def propagate(x):
         _, y = integrators.rk4(model.rhs, t0, to_state(x, t0), dt, steps)

@@ -198,7 +198,7 @@ def test_rk4_observed_order_is_four():
 
 @pytest.mark.parametrize('n_wheels', [0, 3])
 def test_torque_free_momentum_and_energy_5400s(n_wheels):
-    """Torque-free rigid body and gyrostat, 5400 s, generated step dt 0.1 s: H, T drift <= 1e-10."""
+    """Torque-free rigid body and gyrostat, 5400 s, generated step dt 0.1 s: drift <= 1e-10."""
     wheels = three_wheels()[:n_wheels]
     model = models.Gyrostat(J_LEO, wheels)
     y0 = model.initial_state(quat.IDENTITY, (0.02, -0.01, 0.03), h=[0.3, -0.1, 0.2][:n_wheels])

@@ -9,12 +9,13 @@ Every model provides ``angular_momentum_B(y)`` and ``kinetic_energy(y)``; the st
 
 import math
 
+from attitude_sim.dynamics.state import OMEGA_BN_B, Q_NB
 from attitude_sim.kinematics import quaternion as quat
 
 
 def angular_momentum_N(model, y):
     """Total angular momentum in ECI, ``H_N = R(q_NB) H_B``, N m s."""
-    return quat.rotate(y[0:4], model.angular_momentum_B(y))
+    return quat.rotate(y[Q_NB], model.angular_momentum_B(y))
 
 
 def jacobi_energy(model, orbit, t, y):
@@ -42,7 +43,7 @@ def jacobi_energy_scale(model, orbit, t, y):
     ``T_body = 1/2 w.J'w`` leaves out the idle wheels' spin energy sum h^2/2Js, which is
     constant by itself and would otherwise dilute the drift by orders of magnitude.
     """
-    w = y[4:7]
+    w = y[OMEGA_BN_B]
     jr = model.J_rate
     t_body = 0.5 * sum(w[i] * jr[i][k] * w[k] for i in range(3) for k in range(3))
     _, a2_N, _ = orbit.lvlh_axes(t)

@@ -20,7 +20,7 @@ import math
 from attitude_sim.dynamics import equations, torques
 from attitude_sim.dynamics import inertia as inertia_mod
 from attitude_sim.dynamics.sensors import friction_torque
-from attitude_sim.dynamics.state import DUAL_SPIN, FUEL_SLUG, StateLayout
+from attitude_sim.dynamics.state import DUAL_SPIN, FUEL_SLUG, OMEGA_BN_B, Q_NB, StateLayout
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
 
@@ -125,17 +125,17 @@ class Gyrostat:
     def rhs(self, t, y, u=(), tau_B=(0.0, 0.0, 0.0)):
         """Time derivative of the state: :func:`attitude_sim.dynamics.equations.gyrostat`."""
         lay = self.layout
-        dq, dw, dh, dphi = equations.gyrostat(self.parameters, t, y[0:4], y[4:7], y[lay.h_W],
-                                              u, tau_B)
+        dq, dw, dh, dphi = equations.gyrostat(self.parameters, t, y[Q_NB], y[OMEGA_BN_B],
+                                              y[lay.h_W], u, tau_B)
         return [*dq, *dw, *dh, *dphi]
 
     def angular_momentum_B(self, y):
         """Total angular momentum ``H = J' w + sum h_i g_i`` (6.169) in body axes, N m s."""
-        return equations.gyrostat_momentum_B(self.parameters, y[4:7], y[self.layout.h_W])
+        return equations.gyrostat_momentum_B(self.parameters, y[OMEGA_BN_B], y[self.layout.h_W])
 
     def kinetic_energy(self, y):
         """``T = 1/2 w.J'w + sum h_i^2 / (2 Js_i)``, J."""
-        w = y[4:7]
+        w = y[OMEGA_BN_B]
         t = 0.5 * sum(w[i] * self.J_rate[i][k] * w[k] for i in range(3) for k in range(3))
         inv_js = self.parameters.inv_js
         for i, h in enumerate(y[self.layout.h_W]):
@@ -144,7 +144,7 @@ class Gyrostat:
 
     def wheel_speeds(self, y):
         """Wheel speeds relative to the body ``Omega_i = h_i / Js_i - g_i . w``, rad/s."""
-        w = y[4:7]
+        w = y[OMEGA_BN_B]
         p = self.parameters
         return [equations.wheel_speed(p, i, h, w) for i, h in enumerate(y[self.layout.h_W])]
 
@@ -152,7 +152,7 @@ class Gyrostat:
         """Gravity-gradient potential ``V = 3/2 n^2 a3.J a3`` (J); 0 without gravity gradient."""
         if not self.gravity_gradient:
             return 0.0
-        a = self.a3_B(t, y[0:4])
+        a = self.a3_B(t, y[Q_NB])
         jb = self.J_B
         n = self.parameters.orbit.rate
         return 1.5 * n ** 2 * sum(a[i] * jb[i][k] * a[k] for i in range(3) for k in range(3))
@@ -196,20 +196,21 @@ class FuelSlug:
 
     def rhs(self, t, y, tau_B=(0.0, 0.0, 0.0)):
         """Time derivative of the state: :func:`attitude_sim.dynamics.equations.fuel_slug`."""
-        dq, dw, ds = equations.fuel_slug(self.J_B, self.J_rate_inv, self.J, self.mu, y[0:4],
-                                         y[4:7], y[7:10], tau_B)
+        dq, dw, ds = equations.fuel_slug(self.J_B, self.J_rate_inv, self.J, self.mu, y[Q_NB],
+                                         y[OMEGA_BN_B], y[self.layout.sigma_B], tau_B)
         return [*dq, *dw, *ds]
 
     def angular_momentum_B(self, y):
         """``H = J_B w + J sigma`` (Problem 6.8 note), N m s."""
-        w = y[4:7]
-        return tuple(sum(self.J_B[i][k] * w[k] for k in range(3)) + self.J * y[7 + i]
+        w = y[OMEGA_BN_B]
+        sigma = y[self.layout.sigma_B]
+        return tuple(sum(self.J_B[i][k] * w[k] for k in range(3)) + self.J * sigma[i]
                      for i in range(3))
 
     def kinetic_energy(self, y):
         """``2T = w.(J_B - J)w + J |w + sigma|^2`` (Problem 6.8 note), J."""
-        w = y[4:7]
-        s = y[7:10]
+        w = y[OMEGA_BN_B]
+        s = y[self.layout.sigma_B]
         t = sum(w[i] * self.J_B[i][k] * w[k] for i in range(3) for k in range(3))
         t -= self.J * sum(x * x for x in w)
         t += self.J * sum((w[i] + s[i]) ** 2 for i in range(3))
@@ -258,7 +259,7 @@ class DualSpinner:
 
     def mass_matrix(self, y):
         """5x5 mass matrix on (w1, w2, w3, Omega, zdot)."""
-        z = y[8]
+        z = y[self.layout.damper_z]
         ml = self.m * self.arm
         mz2 = self.mp * z * z
         return np.array([[self.J1 + mz2, 0.0, -ml * z, 0.0, 0.0],
@@ -267,15 +268,21 @@ class DualSpinner:
                          [0.0, 0.0, self.Jr, self.Jr, 0.0],
                          [0.0, -ml, 0.0, 0.0, self.mp]])
 
+    def _velocities(self, y):
+        """(w1, w2, w3, Omega, zdot): the velocities the mass matrix acts on."""
+        lay = self.layout
+        return np.array(list(y[lay.omega_BN_B]) + [y[lay.rotor_rate], y[lay.damper_zdot]])
+
     def angular_momentum_B(self, y):
         """H about the composite centre of mass, body axes, N m s (class doc)."""
-        v = self.mass_matrix(y)[:3] @ np.array(list(y[4:8]) + [y[9]])
+        v = self.mass_matrix(y)[:3] @ self._velocities(y)
         return tuple(float(x) for x in v)
 
     def kinetic_energy(self, y):
         """Kinetic energy about the composite centre of mass plus spring energy, J."""
-        v = np.array(list(y[4:8]) + [y[9]])
-        return float(0.5 * v @ self.mass_matrix(y) @ v + 0.5 * self.k * y[8] ** 2)
+        v = self._velocities(y)
+        z = y[self.layout.damper_z]
+        return float(0.5 * v @ self.mass_matrix(y) @ v + 0.5 * self.k * z ** 2)
 
     def rhs(self, t, y, rotor_torque=0.0, tau_B=(0.0, 0.0, 0.0)):
         """Time derivative of the state (class doc)."""

@@ -396,7 +396,7 @@ def check_dual_spinner(ctx):
         b3 = quat.rotate(tuple(ctx.s.q_NB[i]), (0.0, 0.0, 1.0))
         nutation.append(math.acos(max(-1.0, min(1.0, float(np.dot(b3, hhat))))))
     energies = np.array(energies)
-    replay = float(np.max(np.abs(np.array(sim.y[4:7]) - ctx.s.omega[-1])))
+    replay = float(np.max(np.abs(np.array(sim.y[sim.layout.omega_BN_B]) - ctx.s.omega[-1])))
     increases = float(np.max(np.diff(energies))) if len(energies) > 1 else 0.0
     return [at_most('re-integration matches the recorded rates (rad/s)', 'determinism', replay,
                     1e-12),
@@ -510,11 +510,12 @@ def reference_checks(ctx):
             args = (tau,)
         y = integrators.dop853_step(model.rhs, s.t[i], y, s.t[i + 1] - s.t[i], args,
                                     rtol=1e-12, atol=1e-13)
-        worst_att = max(worst_att, quat.angle_between(tuple(y[:4]), tuple(s.q_NB[i + 1])))
-        worst_rate = max(worst_rate, float(np.max(np.abs(np.array(y[4:7]) - s.omega[i + 1]))))
+        lay = ctx.sim.layout
+        worst_att = max(worst_att, quat.angle_between(tuple(y[lay.q_NB]), tuple(s.q_NB[i + 1])))
+        worst_rate = max(worst_rate,
+                         float(np.max(np.abs(np.array(y[lay.omega_BN_B]) - s.omega[i + 1]))))
         if ctx.sim.kind == 'gyrostat' and ctx.sim.n_wheels:
-            n = ctx.sim.n_wheels
-            worst_h = max(worst_h, float(np.max(np.abs(np.array(y[7:7 + n]) - s.h[i + 1]))))
+            worst_h = max(worst_h, float(np.max(np.abs(np.array(y[lay.h_W]) - s.h[i + 1]))))
     return [at_most('reference DOP853: attitude deviation (rad)', 'independent', worst_att, 1e-6,
                     'reference'),
             at_most('reference DOP853: rate deviation (rad/s)', 'independent', worst_rate, 1e-8,

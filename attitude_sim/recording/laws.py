@@ -26,6 +26,7 @@ momentum / energy scale of the run.
 import math
 
 from attitude_sim.dynamics import torques
+from attitude_sim.dynamics.state import OMEGA_BN_B as W, Q_NB as Q
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
 
@@ -207,7 +208,7 @@ def momentum_state_N(ctx):
 
 def _q_rate(t, y, i):
     d = np.zeros_like(y)
-    d[:4] = quat.derivative(tuple(y[:4]), tuple(y[4:7]))
+    d[Q] = quat.derivative(tuple(y[Q]), tuple(y[W]))
     return d
 
 
@@ -219,10 +220,10 @@ def momentum_balance(ctx, inputs):
     tau0 = np.array(ctx.config.body_torque, dtype=float)
 
     def value(t, y, i):
-        return np.array(quat.rotate(tuple(y[:4]), tuple(_gg_B(ctx, t, y[:4]) + tau0)))
+        return np.array(quat.rotate(tuple(y[Q]), tuple(_gg_B(ctx, t, y[Q]) + tau0)))
 
     def partial(t, y, i):
-        return np.array(quat.rotate(tuple(y[:4]), tuple(inputs.cmd_body[i])))
+        return np.array(quat.rotate(tuple(y[Q]), tuple(inputs.cmd_body[i])))
     cum, quad, mag = _balance(ctx, inputs, value, _q_rate, partial)
     resid = H - H[0] - cum
     worst = float(np.max(np.linalg.norm(resid, axis=1)))
@@ -264,16 +265,16 @@ def work_energy(ctx, inputs):
     inv_js = np.array([1.0 / w.spin_inertia for w in ctx.config.wheels]) if nw else np.zeros(0)
 
     def speeds(y):
-        return y[7:7 + nw] * inv_js - axes @ y[4:7]
+        return y[ctx.sim.layout.h_W] * inv_js - axes @ y[W]
 
     def value(t, y, i):
-        p = float(np.dot(y[4:7], _gg_B(ctx, t, y[:4]) + tau0))
+        p = float(np.dot(y[W], _gg_B(ctx, t, y[Q]) + tau0))
         if nw and i not in uneven:
             p += float(np.dot(u[i], speeds(y)))
         return np.array(p)
 
     def partial(t, y, i):
-        return np.array(float(np.dot(y[4:7], inputs.cmd_body[i])))
+        return np.array(float(np.dot(y[W], inputs.cmd_body[i])))
 
     def ydot(t, y, i):
         tau = tau0 + inputs.frac_body[i] * inputs.cmd_body[i]
