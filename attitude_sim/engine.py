@@ -98,7 +98,8 @@ class Simulator:
         self.kind = kind
         # which state entries hold what (q_NB, omega_BN_B, h_W, ...)
         self.layout = self.model.layout
-        # the gyrostat's hot path: a fused RK4 step generated for this model (same results)
+        # the gyrostat's hot path: an RK4 step generated from equations.gyrostat for this model
+        # (equal to integrators.rk4_step(model.rhs) bit for bit on finite states, tested)
         self._fast_step = codegen.make_rk4_step(self.model) if kind == 'gyrostat' else None
         self.n_wheels = len(config.wheels)
         self.wheel_names = tuple(w.name for w in config.wheels)
