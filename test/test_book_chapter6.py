@@ -5,6 +5,7 @@
 from attitude_sim import analysis
 from attitude_sim.dynamics import closed_forms as cf
 from attitude_sim.dynamics import integrators, invariants, models
+from attitude_sim.dynamics.state import FUEL_SLUG, StateLayout
 from attitude_sim.kinematics import euler
 from attitude_sim.kinematics import quaternion as quat
 from attitude_sim.orbit.circular import CircularOrbit
@@ -13,6 +14,8 @@ import pytest
 
 J_6_3 = (3500.0, 2700.0, 1000.0)  # principal moments of the 6.3 example, J1 > J2 > J3
 ORBIT = CircularOrbit.from_altitude(500e3)
+Q, W = StateLayout().q_NB, StateLayout().omega_BN_B
+SIGMA = StateLayout(FUEL_SLUG).sigma_B
 
 
 def assert_same_roots(a, b, atol):
@@ -42,9 +45,9 @@ def test_6_5_axisymmetric_transverse_rate_rotates_at_lambda(J3):
                                       0.01, 10000, every=100)
     lam = cf.relative_spin_rate(J, J3, n)
     w1, w2 = cf.axisymmetric_transverse_rates(t, 0.1, 0.0, lam)
-    np.testing.assert_allclose(Y[:, 4], w1, atol=1e-10)
-    np.testing.assert_allclose(Y[:, 5], w2, atol=1e-10)
-    np.testing.assert_allclose(Y[:, 6], n, atol=1e-12)  # (6.52) w3 = const
+    np.testing.assert_allclose(Y[:, W][:, 0], w1, atol=1e-10)
+    np.testing.assert_allclose(Y[:, W][:, 1], w2, atol=1e-10)
+    np.testing.assert_allclose(Y[:, W][:, 2], n, atol=1e-12)  # (6.52) w3 = const
 
 
 @pytest.mark.parametrize('J3', [150.0, 50.0], ids=['oblate', 'prolate'])
@@ -56,7 +59,7 @@ def test_6_5_nutation_angle_constant_and_precession_rate(J3):
                                       0.005, 20000, every=20)
     h_N = np.array(invariants.angular_momentum_N(m, Y[0]))
     hhat = h_N / np.linalg.norm(h_N)
-    b3 = np.array([quat.rotate(q, (0.0, 0.0, 1.0)) for q in Y[:, :4]])
+    b3 = np.array([quat.rotate(q, (0.0, 0.0, 1.0)) for q in Y[:, Q]])
     theta = np.arccos(b3 @ hhat)
     expected = cf.nutation_angle(J, J3, w12, n)
     assert np.max(np.abs(theta - expected)) < 1e-10
@@ -78,7 +81,7 @@ def test_6_6_jacobi_elliptic_closed_form(w0):
     m = rigid(J_6_3)
     t, Y = integrators.rk4_trajectory(m.rhs, 0.0, m.initial_state(quat.IDENTITY, w0),
                                       0.02, 15000, every=50)
-    w = Y[:, 4:7]
+    w = Y[:, W]
     # RK4 dt 0.02 s on rates ~0.3 rad/s: global error ~1e-11; 1e-9 leaves room for phase error
     np.testing.assert_allclose(w, cf.torque_free_asymmetric(J_6_3, w0, t), atol=1e-9)
     h2, t2 = zip(*(cf.momentum_energy(J_6_3, wi) for wi in w))
@@ -112,10 +115,10 @@ def test_6_7_stable_spin_oscillation_frequency(axis):
     others = [i for i in range(3) if i != axis]
     kind, freq = cf.spin_stability_root(J_6_3[axis], J_6_3[others[0]], J_6_3[others[1]], n)
     assert kind == 'oscillation'
-    measured = analysis.dominant_frequency(t, Y[:, 4 + others[0]])
+    measured = analysis.dominant_frequency(t, Y[:, W][:, others[0]])
     # nonlinear correction is O((1e-4)^2); the fit over 60+ periods resolves 1e-7
     assert measured == pytest.approx(freq, rel=1e-5)
-    assert np.max(np.abs(Y[:, 4 + others[0]])) < 1e-3 * n  # stays small: stable
+    assert np.max(np.abs(Y[:, W][:, others[0]])) < 1e-3 * n  # stays small: stable
 
 
 def test_6_7_intermediate_axis_growth_rate():
@@ -126,14 +129,14 @@ def test_6_7_intermediate_axis_growth_rate():
     t, Y = integrators.rk4_trajectory(m.rhs, 0.0, y0, 0.05, 6000, every=2)
     kind, sigma = cf.spin_stability_root(J_6_3[1], J_6_3[0], J_6_3[2], n)
     assert kind == 'growth'
-    amp = np.abs(Y[:, 4])
+    amp = np.abs(Y[:, W][:, 0])
     first_large = t[np.argmax(amp > 1e-4 * n)]  # linear phase ends; it flips and returns later
     window = (t > 5.0 / sigma) & (t < first_large)
     assert window.sum() > 50
     # the decaying partner e^{-sigma t} is < 1e-2 of the growing mode after 5/sigma (2.5/sigma
     # each way), which bounds the fit's bias well below the 0.5%
     assert analysis.growth_rate(t[window], amp[window]) == pytest.approx(sigma, rel=5e-3)
-    assert np.max(np.abs(Y[:, 4])) > 0.1 * n  # and it really tumbles
+    assert np.max(np.abs(Y[:, W][:, 0])) > 0.1 * n  # and it really tumbles
 
 
 # --- Problem 6.8 fuel slug ---
@@ -151,10 +154,10 @@ def test_problem_6_8_fuel_slug_final_spin(w10, sign):
     h0 = np.linalg.norm(invariants.angular_momentum_N(m, y0))
     assert h0 == pytest.approx(3000.0, rel=2e-4)  # the book's 3000 N m s
     _, y = integrators.rk4(m.rhs, 0.0, y0, 0.02, 200000)
-    assert y[4] == pytest.approx(sign * h0 / 2000.0, rel=1e-4)
-    assert sign * y[4] == pytest.approx(1.5, abs=2e-3)
-    assert abs(y[5]) < 1e-6 and abs(y[6]) < 1e-6
-    assert max(abs(s) for s in y[7:10]) < 1e-6
+    assert y[W][0] == pytest.approx(sign * h0 / 2000.0, rel=1e-4)
+    assert sign * y[W][0] == pytest.approx(1.5, abs=2e-3)
+    assert abs(y[W][1]) < 1e-6 and abs(y[W][2]) < 1e-6
+    assert max(abs(s) for s in y[SIGMA]) < 1e-6
     h1 = np.linalg.norm(invariants.angular_momentum_N(m, y))
     assert abs(h1 - h0) / h0 < 1e-8
 
@@ -168,7 +171,7 @@ def test_problem_6_9_rocket_ap_an_wp_wn(w20):
     m = rigid((J, J, J3))
     t, Y = integrators.rk4_trajectory(m.rhs, 0.0, m.initial_state(quat.IDENTITY, (0.0, w20, n)),
                                       0.001, 40000, every=10, args=((), (mu * J, 0.0, 0.0)))
-    ang = np.array([euler.euler_from_quaternion((3, 2, 1), q) for q in Y[:, :4]])
+    ang = np.array([euler.euler_from_quaternion((3, 2, 1), q) for q in Y[:, Q]])
     z = ang[:, 2] + 1j * ang[:, 1]  # theta1 + i theta2
     ap, an, wp, wn = cf.rocket_linear_solution(J, J3, n, mu, w20)
     (wp_m, ap_m), (wn_m, an_m) = analysis.fit_two_tone(t, z, [wp, wn])
@@ -190,7 +193,7 @@ def _nondim_run(axis, x0, tau_end, dtau=0.002):
     steps = int(tau_end / dtau)
     t, Y = integrators.rk4_trajectory(m.rhs, 0.0, m.initial_state(quat.IDENTITY, w0),
                                       dtau / rate, steps, every=10, args=((), tuple(torque)))
-    return Y[:, 4:7] / np.array(scale)
+    return Y[:, W] / np.array(scale)
 
 
 def test_6_9_nondimensional_equations_6_110():
@@ -317,7 +320,7 @@ def test_6_10_pitch_libration_frequency_from_simulation():
     t, Y = integrators.rk4_trajectory(m.rhs, 0.0, m.initial_state(q_NB, w), 2.0,
                                       int(6 * ORBIT.period / 2.0), every=5)
     pitch = [euler.roll_pitch_yaw(quat.multiply(quat.conjugate(ORBIT.q_NA(ti)), q))[1]
-             for ti, q in zip(t, Y[:, :4])]
+             for ti, q in zip(t, Y[:, Q])]
     expected = cf.pitch_libration_frequency(J, ORBIT.rate)
     # amplitude 0.01 rad: the sin(2 theta) nonlinearity shifts the frequency by ~2.5e-5
     assert analysis.dominant_frequency(t, pitch) == pytest.approx(expected, rel=1e-4)
