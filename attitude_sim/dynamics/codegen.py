@@ -44,16 +44,16 @@ class Sym:
     @staticmethod
     def var(name):
         """Return a variable of the generated code."""
-        return Sym('var', value=name)
+        return _make('var', value=name)
 
     @staticmethod
     def const(x):
         """Return a constant (written as its repr, exact)."""
-        return Sym('const', value=float(x))
+        return _make('const', value=float(x))
 
     def call(self, name):
         """``name(self)``: cos, sin, tanh or sign (a function of the generated code)."""
-        return Sym('call', (self,), name)
+        return _make('call', (self,), name)
 
     def _is(self, c):
         return self.op == 'const' and self.value == c
@@ -63,7 +63,7 @@ class Sym:
             return self.args[0]
         if self.op == 'const':
             return Sym.const(-self.value)
-        return Sym('neg', (self,))
+        return _make('neg', (self,))
 
     def __add__(self, other):
         b = _sym(other)
@@ -74,10 +74,10 @@ class Sym:
         if self.op == 'const' and b.op == 'const':
             return Sym.const(self.value + b.value)
         if _negated(b):
-            return Sym('-', (self, b.args[0]))
+            return _make('-', (self, b.args[0]))
         if _negated(self):
-            return Sym('-', (b, self.args[0]))
-        return Sym('+', (self, b))
+            return _make('-', (b, self.args[0]))
+        return _make('+', (self, b))
 
     def __radd__(self, other):
         return _sym(other) + self
@@ -90,7 +90,7 @@ class Sym:
             return Sym.const(self.value - b.value)
         if _negated(b):
             return self + b.args[0]
-        return Sym('-', (self, b))
+        return _make('-', (self, b))
 
     def __rsub__(self, other):
         return _sym(other) - self
@@ -110,7 +110,7 @@ class Sym:
             return -(self.args[0] * b)
         if _negated(b):
             return -(self * b.args[0])
-        return Sym('*', (self, b))
+        return _make('*', (self, b))
 
     def __rmul__(self, other):
         return _sym(other) * self
@@ -121,13 +121,27 @@ class Sym:
             return self
         if self.op == 'const' and b.op == 'const':
             return Sym.const(self.value / b.value)
-        return Sym('/', (self, b))
+        return _make('/', (self, b))
 
     def __rtruediv__(self, other):
         return _sym(other) / self
 
     def __bool__(self):
         raise TypeError('a symbol has no truth value (a branch on a state in the equations)')
+
+
+_INTERN = {}
+"""Symbols by (op, arguments, value): the same operation on the same operands is one object,
+so a subexpression shared between RK4 stages (e.g. the nadir vector at t + dt/2 in stages 2
+and 3, or terms of the held inputs) is computed once. Cleared by :func:`make_rk4_step`."""
+
+
+def _make(op, args=(), value=None):
+    key = (op, tuple(id(a) for a in args), repr(value))
+    s = _INTERN.get(key)
+    if s is None:
+        s = _INTERN[key] = Sym(op, args, value)
+    return s
 
 
 def _sym(x):
@@ -162,12 +176,19 @@ class Emitter:
             if n == 0 and s.op not in ('var', 'const'):
                 stack.extend(s.args)
 
+    def count(self, exprs):
+        """Count the uses of every subexpression of ``exprs`` (before :meth:`emit`)."""
+        self._count([_sym(e) for e in exprs])
+
+    def emit(self, targets_exprs):
+        """Append ``target = expr`` for each pair, a counted shared subexpression named first."""
+        for target, e in targets_exprs:
+            self.lines.append(f'{target} = {self._src(_sym(e), top=True)}')
+
     def assign(self, targets_exprs):
-        """Append ``target = expr`` for each pair, shared subexpressions named first."""
-        exprs = [_sym(e) for _, e in targets_exprs]
-        self._count(exprs)
-        for target, e in zip((t for t, _ in targets_exprs), exprs):
-            self.lines.append(f'{target} = {self._src(e, top=True)}')
+        """:meth:`count` and :meth:`emit` the pairs."""
+        self.count([e for _, e in targets_exprs])
+        self.emit(targets_exprs)
 
     def _src(self, s, top=False):
         op = s.op
@@ -192,9 +213,9 @@ class Emitter:
         return text if top else f'({text})'
 
 
-def _rhs_lines(params, s, k, tname, tau=None, targets=None):
+def _rhs_pairs(params, s, k, tname, tau=None, targets=None):
     """
-    Lines computing the derivatives k* of the stage state s* at time tname.
+    Pairs (target, expression) of the derivatives k* of the stage state s* at time tname.
 
     ``tau``: the body torque (default the variables tau0..tau2); ``targets``: the names the
     derivatives are assigned to (default k + state name).
@@ -207,9 +228,7 @@ def _rhs_lines(params, s, k, tname, tau=None, targets=None):
     if tau is None:
         tau = tuple(Sym.var(f'tau{i}') for i in range(3))
     dq, dw, dh, dphi = equations.gyrostat(params, Sym.var(tname), q, w, h, u, tau)
-    em = Emitter(f'_{k}')
-    em.assign(list(zip(targets or _names(nw, k), [*dq, *dw, *dh, *dphi])))
-    return em.lines
+    return list(zip(targets or _names(nw, k), [*dq, *dw, *dh, *dphi]))
 
 
 def _free_temporaries(lines, prefix):
@@ -255,8 +274,12 @@ def make_batch_rigid_rhs(gravity_gradient, orbit):
         orbit=orbit, gravity_gradient=gravity_gradient)
     body = [f'{", ".join(_names(0, "y"))}, = y', 'J0, J1, J2 = J', 'K0, K1, K2 = J_inv',
             'out = empty_like(y)']
-    body += _free_temporaries(_rhs_lines(params, 'y', 'd', 't', tau=(0.0, 0.0, 0.0),
-                                         targets=[f'out[{i}]' for i in range(7)]), '_d')
+    _INTERN.clear()
+    em = Emitter('_d')
+    em.assign(_rhs_pairs(params, 'y', 'd', 't', tau=(0.0, 0.0, 0.0),
+                         targets=[f'out[{i}]' for i in range(7)]))
+    _INTERN.clear()
+    body += _free_temporaries(em.lines, '_d')
     body.append('return out')
     src = ['def rhs(t, y, J, J_inv):'] + ['    ' + ln for ln in body]
     namespace = {'cos': math.cos, 'sin': math.sin, 'tanh': np.tanh, 'sign': np.sign,
@@ -271,6 +294,7 @@ def make_batch_fuel_slug_rhs(model):
     Generated from :func:`attitude_sim.dynamics.equations.fuel_slug` with the model's constants
     as literals; ``y`` and ``out`` have shape (10, M), torque-free.
     """
+    _INTERN.clear()
     q = tuple(Sym.var(f'yq{i}') for i in range(4))
     w = tuple(Sym.var(f'yw{i}') for i in range(3))
     sg = tuple(Sym.var(f'ys{i}') for i in range(3))
@@ -278,6 +302,7 @@ def make_batch_fuel_slug_rhs(model):
                                      (0.0, 0.0, 0.0))
     em = Emitter('_d')
     em.assign([(f'out[{i}]', e) for i, e in enumerate([*dq, *dw, *ds])])
+    _INTERN.clear()
     body = ['yq0, yq1, yq2, yq3, yw0, yw1, yw2, ys0, ys1, ys2 = y', 'out = empty_like(y)']
     body += _free_temporaries(em.lines, '_d') + ['return out']
     src = ['def rhs(t, y):'] + ['    ' + ln for ln in body]
@@ -313,13 +338,21 @@ def make_rk4_step(model):
     body.append('t2 = t + h2')
     body.append('t4 = t + dt')
     stages = (('y', 'a', 't'), ('b', 'c_', 't2'), ('d', 'e', 't2'), ('f', 'g', 't4'))
+    # all four stages traced into one table, so that what they share is computed once
+    _INTERN.clear()
+    pairs = [_rhs_pairs(params, s, k, tname) for s, k, tname in stages]
+    em = Emitter('_')
+    em.count([e for p in pairs for _, e in p])
     for idx, (s, k, tname) in enumerate(stages):
         if idx > 0:
             prev_k = stages[idx - 1][1]
             hh = 'dt' if idx == 3 else 'h2'
             for yn, pk, sn in zip(y, _names(nw, prev_k), _names(nw, s)):
                 body.append(f'{sn} = {yn} + {hh} * {pk}')
-        body.extend(_rhs_lines(params, s, k, tname))
+        em.lines = []
+        em.emit(pairs[idx])
+        body.extend(em.lines)
+    _INTERN.clear()
     body.append('h6 = dt / 6.0')
     out = []
     for yn, a, b, d, g in zip(y, _names(nw, 'a'), _names(nw, 'c_'), _names(nw, 'e'),
