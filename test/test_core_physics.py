@@ -384,7 +384,8 @@ def friction_wheels(dt=0.1):
     (J_LEO, True, three_wheels()), (J_STABLE, True, three_wheels()),
     (np.diag([100.0, 120.0, 80.0]), True, three_wheels()[:1]), (J_LEO, False, []),
     (np.diag([3.0, 2.0, 1.0]), False, three_wheels()[:2]), (J_LEO, True, friction_wheels()),
-], ids=['leo', 'stable', 'diag-1wheel', 'rigid', 'diag-2wheels', 'friction'])
+    (J_LEO, False, [models.Wheel((0.0, 0.6, 0.8), 0.05, coulomb_friction=1e-3)]),
+], ids=['leo', 'stable', 'diag-1wheel', 'rigid', 'diag-2wheels', 'friction', 'coulomb-sign'])
 def test_generated_rk4_step_equals_generic_bit_for_bit(J, gg, wheels):
     """
     The generated step equals rk4_step(model.rhs) exactly: both evaluate equations.gyrostat.
