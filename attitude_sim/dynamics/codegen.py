@@ -19,8 +19,10 @@ or in the sign of a zero: on finite states the generated step agrees with
 ``sympy.lambdify`` with common-subexpression elimination, for one fixed model.
 """
 
+import functools
 import math
 import re
+import threading
 
 from attitude_sim.dynamics import equations
 import numpy as np
@@ -133,7 +135,9 @@ class Sym:
 _INTERN = {}
 """Symbols by (op, arguments, value): the same operation on the same operands is one object,
 so a subexpression shared between RK4 stages (e.g. the nadir vector at t + dt/2 in stages 2
-and 3, or terms of the held inputs) is computed once. Cleared by :func:`make_rk4_step`."""
+and 3, or terms of the held inputs) is computed once. Used by one generator at a time (_LOCK)
+and emptied after it."""
+_LOCK = threading.Lock()
 
 
 def _make(op, args=(), value=None):
@@ -247,6 +251,19 @@ def _free_temporaries(lines, prefix):
     return out
 
 
+def _traced(fn):
+    """Run a generator with the symbol table to itself (a lock) and empty before and after."""
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        with _LOCK:
+            _INTERN.clear()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                _INTERN.clear()
+    return wrapper
+
+
 def _compile(src, name, namespace):
     code = '\n'.join(src)
     exec(compile(code, f'<{name}>', 'exec'), namespace)  # noqa: S102
@@ -255,6 +272,7 @@ def _compile(src, name, namespace):
     return fn
 
 
+@_traced
 def make_batch_rigid_rhs(gravity_gradient, orbit):
     """
     Return ``rhs(t, y, J, J_inv) -> out`` for M torque-free rigid bodies (numpy rows).
@@ -274,11 +292,9 @@ def make_batch_rigid_rhs(gravity_gradient, orbit):
         orbit=orbit, gravity_gradient=gravity_gradient)
     body = [f'{", ".join(_names(0, "y"))}, = y', 'J0, J1, J2 = J', 'K0, K1, K2 = J_inv',
             'out = empty_like(y)']
-    _INTERN.clear()
     em = Emitter('_d')
     em.assign(_rhs_pairs(params, 'y', 'd', 't', tau=(0.0, 0.0, 0.0),
                          targets=[f'out[{i}]' for i in range(7)]))
-    _INTERN.clear()
     body += _free_temporaries(em.lines, '_d')
     body.append('return out')
     src = ['def rhs(t, y, J, J_inv):'] + ['    ' + ln for ln in body]
@@ -287,6 +303,7 @@ def make_batch_rigid_rhs(gravity_gradient, orbit):
     return _compile(src, 'batch rigid rhs', namespace)
 
 
+@_traced
 def make_batch_fuel_slug_rhs(model):
     """
     Return ``rhs(t, y) -> out`` for M copies of a :class:`models.FuelSlug` (numpy rows).
@@ -294,7 +311,6 @@ def make_batch_fuel_slug_rhs(model):
     Generated from :func:`attitude_sim.dynamics.equations.fuel_slug` with the model's constants
     as literals; ``y`` and ``out`` have shape (10, M), torque-free.
     """
-    _INTERN.clear()
     q = tuple(Sym.var(f'yq{i}') for i in range(4))
     w = tuple(Sym.var(f'yw{i}') for i in range(3))
     sg = tuple(Sym.var(f'ys{i}') for i in range(3))
@@ -302,7 +318,6 @@ def make_batch_fuel_slug_rhs(model):
                                      (0.0, 0.0, 0.0))
     em = Emitter('_d')
     em.assign([(f'out[{i}]', e) for i, e in enumerate([*dq, *dw, *ds])])
-    _INTERN.clear()
     body = ['yq0, yq1, yq2, yq3, yw0, yw1, yw2, ys0, ys1, ys2 = y', 'out = empty_like(y)']
     body += _free_temporaries(em.lines, '_d') + ['return out']
     src = ['def rhs(t, y):'] + ['    ' + ln for ln in body]
@@ -314,6 +329,7 @@ def _names(nw, prefix):
             + [f'{prefix}h{j}' for j in range(nw)] + [f'{prefix}p{j}' for j in range(nw)])
 
 
+@_traced
 def make_rk4_step(model):
     """
     Return ``step(t, y, dt, u, tau_B) -> list``: one RK4 step of the gyrostat, inputs held.
@@ -339,7 +355,6 @@ def make_rk4_step(model):
     body.append('t4 = t + dt')
     stages = (('y', 'a', 't'), ('b', 'c_', 't2'), ('d', 'e', 't2'), ('f', 'g', 't4'))
     # all four stages traced into one table, so that what they share is computed once
-    _INTERN.clear()
     pairs = [_rhs_pairs(params, s, k, tname) for s, k, tname in stages]
     em = Emitter('_')
     em.count([e for p in pairs for _, e in p])
@@ -352,7 +367,6 @@ def make_rk4_step(model):
         em.lines = []
         em.emit(pairs[idx])
         body.extend(em.lines)
-    _INTERN.clear()
     body.append('h6 = dt / 6.0')
     out = []
     for yn, a, b, d, g in zip(y, _names(nw, 'a'), _names(nw, 'c_'), _names(nw, 'e'),
