@@ -143,6 +143,23 @@ def test_quaternion_kinematics_inertial():
                                atol=1e-9)
 
 
+@pytest.mark.parametrize('fn,n_vec', [
+    (quat.derivative, 3), (quat.rotate, 3), (quat.rotate_inverse, 3), (quat.multiply, 4),
+])
+def test_quaternion_functions_on_numpy_rows_equal_the_float_results(fn, n_vec):
+    """
+    The batch calls the same functions on numpy rows (one entry per spacecraft): exactly equal.
+
+    Elementwise numpy arithmetic is the same IEEE operations in the same order: no tolerance.
+    """
+    qs = np.array(QUATS).T  # (4, M)
+    vs = np.array([[RNG.gauss(0.0, 1.0) for _ in QUATS] for _ in range(n_vec)])
+    rows = np.array(fn(tuple(qs), tuple(vs)))
+    for m in range(len(QUATS)):
+        q, v = tuple(qs[:, m].tolist()), tuple(vs[:, m].tolist())  # Python floats
+        assert rows[:, m].tolist() == list(fn(q, v))
+
+
 def test_quaternion_kinematics_lvlh_problem_6_11c():
     """Problem 6.11(c) 4x4 matrix form equals our rotating-frame kinematics."""
     q, w, n = QUATS[4], (0.01, -0.02, 0.03), 0.0011
