@@ -161,6 +161,9 @@ def _negated(s):
     return s.op == 'neg'
 
 
+_UFUNCS = {'+': 'add', '-': 'subtract', '*': 'multiply', '/': 'divide'}
+
+
 class Emitter:
     """Writes expressions as assignments; a subexpression used more than once gets a name."""
 
@@ -184,15 +187,25 @@ class Emitter:
         """Count the uses of every subexpression of ``exprs`` (before :meth:`emit`)."""
         self._count([_sym(e) for e in exprs])
 
-    def emit(self, targets_exprs):
-        """Append ``target = expr`` for each pair, a counted shared subexpression named first."""
-        for target, e in targets_exprs:
-            self.lines.append(f'{target} = {self._src(_sym(e), top=True)}')
+    def emit(self, targets_exprs, into=False):
+        """
+        Append ``target = expr`` for each pair, a counted shared subexpression named first.
 
-    def assign(self, targets_exprs):
+        ``into``: numpy targets (``out[i]``) get the last operation written into them
+        (``multiply(a, b, out=out[i])``, the same ufunc, no temporary array).
+        """
+        for target, e in targets_exprs:
+            e = _sym(e)
+            if into and e.op in _UFUNCS:
+                a, b = (self._src(x, top=True) for x in e.args)
+                self.lines.append(f'{_UFUNCS[e.op]}({a}, {b}, out={target})')
+            else:
+                self.lines.append(f'{target} = {self._src(e, top=True)}')
+
+    def assign(self, targets_exprs, into=False):
         """:meth:`count` and :meth:`emit` the pairs."""
         self.count([e for _, e in targets_exprs])
-        self.emit(targets_exprs)
+        self.emit(targets_exprs, into)
 
     def _src(self, s, top=False):
         op = s.op
@@ -294,12 +307,12 @@ def make_batch_rigid_rhs(gravity_gradient, orbit):
             'out = empty_like(y)']
     em = Emitter('_d')
     em.assign(_rhs_pairs(params, 'y', 'd', 't', tau=(0.0, 0.0, 0.0),
-                         targets=[f'out[{i}]' for i in range(7)]))
+                         targets=[f'out[{i}]' for i in range(7)]), into=True)
     body += _free_temporaries(em.lines, '_d')
     body.append('return out')
     src = ['def rhs(t, y, J, J_inv):'] + ['    ' + ln for ln in body]
     namespace = {'cos': math.cos, 'sin': math.sin, 'tanh': np.tanh, 'sign': np.sign,
-                 'empty_like': np.empty_like}
+                 'empty_like': np.empty_like, **{f: getattr(np, f) for f in _UFUNCS.values()}}
     return _compile(src, 'batch rigid rhs', namespace)
 
 
@@ -317,11 +330,12 @@ def make_batch_fuel_slug_rhs(model):
     dq, dw, ds = equations.fuel_slug(model.J_B, model.J_rate_inv, model.J, model.mu, q, w, sg,
                                      (0.0, 0.0, 0.0))
     em = Emitter('_d')
-    em.assign([(f'out[{i}]', e) for i, e in enumerate([*dq, *dw, *ds])])
+    em.assign([(f'out[{i}]', e) for i, e in enumerate([*dq, *dw, *ds])], into=True)
     body = ['yq0, yq1, yq2, yq3, yw0, yw1, yw2, ys0, ys1, ys2 = y', 'out = empty_like(y)']
     body += _free_temporaries(em.lines, '_d') + ['return out']
     src = ['def rhs(t, y):'] + ['    ' + ln for ln in body]
-    return _compile(src, 'batch fuel slug rhs', {'empty_like': np.empty_like})
+    return _compile(src, 'batch fuel slug rhs', {'empty_like': np.empty_like,
+                                                 **{f: getattr(np, f) for f in _UFUNCS.values()}})
 
 
 def _names(nw, prefix):
