@@ -1,22 +1,27 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-The fused RK4 step of a :class:`attitude_sim.dynamics.models.Gyrostat`, generated as code.
+Code generated from the equations: the fused RK4 step of a Gyrostat and the batch's rhs.
 
 The equations are not written here: :func:`attitude_sim.dynamics.equations.gyrostat` (the one
-definition, also evaluated on floats by ``Gyrostat.rhs`` and on arrays by :mod:`batch`) is run
-once on :class:`Sym` symbols, which record every operation. The recorded expressions are
-written out as Python source with the model's constants (its public
+definition, also evaluated on floats by ``Gyrostat.rhs``) is run once on :class:`Sym`
+symbols, which record every operation. The recorded expressions are written out as Python
+source with the model's constants (its public
 :class:`~attitude_sim.dynamics.equations.GyrostatParameters`) as literals, products with a
-constant 0 and additions of them dropped, a constant 1 or -1 factor dropped, and a
-subexpression used twice computed once. The four RK4 stages are unrolled on local variables
-(same stages, weights and renormalisation as :func:`attitude_sim.dynamics.integrators.rk4_step`).
+constant 0 and additions of a constant 0 dropped, a constant 1 or -1 factor dropped, negated
+constants folded, and a subexpression used twice (also across the RK4 stages) computed once.
+The four RK4 stages are unrolled on local variables (same stages, weights and renormalisation
+as :func:`attitude_sim.dynamics.integrators.rk4_step`). The vectorised batch
+(:mod:`attitude_sim.dynamics.batch`) gets its numpy right-hand sides from the same tracing
+(:func:`make_batch_rigid_rhs`, :func:`make_batch_fuel_slug_rhs`).
 
-Every rewrite is exact in IEEE arithmetic (``a + (-b) = a - b``, ``(-a) b = -(a b)``, ``a + b = b
-+ a``, ``1 a = a``) except dropping ``0 * x`` terms, which differ only for an infinite or NaN x
-or in the sign of a zero: on finite states the generated step agrees with
-``integrators.rk4_step(model.rhs, ...)`` bit for bit (tested on every scenario). Like
-``sympy.lambdify`` with common-subexpression elimination, for one fixed model.
+Every rewrite is exact in IEEE arithmetic (``a + (-b) = a - b``, ``(-a) b = -(a b)``,
+``a + b = b + a``, ``1 a = a``) except dropping ``0 * x`` and ``+ 0`` terms, which differ only
+for an infinite or NaN x or in the sign of a zero: on finite states the generated step equals
+``integrators.rk4_step(model.rhs, ...)`` bit for bit (``test/test_core_physics.py``, seven
+models), and every scenario's states equal those of the step generated before issue 14
+(``test/test_state_regression.py``). Like ``sympy.lambdify`` with common-subexpression
+elimination, for one fixed model.
 """
 
 import functools
