@@ -4,14 +4,15 @@
 The equations of motion of the gyrostat and the fuel slug, each written once.
 
 Every function here is plain arithmetic (``+ - * /`` and :func:`cos`, :func:`sin`,
-:func:`tanh`) on whatever numbers it is given, and the three users give it three kinds:
+:func:`tanh`, :func:`sign`) on whatever numbers it is given:
 
 - Python floats: ``Gyrostat.rhs`` and ``FuelSlug.rhs`` of :mod:`models` (the generic RK4 path,
   DOP853, the checker's reference);
-- numpy arrays, one entry per spacecraft: the vectorised batch of :mod:`batch`;
-- symbols of :mod:`codegen`, which record the operations and write them out as the source of
-  the fused RK4 step (the engine's hot path), model constants as literals, products with a
-  constant 0 dropped.
+- symbols of :mod:`codegen`, which record the operations and write them out as source: the
+  fused RK4 step (the engine's hot path), model constants as literals, and the numpy
+  right-hand sides of the vectorised batch (:mod:`batch`), per-spacecraft inertias as
+  variables;
+- numpy arrays, one entry per spacecraft, work as well (elementwise, the same operations).
 
 The laws used from elsewhere are called, not copied: quaternion kinematics
 :func:`attitude_sim.kinematics.quaternion.derivative`, the nadir vector in body axes
