@@ -34,6 +34,7 @@ import math
 from attitude_sim import contract
 from attitude_sim.check import sensor_checks
 from attitude_sim.dynamics import torques
+from attitude_sim.dynamics.state import OMEGA_BN_B as W, Q_NB as Q, StateLayout
 import numpy as np
 
 EPS = np.finfo(float).eps
@@ -238,6 +239,8 @@ class _Batch:
         self.gyrostat = ctx.sim.kind == 'gyrostat'
         self.gg = self.gyrostat and m.gravity_gradient
         self.nw = ctx.sim.n_wheels if self.gyrostat else 0
+        layout = StateLayout(n_wheels=self.nw)
+        self.H_W, self.ANGLE = layout.h_W, layout.wheel_angle
         self.J = np.array(c.inertia, dtype=float).reshape(3, 3)
         if self.gyrostat:
             self.Jr = np.array(m.J_rate)
@@ -264,7 +267,7 @@ class _Batch:
 
     def speeds(self, y):
         """Rows of the wheel speeds relative to the body, Omega = h / Js - g.w, rad/s."""
-        return y[:, 7:7 + self.nw] * self.inv_js - y[:, 4:7] @ self.G.T
+        return y[:, self.H_W] * self.inv_js - y[:, W] @ self.G.T
 
     def friction(self, y):
         """Rows of the wheel friction torques f (N m; dh/dt = u - f), zeros without friction."""
@@ -277,26 +280,26 @@ class _Batch:
 
     def kinetic_energy(self, y):
         """Rows of T = 1/2 w.J'w + sum h^2 / 2Js, J."""
-        w, h = y[:, 4:7], y[:, 7:7 + self.nw]
+        w, h = y[:, W], y[:, self.H_W]
         return 0.5 * np.einsum('ni,ij,nj->n', w, self.Jr, w) + 0.5 * np.sum(h * h * self.inv_js,
                                                                             axis=1)
 
     def momentum_N(self, y):
         """Rows of H_N = R(q) (J'w + sum h g), N m s."""
-        return _rotate(y[:, :4], y[:, 4:7] @ self.Jr.T + y[:, 7:7 + self.nw] @ self.G)
+        return _rotate(y[:, Q], y[:, W] @ self.Jr.T + y[:, self.H_W] @ self.G)
 
     def rhs(self, t, y, u, tau):
         """Rows of the state derivative with wheel torques u (N, nw) and body torques tau."""
-        q, w, h = y[:, :4], y[:, 4:7], y[:, 7:7 + self.nw]
+        q, w, h = y[:, Q], y[:, W], y[:, self.H_W]
         if self.nw and self.has_friction:
             u = u - self.friction(y)      # the net torque acts on wheel and body
         H = w @ self.Jr.T + h @ self.G
         M = tau + self.gravity_gradient(t, q) - u @ self.G
         out = np.empty_like(y)
-        out[:, :4] = _qdot(q, w)
-        out[:, 4:7] = (M - np.cross(w, H)) @ self.Jr_inv.T
-        out[:, 7:7 + self.nw] = u
-        out[:, 7 + self.nw:] = h * self.inv_js - w @ self.G.T
+        out[:, Q] = _qdot(q, w)
+        out[:, W] = (M - np.cross(w, H)) @ self.Jr_inv.T
+        out[:, self.H_W] = u
+        out[:, self.ANGLE] = h * self.inv_js - w @ self.G.T
         return out
 
     def rk4_step(self, t, y, dt, u, tau):
@@ -480,14 +483,14 @@ def momentum_balance(ctx, inputs):
     tau0 = np.array(ctx.config.body_torque, dtype=float)
 
     def value(t, y, rows):
-        return _rotate(y[:, :4], b.gravity_gradient(t, y[:, :4]) + tau0)
+        return _rotate(y[:, Q], b.gravity_gradient(t, y[:, Q]) + tau0)
 
     def partial(t, y, rows, cmd=None):
-        return _rotate(y[:, :4], inputs.cmd_body[rows] if cmd is None else cmd)
+        return _rotate(y[:, Q], inputs.cmd_body[rows] if cmd is None else cmd)
 
     def ydot(t, y, rows):
         d = np.zeros_like(y)
-        d[:, :4] = _qdot(y[:, :4], y[:, 4:7])
+        d[:, :4] = _qdot(y[:, Q], y[:, W])
         return d
     cum, quad, mag = _balance(ctx, inputs, value, ydot, partial)
     resid = H - H[0] - cum
@@ -535,14 +538,14 @@ def work_energy(ctx, inputs):
     u_mean, tau_mean = _interval_inputs(ctx, inputs)
 
     def value(t, y, rows):
-        p = np.sum(y[:, 4:7] * (b.gravity_gradient(t, y[:, :4]) + tau0), axis=1)
+        p = np.sum(y[:, W] * (b.gravity_gradient(t, y[:, Q]) + tau0), axis=1)
         if nw:
             # motor power u Omega less the friction's dissipation f Omega (net torque u - f)
             p = p + np.sum((u[rows] - b.friction(y)) * b.speeds(y), axis=1)
         return p
 
     def partial(t, y, rows, cmd=None):
-        return np.sum(y[:, 4:7] * (inputs.cmd_body[rows] if cmd is None else cmd), axis=1)
+        return np.sum(y[:, W] * (inputs.cmd_body[rows] if cmd is None else cmd), axis=1)
 
     def ydot(t, y, rows):
         return b.rhs(t, y, u_mean[rows], tau_mean[rows])

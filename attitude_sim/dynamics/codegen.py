@@ -1,123 +1,371 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-A fused RK4 step for one :class:`attitude_sim.dynamics.models.Gyrostat`, generated as code.
+Code generated from the equations: the fused RK4 step of a Gyrostat and the batch's rhs.
 
-The generic path (``Gyrostat.rhs`` + ``integrators.rk4_step``) loops over wheels, indexes
-tuples and allocates a list per stage. Here the model's constants (inertia, its inverse, wheel
-axes, 1/Js, orbit plane vectors) are written into the source as literals, zero terms are
-dropped, and the four stages are unrolled on local variables: the same equations (6.146),
-(6.169)-(6.170) and the same RK4, evaluated in a different order, so results agree with the
-generic path to rounding (tested). Like ``sympy.lambdify``, but for one fixed model. Wheel
-friction, when configured, is evaluated in every stage (lines only generated then: without
-friction the source is the same as before friction existed).
+The equations are not written here: :func:`attitude_sim.dynamics.equations.gyrostat` (the one
+definition, also evaluated on floats by ``Gyrostat.rhs``) is run once on :class:`Sym`
+symbols, which record every operation. The recorded expressions are written out as Python
+source with the model's constants (its public
+:class:`~attitude_sim.dynamics.equations.GyrostatParameters`) as literals, products with a
+constant 0 and additions of a constant 0 dropped, a constant 1 or -1 factor dropped, negated
+constants folded, and a subexpression used twice (also across the RK4 stages) computed once.
+The four RK4 stages are unrolled on local variables (same stages, weights and renormalisation
+as :func:`attitude_sim.dynamics.integrators.rk4_step`). The vectorised batch
+(:mod:`attitude_sim.dynamics.batch`) gets its numpy right-hand sides from the same tracing
+(:func:`make_batch_rigid_rhs`, :func:`make_batch_fuel_slug_rhs`).
+
+Every rewrite is exact in IEEE arithmetic (``a + (-b) = a - b``, ``(-a) b = -(a b)``,
+``a + b = b + a``, ``1 a = a``) except dropping ``0 * x`` and ``+ 0`` terms, which differ only
+for an infinite or NaN x or in the sign of a zero: on finite states the generated step equals
+``integrators.rk4_step(model.rhs, ...)`` bit for bit (``test/test_core_physics.py``, seven
+models), and every scenario's states equal those of the step generated before issue 14
+(``test/test_state_regression.py``). Like ``sympy.lambdify`` with common-subexpression
+elimination, for one fixed model.
 """
 
+import functools
 import math
+import re
+import threading
+
+from attitude_sim.dynamics import equations
+import numpy as np
 
 
-def _lin(coeffs, names):
-    """Source of sum(c * v), zero coefficients dropped ('0.0' if all vanish)."""
-    terms = []
-    for c, v in zip(coeffs, names):
-        if c == 0.0:
-            continue
-        if c == 1.0:
-            terms.append(v)
-        elif c == -1.0:
-            terms.append(f'-{v}')
+class Sym:
+    """
+    A symbolic float: an operation on other symbols, a named variable or a constant.
+
+    ``op`` is 'var', 'const', 'neg', 'call' or one of '+', '-', '*', '/'. Arithmetic with
+    Python floats and other symbols returns symbols; nothing is evaluated.
+    """
+
+    __slots__ = ('op', 'args', 'value')
+
+    def __init__(self, op, args=(), value=None):
+        self.op = op
+        self.args = args
+        self.value = value
+
+    @staticmethod
+    def var(name):
+        """Return a variable of the generated code."""
+        return _make('var', value=name)
+
+    @staticmethod
+    def const(x):
+        """Return a constant (written as its repr, exact)."""
+        return _make('const', value=float(x))
+
+    def call(self, name):
+        """``name(self)``: cos, sin, tanh or sign (a function of the generated code)."""
+        return _make('call', (self,), name)
+
+    def _is(self, c):
+        return self.op == 'const' and self.value == c
+
+    def __neg__(self):
+        if self.op == 'neg':
+            return self.args[0]
+        if self.op == 'const':
+            return Sym.const(-self.value)
+        return _make('neg', (self,))
+
+    def __add__(self, other):
+        b = _sym(other)
+        if b._is(0.0):
+            return self
+        if self._is(0.0):
+            return b
+        if self.op == 'const' and b.op == 'const':
+            return Sym.const(self.value + b.value)
+        if _negated(b):
+            return _make('-', (self, b.args[0]))
+        if _negated(self):
+            return _make('-', (b, self.args[0]))
+        return _make('+', (self, b))
+
+    def __radd__(self, other):
+        return _sym(other) + self
+
+    def __sub__(self, other):
+        b = _sym(other)
+        if b._is(0.0):
+            return self
+        if self.op == 'const' and b.op == 'const':
+            return Sym.const(self.value - b.value)
+        if _negated(b):
+            return self + b.args[0]
+        return _make('-', (self, b))
+
+    def __rsub__(self, other):
+        return _sym(other) - self
+
+    def __mul__(self, other):
+        b = _sym(other)
+        for x, y in ((self, b), (b, self)):
+            if x._is(0.0):
+                return Sym.const(0.0)
+            if x._is(1.0):
+                return y
+            if x._is(-1.0):
+                return -y
+        if self.op == 'const' and b.op == 'const':
+            return Sym.const(self.value * b.value)
+        if _negated(self):
+            return -(self.args[0] * b)
+        if _negated(b):
+            return -(self * b.args[0])
+        return _make('*', (self, b))
+
+    def __rmul__(self, other):
+        return _sym(other) * self
+
+    def __truediv__(self, other):
+        b = _sym(other)
+        if b._is(1.0):
+            return self
+        if self.op == 'const' and b.op == 'const':
+            return Sym.const(self.value / b.value)
+        return _make('/', (self, b))
+
+    def __rtruediv__(self, other):
+        return _sym(other) / self
+
+    def __bool__(self):
+        raise TypeError('a symbol has no truth value (a branch on a state in the equations)')
+
+
+_INTERN = {}
+"""Symbols by (op, arguments, value): the same operation on the same operands is one object,
+so a subexpression shared between RK4 stages (e.g. the nadir vector at t + dt/2 in stages 2
+and 3, or terms of the held inputs) is computed once. Used by one generator at a time (_LOCK)
+and emptied after it."""
+_LOCK = threading.Lock()
+
+
+def _make(op, args=(), value=None):
+    key = (op, tuple(id(a) for a in args), repr(value))
+    s = _INTERN.get(key)
+    if s is None:
+        s = _INTERN[key] = Sym(op, args, value)
+    return s
+
+
+def _sym(x):
+    if isinstance(x, Sym):
+        return x
+    if isinstance(x, (int, float)) and not isinstance(x, bool):
+        return Sym.const(x)
+    raise TypeError(f'cannot mix {type(x).__name__} with a symbol')
+
+
+def _negated(s):
+    """Tell ``-x`` of a non-constant x."""
+    return s.op == 'neg'
+
+
+_UFUNCS = {'+': 'add', '-': 'subtract', '*': 'multiply', '/': 'divide'}
+
+
+class Emitter:
+    """Writes expressions as assignments; a subexpression used more than once gets a name."""
+
+    def __init__(self, prefix):
+        self.prefix = prefix
+        self.lines = []
+        self._names = {}
+        self._uses = {}
+
+    def _count(self, roots):
+        stack = list(roots)
+        while stack:
+            s = stack.pop()
+            k = id(s)
+            n = self._uses.get(k, 0)
+            self._uses[k] = n + 1
+            if n == 0 and s.op not in ('var', 'const'):
+                stack.extend(s.args)
+
+    def count(self, exprs):
+        """Count the uses of every subexpression of ``exprs`` (before :meth:`emit`)."""
+        self._count([_sym(e) for e in exprs])
+
+    def emit(self, targets_exprs, into=False):
+        """
+        Append ``target = expr`` for each pair, a counted shared subexpression named first.
+
+        ``into``: numpy targets (``out[i]``) get the last operation written into them
+        (``multiply(a, b, out=out[i])``, the same ufunc, no temporary array).
+        """
+        for target, e in targets_exprs:
+            e = _sym(e)
+            if into and e.op in _UFUNCS:
+                a, b = (self._src(x, top=True) for x in e.args)
+                self.lines.append(f'{_UFUNCS[e.op]}({a}, {b}, out={target})')
+            else:
+                self.lines.append(f'{target} = {self._src(e, top=True)}')
+
+    def assign(self, targets_exprs, into=False):
+        """:meth:`count` and :meth:`emit` the pairs."""
+        self.count([e for _, e in targets_exprs])
+        self.emit(targets_exprs, into)
+
+    def _src(self, s, top=False):
+        op = s.op
+        if op == 'var':
+            return s.value
+        if op == 'const':
+            return repr(s.value) if s.value >= 0.0 or top else f'({s.value!r})'
+        k = id(s)
+        if k in self._names:
+            return self._names[k]
+        if op == 'neg':
+            text = f'-{self._src(s.args[0])}'
+        elif op == 'call':
+            text = f'{s.value}({self._src(s.args[0], top=True)})'
         else:
-            terms.append(f'{c!r} * {v}')
-    if not terms:
-        return '0.0'
-    return ' + '.join(terms).replace('+ -', '- ')
+            text = f'{self._src(s.args[0])} {op} {self._src(s.args[1])}'
+        if self._uses.get(k, 0) > 1:
+            name = f'{self.prefix}{len(self._names)}'
+            self.lines.append(f'{name} = {text}')
+            self._names[k] = name
+            return name
+        return text if top else f'({text})'
 
 
-def _rhs_lines(model, s, k, tname):
-    """Lines computing derivatives k* of the state variables s* at time tname."""
-    nw = model.n_wheels
-    jr, ji, jb = model.J_rate, model.J_rate_inv, model.J_B
-    axes = model._axes
-    w = [f'{s}w{i}' for i in range(3)]
-    L = []
-    u = [f'u{j}' for j in range(nw)]
-    if model.has_friction:
-        # net torque on each wheel: motor minus friction of its speed relative to the body
-        u = [f'v{j}' for j in range(nw)]
-        for j in range(nw):
-            L.append(f'O{j} = {model._inv_js[j]!r} * {s}h{j} - ({_lin(axes[j], w)})')
-            c, b, sp = model.friction[j]
-            f = []
-            if b > 0.0:
-                f.append(f'{b!r} * O{j}')
-            if c > 0.0 and sp > 0.0:
-                f.append(f'{c!r} * tanh(O{j} / {sp!r})')
-            elif c > 0.0:
-                f.append(f'({c!r} if O{j} > 0.0 else -{c!r} if O{j} < 0.0 else 0.0)')
-            L.append(f'v{j} = u{j} - ({" + ".join(f)})' if f else f'v{j} = u{j}')
-    for i, comp in enumerate('xyz'):
-        hs = _lin(list(jr[i]) + [a[i] for a in axes], w + [f'{s}h{j}' for j in range(nw)])
-        L.append(f'H{comp} = {hs}')
-    for i, comp in enumerate('xyz'):
-        L.append(f'm{comp} = tau{i}' + ''.join(
-            f' - {a[i]!r} * {u[j]}' for j, a in enumerate(axes) if a[i] != 0.0))
-    if model.gravity_gradient:
-        px, py, pz, qx, qy, qz = model._pq
-        L.append(f'ang = {model._u0!r} + {model._n!r} * {tname}')
-        L.append('c = cos(ang)')
-        L.append('sn = sin(ang)')
-        for comp, p, q in (('x', px, qx), ('y', py, qy), ('z', pz, qz)):
-            L.append(f'n{comp} = -(' + _lin([p, q], ['c', 'sn']) + ')')
-        qx_, qy_, qz_, qw_ = (f'{s}q{i}' for i in range(4))
-        L.append(f'tx = 2.0 * ({qz_} * ny - {qy_} * nz)')
-        L.append(f'ty = 2.0 * ({qx_} * nz - {qz_} * nx)')
-        L.append(f'tz = 2.0 * ({qy_} * nx - {qx_} * ny)')
-        L.append(f'ax = nx + {qw_} * tx - {qy_} * tz + {qz_} * ty')
-        L.append(f'ay = ny + {qw_} * ty - {qz_} * tx + {qx_} * tz')
-        L.append(f'az = nz + {qw_} * tz - {qx_} * ty + {qy_} * tx')
-        for i, comp in enumerate('xyz'):
-            L.append(f'j{comp} = ' + _lin(list(jb[i]), ['ax', 'ay', 'az']))
-        kgg = 3.0 * model._n * model._n
-        L.append(f'mx += {kgg!r} * (ay * jz - az * jy)')
-        L.append(f'my += {kgg!r} * (az * jx - ax * jz)')
-        L.append(f'mz += {kgg!r} * (ax * jy - ay * jx)')
-    w0, w1, w2 = w
-    L.append(f'rx = mx - ({w1} * Hz - {w2} * Hy)')
-    L.append(f'ry = my - ({w2} * Hx - {w0} * Hz)')
-    L.append(f'rz = mz - ({w0} * Hy - {w1} * Hx)')
-    q0, q1, q2, q3 = (f'{s}q{i}' for i in range(4))
-    L.append(f'{k}q0 = 0.5 * ({q3} * {w0} + {q1} * {w2} - {q2} * {w1})')
-    L.append(f'{k}q1 = 0.5 * ({q3} * {w1} + {q2} * {w0} - {q0} * {w2})')
-    L.append(f'{k}q2 = 0.5 * ({q3} * {w2} + {q0} * {w1} - {q1} * {w0})')
-    L.append(f'{k}q3 = -0.5 * ({q0} * {w0} + {q1} * {w1} + {q2} * {w2})')
-    for i in range(3):
-        L.append(f'{k}w{i} = ' + _lin(list(ji[i]), ['rx', 'ry', 'rz']))
-    for j in range(nw):
-        L.append(f'{k}h{j} = {u[j]}')
-        if model.has_friction:
-            L.append(f'{k}p{j} = O{j}')
-        else:
-            L.append(f'{k}p{j} = {model._inv_js[j]!r} * {s}h{j} - ({_lin(axes[j], w)})')
-    return L
+def _rhs_pairs(params, s, k, tname, tau=None, targets=None):
+    """
+    Pairs (target, expression) of the derivatives k* of the stage state s* at time tname.
+
+    ``tau``: the body torque (default the variables tau0..tau2); ``targets``: the names the
+    derivatives are assigned to (default k + state name).
+    """
+    nw = params.n_wheels
+    q = tuple(Sym.var(f'{s}q{i}') for i in range(4))
+    w = tuple(Sym.var(f'{s}w{i}') for i in range(3))
+    h = [Sym.var(f'{s}h{j}') for j in range(nw)]
+    u = [Sym.var(f'u{j}') for j in range(nw)]
+    if tau is None:
+        tau = tuple(Sym.var(f'tau{i}') for i in range(3))
+    dq, dw, dh, dphi = equations.gyrostat(params, Sym.var(tname), q, w, h, u, tau)
+    return list(zip(targets or _names(nw, k), [*dq, *dw, *dh, *dphi]))
 
 
-def _names(model, prefix):
-    nw = model.n_wheels
+def _free_temporaries(lines, prefix):
+    """Insert ``del`` of each temporary after its last use (numpy: big arrays leave the cache)."""
+    pat = re.compile(rf'\b{re.escape(prefix)}\d+\b')
+    last = {}
+    for i, ln in enumerate(lines):
+        for name in pat.findall(ln):
+            last[name] = i
+    out = []
+    for i, ln in enumerate(lines):
+        out.append(ln)
+        dead = sorted(n for n, j in last.items() if j == i and not ln.startswith(f'{n} ='))
+        if dead:
+            out.append(f'del {", ".join(dead)}')
+    return out
+
+
+def _traced(fn):
+    """Run a generator with the symbol table to itself (a lock) and empty before and after."""
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        with _LOCK:
+            _INTERN.clear()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                _INTERN.clear()
+    return wrapper
+
+
+def _compile(src, name, namespace):
+    code = '\n'.join(src)
+    exec(compile(code, f'<{name}>', 'exec'), namespace)  # noqa: S102
+    fn = namespace[src[0].split()[1].split('(')[0]]
+    fn.source = code
+    return fn
+
+
+@_traced
+def make_batch_rigid_rhs(gravity_gradient, orbit):
+    """
+    Return ``rhs(t, y, J, J_inv) -> out`` for M torque-free rigid bodies (numpy rows).
+
+    Generated from :func:`attitude_sim.dynamics.equations.gyrostat` without wheels and with
+    the diagonal inertia ``J`` (shape (3, M), kg m^2) and its inverse as run-time arrays:
+    the off-diagonal zeros are dropped as in the scalar step. ``y`` and ``out`` have shape
+    (7, M) in the order of :class:`attitude_sim.dynamics.state.StateLayout`.
+    """
+    j = [Sym.var(f'J{i}') for i in range(3)]
+    k = [Sym.var(f'K{i}') for i in range(3)]
+    zero = 0.0
+    rows = ((j[0], zero, zero), (zero, j[1], zero), (zero, zero, j[2]))
+    inv = ((k[0], zero, zero), (zero, k[1], zero), (zero, zero, k[2]))
+    params = equations.GyrostatParameters(
+        J_B=rows, J_rate=rows, J_rate_inv=inv, axes=(), inv_js=(), friction=(),
+        orbit=orbit, gravity_gradient=gravity_gradient)
+    body = [f'{", ".join(_names(0, "y"))}, = y', 'J0, J1, J2 = J', 'K0, K1, K2 = J_inv',
+            'out = empty_like(y)']
+    em = Emitter('_d')
+    em.assign(_rhs_pairs(params, 'y', 'd', 't', tau=(0.0, 0.0, 0.0),
+                         targets=[f'out[{i}]' for i in range(7)]), into=True)
+    body += _free_temporaries(em.lines, '_d')
+    body.append('return out')
+    src = ['def rhs(t, y, J, J_inv):'] + ['    ' + ln for ln in body]
+    namespace = {'cos': math.cos, 'sin': math.sin, 'tanh': np.tanh, 'sign': np.sign,
+                 'empty_like': np.empty_like, **{f: getattr(np, f) for f in _UFUNCS.values()}}
+    return _compile(src, 'batch rigid rhs', namespace)
+
+
+@_traced
+def make_batch_fuel_slug_rhs(model):
+    """
+    Return ``rhs(t, y) -> out`` for M copies of a :class:`models.FuelSlug` (numpy rows).
+
+    Generated from :func:`attitude_sim.dynamics.equations.fuel_slug` with the model's constants
+    as literals; ``y`` and ``out`` have shape (10, M), torque-free.
+    """
+    q = tuple(Sym.var(f'yq{i}') for i in range(4))
+    w = tuple(Sym.var(f'yw{i}') for i in range(3))
+    sg = tuple(Sym.var(f'ys{i}') for i in range(3))
+    dq, dw, ds = equations.fuel_slug(model.J_B, model.J_rate_inv, model.J, model.mu, q, w, sg,
+                                     (0.0, 0.0, 0.0))
+    em = Emitter('_d')
+    em.assign([(f'out[{i}]', e) for i, e in enumerate([*dq, *dw, *ds])], into=True)
+    body = ['yq0, yq1, yq2, yq3, yw0, yw1, yw2, ys0, ys1, ys2 = y', 'out = empty_like(y)']
+    body += _free_temporaries(em.lines, '_d') + ['return out']
+    src = ['def rhs(t, y):'] + ['    ' + ln for ln in body]
+    return _compile(src, 'batch fuel slug rhs', {'empty_like': np.empty_like,
+                                                 **{f: getattr(np, f) for f in _UFUNCS.values()}})
+
+
+def _names(nw, prefix):
     return ([f'{prefix}q{i}' for i in range(4)] + [f'{prefix}w{i}' for i in range(3)]
             + [f'{prefix}h{j}' for j in range(nw)] + [f'{prefix}p{j}' for j in range(nw)])
 
 
+@_traced
 def make_rk4_step(model):
     """
     Return ``step(t, y, dt, u, tau_B) -> list``: one RK4 step of the gyrostat, inputs held.
 
     Same contract as ``integrators.rk4_step(model.rhs, t, y, dt, (u, tau_B))``, quaternion
-    renormalised; ``u`` has one torque per wheel (N m), ``tau_B`` three (N m).
+    renormalised; ``u`` has one torque per wheel (N m), ``tau_B`` three (N m). Generated from
+    ``model.parameters`` (:class:`~attitude_sim.dynamics.equations.GyrostatParameters`) and the
+    state order of ``model.layout``; the source is ``step.source``.
     """
-    nw = model.n_wheels
-    y = _names(model, 'y')
+    params = model.parameters
+    nw = params.n_wheels
+    lay = model.layout
+    assert (lay.q_NB, lay.omega_BN_B, lay.h_W.stop, lay.size) == (
+        slice(0, 4), slice(4, 7), 7 + nw, 7 + 2 * nw), 'state order of _names'
+    y = _names(nw, 'y')
     src = ['def step(t, y, dt, u, tau_B):']
-    body = [f'{", ".join(y)}, = y' if y else 'pass']
+    body = [f'{", ".join(y)}, = y']
     if nw:
         body.append(f'{", ".join(f"u{j}" for j in range(nw))}, = u')
     body.append('tau0, tau1, tau2 = tau_B')
@@ -125,17 +373,23 @@ def make_rk4_step(model):
     body.append('t2 = t + h2')
     body.append('t4 = t + dt')
     stages = (('y', 'a', 't'), ('b', 'c_', 't2'), ('d', 'e', 't2'), ('f', 'g', 't4'))
+    # all four stages traced into one table, so that what they share is computed once
+    pairs = [_rhs_pairs(params, s, k, tname) for s, k, tname in stages]
+    em = Emitter('_')
+    em.count([e for p in pairs for _, e in p])
     for idx, (s, k, tname) in enumerate(stages):
         if idx > 0:
             prev_k = stages[idx - 1][1]
-            h = 'dt' if idx == 3 else 'h2'
-            for yn, pk, sn in zip(y, _names(model, prev_k), _names(model, s)):
-                body.append(f'{sn} = {yn} + {h} * {pk}')
-        body.extend(_rhs_lines(model, s, k, tname))
+            hh = 'dt' if idx == 3 else 'h2'
+            for yn, pk, sn in zip(y, _names(nw, prev_k), _names(nw, s)):
+                body.append(f'{sn} = {yn} + {hh} * {pk}')
+        em.lines = []
+        em.emit(pairs[idx])
+        body.extend(em.lines)
     body.append('h6 = dt / 6.0')
     out = []
-    for yn, a, b, d, g in zip(y, _names(model, 'a'), _names(model, 'c_'), _names(model, 'e'),
-                              _names(model, 'g')):
+    for yn, a, b, d, g in zip(y, _names(nw, 'a'), _names(nw, 'c_'), _names(nw, 'e'),
+                              _names(nw, 'g')):
         out.append(f'{yn} + h6 * ({a} + 2.0 * ({b} + {d}) + {g})')
     body.append('r = [' + ', '.join(out) + ']')
     body.append('nq = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3])')
@@ -150,9 +404,5 @@ def make_rk4_step(model):
     src += ['    ' + ln for ln in body]
     from attitude_sim.dynamics.integrators import IntegrationError
     namespace = {'cos': math.cos, 'sin': math.sin, 'sqrt': math.sqrt, 'tanh': math.tanh,
-                 'IntegrationError': IntegrationError}
-    code = '\n'.join(src)
-    exec(compile(code, f'<rk4 step of {type(model).__name__}>', 'exec'), namespace)  # noqa: S102
-    step = namespace['step']
-    step.source = code
-    return step
+                 'sign': equations.sign, 'IntegrationError': IntegrationError}
+    return _compile(src, f'rk4 step of {type(model).__name__}', namespace)
