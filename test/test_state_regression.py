@@ -10,15 +10,17 @@ of the equations that changes any bit of any state fails here; the message gives
 difference of the final state, to tell rounding from a changed law.
 """
 
+import importlib.util
 import json
 import pathlib
-import sys
 
 import pytest
 
 FIXTURES = pathlib.Path(__file__).resolve().parent / 'fixtures'
-sys.path.insert(0, str(FIXTURES))
-import state_hashes  # noqa: E402
+# loaded from its file: a script of the fixtures directory, not an installed module
+_spec = importlib.util.spec_from_file_location('state_hashes', FIXTURES / 'state_hashes.py')
+state_hashes = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(state_hashes)
 
 REFERENCE = json.loads((FIXTURES / 'state_hashes.json').read_text())
 
