@@ -29,8 +29,8 @@ import dataclasses
 import math
 
 from attitude_sim import contract
-from attitude_sim.dynamics import torques
 from attitude_sim.check import sensor_checks
+from attitude_sim.dynamics import torques
 import numpy as np
 
 EPS = np.finfo(float).eps
