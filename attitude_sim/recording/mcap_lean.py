@@ -26,8 +26,12 @@ from mcap.records import (Channel, ChunkIndex, DataEnd, Footer, Header, Metadata
                           MetadataIndex, Schema, Statistics, SummaryOffset)
 
 MAGIC = b'\x89MCAP0\r\n'
-MESSAGE_HEADER = struct.Struct('<BQHIQQ')  # opcode, record length, channel, sequence, log, pub
-MESSAGE_FIXED = 2 + 4 + 8 + 8
+# the MCAP Message record, defined here only: its prefix (opcode, record length, channel,
+# sequence), then log time and publish time, then the payload; the record length counts what
+# follows the opcode and the length field
+MESSAGE_PREFIX = struct.Struct('<BQHI')
+MESSAGE_HEADER = struct.Struct(MESSAGE_PREFIX.format + 'QQ')
+MESSAGE_FIXED = MESSAGE_HEADER.size - 9  # channel, sequence, the two times: 22 bytes
 # Chunk record: opcode, record length, message start/end time, uncompressed size, uncompressed
 # CRC, compression (a string: u32 length, here 0) and the records (u64 length, then the bytes)
 _CHUNK_HEAD = struct.Struct('<BQQQQIIQ')

@@ -40,14 +40,14 @@ import subprocess
 import sys
 import time
 
-from attitude_sim.recording.mcap_lean import MESSAGE_FIXED
+from attitude_sim.recording.mcap_lean import MESSAGE_FIXED, MESSAGE_HEADER, MESSAGE_PREFIX
 from mcap.opcode import Opcode
 
 # the pipe protocol (module docstring): record kinds and the record header
 _SINGLE, _CONTROL, _RUN = 0, 2, 3
 _HEAD = struct.Struct('<BHQI')  # kind, key, value, length
-_PREFIX = struct.Struct('<BQHI')  # Message record: opcode, length, channel, sequence
-_RECORD_FIXED = _PREFIX.size + 16  # + log time, publish time
+_PREFIX = MESSAGE_PREFIX  # of an MCAP Message record (mcap_lean defines the layout)
+_RECORD_FIXED = MESSAGE_HEADER.size  # a record without its payload
 
 
 _FRAME = struct.Struct('<I')
