@@ -11,9 +11,10 @@ MCAP: profile ``ros2``, schemas ``ros2msg`` (complete concatenated definitions),
 ``cdr`` as the caller serialized them (the node's bytes from :mod:`attitude_sim.cdr`;
 :meth:`BagRecorder.write` serializes an rclpy message itself), chunked and indexed. log_time =
 publish_time = simulated time in ns (:func:`attitude_sim.contract.time_ns`). The offered QoS
-of each channel is derived from a QoS profile object (:func:`offered_qos`). The open chunk is closed and written out at least once a
-wall second (and whenever it exceeds ``chunk_size``), and ``metadata.yaml`` is rewritten then,
-so that a killed process leaves a file readable up to its last second.
+of each channel is derived from a QoS profile object (:func:`offered_qos`). The open chunk is
+closed and written out at least once a wall second (and whenever it exceeds ``chunk_size``),
+and ``metadata.yaml`` is rewritten then, so that a killed process leaves a file readable up to
+its last second.
 """
 
 import json
