@@ -16,6 +16,7 @@ import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSProfile
+from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 pytestmark = pytest.mark.ros
@@ -92,20 +93,28 @@ def test_client_drives_wheels_across_processes(ros):
     proc = start(node_cmd('lockstep:=true', 'rate_factor:=0.0'))
     try:
         node = rclpy.create_node('client')
-        h = []
+        h, stamps = [], []
         node.create_subscription(Float64MultiArray, 'wheel_momentum', h.append, 100)
+        node.create_subscription(JointState, 'wheel_state', lambda m: stamps.append(
+            m.header.stamp.sec * 10**9 + m.header.stamp.nanosec), 100)
         pub = node.create_publisher(Float64MultiArray, 'wheel_torque_cmd', 10)
         ex = SingleThreadedExecutor()
         ex.add_node(node)
         t0 = time.monotonic()
-        while (pub.get_subscription_count() == 0 or not h) and time.monotonic() - t0 < 30:
+        while (pub.get_subscription_count() == 0 or not stamps) and time.monotonic() - t0 < 30:
             ex.spin_once(timeout_sec=0.1)
-        for k in range(20):
-            n = len(h)
-            pub.publish(Float64MultiArray(data=[0.1, 0.0, -0.05]))
-            while len(h) == n and time.monotonic() - t0 < 60:
-                ex.spin_once(timeout_sec=0.05)
-        # 20 lockstep periods of 0.1 s at 0.1 N m: h = 0.2 N m s (plus any heartbeat repeats)
+        # the lockstep contract: one command per sample; a sample repeated (the node's heartbeat
+        # after 1 s without a command: the best-effort command was lost) is answered again
+        answered = 0
+        while time.monotonic() - t0 < 60 and stamps[-1] < 2 * 10**9:
+            if len(stamps) > answered:
+                answered = len(stamps)
+                pub.publish(Float64MultiArray(data=[0.1, 0.0, -0.05]))
+            ex.spin_once(timeout_sec=0.05)
+        while len(h) < len(stamps) and time.monotonic() - t0 < 60:
+            ex.spin_once(timeout_sec=0.05)   # the same sample's wheel_momentum
+        # 20 lockstep periods of 0.1 s at 0.1 N m: h = 0.2 N m s at t = 2 s
+        assert stamps[-1] == 2 * 10**9
         assert h[-1].data[0] == pytest.approx(0.2, abs=1e-12)
         assert h[-1].data[2] == pytest.approx(-0.1, abs=1e-12)
         node.destroy_node()
