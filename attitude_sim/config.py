@@ -550,3 +550,44 @@ def _sensors(v, nw, publish_period):
         speed = WheelSpeedConfig(period, v['sensors.wheel_speed.noise'],
                                  v['sensors.wheel_speed.quantization'])
     return SensorsConfig(seed, gyro, star, speed)
+
+
+def flatten(tree, prefix=''):
+    """Flatten nested parameter dictionaries into dotted names (``orbit.altitude``)."""
+    out = {}
+    for k, v in tree.items():
+        name = f'{prefix}{k}'
+        if isinstance(v, dict):
+            out.update(flatten(v, name + '.'))
+        else:
+            out[name] = v
+    return out
+
+
+def unflatten(flat):
+    """Nest dotted names again (what a ROS params file holds)."""
+    out = {}
+    for name, v in flat.items():
+        d = out
+        parts = name.split('.')
+        for p in parts[:-1]:
+            d = d.setdefault(p, {})
+        d[parts[-1]] = v
+    return out
+
+
+def read_params_file(path):
+    """
+    Return the parameters of a ROS params file, flattened to dotted names.
+
+    The block read is ``/**``, else the node's (``attitude_sim`` or ``/attitude_sim``), else the
+    first block holding ``ros__parameters``; ValueError if there is none.
+    """
+    import yaml
+    with open(path) as f:
+        doc = yaml.safe_load(f) or {}
+    blocks = [doc.get(k) for k in ('/**', 'attitude_sim', '/attitude_sim')] + list(doc.values())
+    for block in blocks:
+        if isinstance(block, dict) and 'ros__parameters' in block:
+            return flatten(block['ros__parameters'] or {})
+    raise ValueError(f'{path} has no ros__parameters block')

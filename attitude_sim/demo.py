@@ -53,17 +53,6 @@ def controller_argv(config):
     return argv
 
 
-def _stop(proc, grace=5.0):
-    if proc.poll() is None:
-        proc.send_signal(signal.SIGINT)
-        try:
-            proc.wait(grace)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
-    return proc.returncode
-
-
 def run_closed_loop(params, bag, timeout, extra=()):
     """Run simulator and controller as two processes on a reserved domain; return exit code."""
     config = scenario_config(params)
@@ -86,9 +75,9 @@ def run_closed_loop(params, bag, timeout, extra=()):
         except subprocess.TimeoutExpired:
             print(f'attitude_sim_node did not finish within {timeout:g} s of wall time '
                   '(is the controller answering?)', file=sys.stderr)
-            _stop(node)
+            testing.stop_process(node)
             rc = 1
-        ctl_rc = _stop(ctl)
+        ctl_rc = testing.stop_process(ctl)
     finally:
         lease.release()
     if rc != 0:

@@ -145,21 +145,9 @@ def scenario_path(scenario):
 
 
 def load_params(path):
-    """Return a ROS params file's ``/**`` (or ``attitude_sim``) parameters, dotted names."""
-    import yaml
-    with open(path) as f:
-        doc = yaml.safe_load(f) or {}
-    section = doc.get('/**') or doc.get('attitude_sim') or doc.get('/attitude_sim') or {}
-    flat = {}
-
-    def walk(prefix, d):
-        for k, v in d.items():
-            if isinstance(v, dict):
-                walk(prefix + k + '.', v)
-            else:
-                flat[prefix + k] = v
-    walk('', section.get('ros__parameters', {}))
-    return flat
+    """Return a ROS params file's parameters, dotted names (:func:`config.read_params_file`)."""
+    from attitude_sim import config as cfg
+    return cfg.read_params_file(path)
 
 
 _FIELDS = {
@@ -615,7 +603,7 @@ class Simulation:
         self._closed = True
         errors = []
         for p in self._procs:
-            _stop(p)
+            stop_process(p)
         try:
             if self.node is not None and not self._finished:
                 self._finished = True
@@ -650,15 +638,16 @@ class Simulation:
             pass
 
 
-def _stop(proc, grace=5.0):
-    if proc.poll() is not None:
-        return
-    proc.send_signal(signal.SIGINT)
-    try:
-        proc.wait(grace)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.wait()
+def stop_process(proc, grace=5.0):
+    """SIGINT a child process, SIGKILL it after ``grace`` s; return its exit code."""
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+        try:
+            proc.wait(grace)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+    return proc.returncode
 
 
 def _param_value(name, v):

@@ -5,6 +5,7 @@
 import statistics
 import time
 
+from attitude_sim import config
 from attitude_sim.dynamics import integrators, models
 from attitude_sim.orbit.circular import CircularOrbit
 import numpy as np
@@ -13,20 +14,8 @@ J_LEO = [[120.0, 2.0, -1.5], [2.0, 100.0, 0.8], [-1.5, 0.8, 80.0]]
 
 
 def params_file(path):
-    """Return a ROS params file's ``/**`` parameters flattened to dotted names."""
-    import yaml
-    with open(path) as f:
-        nested = yaml.safe_load(f)['/**']['ros__parameters']
-    flat = {}
-
-    def walk(prefix, d):
-        for k, v in d.items():
-            if isinstance(v, dict):
-                walk(prefix + k + '.', v)
-            else:
-                flat[prefix + k] = v
-    walk('', nested)
-    return flat
+    """Return a ROS params file's parameters flattened to dotted names."""
+    return config.read_params_file(path)
 
 
 def cases():

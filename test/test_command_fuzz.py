@@ -26,7 +26,6 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
 from std_msgs.msg import Float64MultiArray
-import yaml
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / 'config' / 'scenarios'
@@ -36,16 +35,8 @@ RK4_STABILITY = 2.8
 
 def scenario_values(name, **changes):
     """Parameter values of a scenario file (flattened), with ``changes`` ('a.b' keys)."""
-    doc = yaml.safe_load((SCENARIOS / name).read_text())['/**']['ros__parameters']
     values = cfg.defaults()
-
-    def flat(d, prefix=''):
-        for k, v in d.items():
-            if isinstance(v, dict):
-                flat(v, f'{prefix}{k}.')
-            else:
-                values[prefix + k] = v
-    flat(doc)
+    values.update(cfg.read_params_file(SCENARIOS / name))
     values.update(changes)
     return values
 

@@ -48,43 +48,17 @@ class CampaignError(ValueError):
         self.key = key
 
 
-def flatten(tree, prefix=''):
-    """Flatten nested parameter dictionaries into dotted names (``orbit.altitude``)."""
-    out = {}
-    for k, v in tree.items():
-        name = f'{prefix}{k}'
-        if isinstance(v, dict):
-            out.update(flatten(v, name + '.'))
-        else:
-            out[name] = v
-    return out
-
-
-def unflatten(flat):
-    """Nest dotted names again (what a ROS params file holds)."""
-    out = {}
-    for name, v in flat.items():
-        d = out
-        parts = name.split('.')
-        for p in parts[:-1]:
-            d = d.setdefault(p, {})
-        d[parts[-1]] = v
-    return out
-
-
 def read_params_file(path):
-    """Return the flat parameters of the first ``ros__parameters`` block of a params file."""
-    with open(path) as f:
-        doc = yaml.safe_load(f) or {}
-    for block in doc.values():
-        if isinstance(block, dict) and 'ros__parameters' in block:
-            return flatten(block['ros__parameters'])
-    raise CampaignError('scenario', f'{path} has no ros__parameters block')
+    """Return the flat parameters of a params file (:func:`config.read_params_file`)."""
+    try:
+        return cfg.read_params_file(path)
+    except ValueError as e:
+        raise CampaignError('scenario', str(e)) from None
 
 
 def params_yaml(flat):
     """Text of a ROS params file (``/**: ros__parameters:``) holding ``flat``."""
-    return yaml.safe_dump({'/**': {'ros__parameters': unflatten(flat)}}, sort_keys=True,
+    return yaml.safe_dump({'/**': {'ros__parameters': cfg.unflatten(flat)}}, sort_keys=True,
                           default_flow_style=None, width=10000)
 
 
@@ -236,7 +210,7 @@ def _fsw(f, base_dir):
     extra = set(f) - {'executable', 'python', 'args', 'parameters'}
     if extra:
         raise CampaignError('fsw', f'unknown keys {sorted(extra)}')
-    params = flatten(f.get('parameters') or {})
+    params = cfg.flatten(f.get('parameters') or {})
     out = {'mode': modes[0], 'parameters': params}
     if modes[0] == 'executable':
         args = f.get('args') or []
@@ -287,7 +261,7 @@ def resolve(doc, base_dir='.', cases=None, source='<dict>'):
         if k not in doc:
             raise CampaignError(k, 'required')
     base = read_params_file(_scenario_path(str(doc['scenario']), base_dir))
-    overrides = flatten(doc.get('parameters') or {})
+    overrides = cfg.flatten(doc.get('parameters') or {})
     for k in overrides:
         if k not in cfg.SPECS:
             raise CampaignError(f'parameters.{k}', 'not a parameter of attitude_sim_node')
