@@ -68,6 +68,28 @@ class _Builder:
         if n:
             self.var('d', 8, n)
 
+    def expression(self, args, prefix):
+        """
+        Source of one expression packing this layout from ``args`` (source texts, in order).
+
+        Returns ``(source, namespace)``: the namespace holds the constant byte runs and the
+        ``struct`` pack functions the expression names (each prefixed with ``prefix``).
+        """
+        ns, items, i = {}, ['E'], 0
+        for k, part in enumerate(self.parts):
+            if part[0] == 'c':
+                ns[f'{prefix}C{k}'] = part[1]
+                items.append(f'{prefix}C{k}')
+            else:
+                _, fmt, count = part
+                ns[f'{prefix}S{k}'] = struct.Struct('<' + fmt).pack
+                items.append(f'{prefix}S{k}({", ".join(args[i:i + count])})')
+                i += count
+        if i != len(args):
+            raise ValueError(f'layout takes {i} values, got {len(args)}')
+        ns['E'] = ENCAPSULATION
+        return 'b"".join((' + ', '.join(items) + '))', ns
+
     def build(self):
         """Return ``pack(values) -> bytes`` for the flat list of variable values."""
         consts, structs, lines, i = {}, {}, [], 0
@@ -90,49 +112,71 @@ def _stamped(frame, n_doubles):
     b = _Builder()
     b.header(frame)
     b.var('d', 8, n_doubles)
-    return b.build()
+    return b
+
+
+def layouts(wheel_names):
+    """
+    Return ``{topic: layout}`` of every state topic and ``/clock`` (SPEC section 4).
+
+    The variable values of each layout, in order: header stamp (sec, nanosec) where the
+    message has a header, then attitude, attitude_inertial: (x, y, z, w); attitude_rpy,
+    body_rate, body_rate_lvlh, angular_momentum: (x, y, z); wheel_momentum: h; wheel_state:
+    angles, speeds, applied torques; imu: orientation (x, y, z, w), angular velocity (x, y,
+    z); /clock: (sec, nanosec).
+    """
+    n = len(wheel_names)
+    out = {'attitude': _stamped('lvlh', 4), 'attitude_inertial': _stamped('eci', 4),
+           'attitude_rpy': _stamped('lvlh', 3), 'body_rate': _stamped('body', 3),
+           'body_rate_lvlh': _stamped('body', 3)}
+    b = _Builder()
+    b.u32(1)                       # layout.dim: one dimension
+    b.string('wheels')
+    b.u32(n)                       # size
+    b.u32(n)                       # stride
+    b.u32(0)                       # data_offset
+    b.double_seq(n)
+    out['wheel_momentum'] = b
+    b = _Builder()
+    b.header('body')
+    b.u32(n)
+    for name in wheel_names:
+        b.string(name)
+    for _ in range(3):             # position, velocity, effort
+        b.double_seq(n)
+    out['wheel_state'] = b
+    out['angular_momentum'] = _stamped('eci', 3)
+    b = _Builder()
+    b.header('body')
+    b.var('d', 8, 4)               # orientation
+    b.doubles_const([0.0] * 9)     # orientation_covariance: exact
+    b.var('d', 8, 3)               # angular_velocity
+    b.doubles_const([0.0] * 9)
+    b.doubles_const([0.0] * 3)     # linear_acceleration: free fall, zero
+    b.doubles_const([0.0] * 9)
+    out['imu'] = b
+    b = _Builder()
+    b.var('i', 4)
+    b.var('I', 4)
+    out['/clock'] = b
+    return out
 
 
 class StatePacker:
     """Pack every state topic (and /clock) of one node from a Sample."""
 
     def __init__(self, wheel_names):
-        n = len(wheel_names)
-        self.n = n
-        self.attitude = _stamped('lvlh', 4)
-        self.attitude_inertial = _stamped('eci', 4)
-        self.rpy = _stamped('lvlh', 3)
-        self.body_rate = _stamped('body', 3)
-        self.angular_momentum = _stamped('eci', 3)
-        b = _Builder()
-        b.u32(1)                       # layout.dim: one dimension
-        b.string('wheels')
-        b.u32(n)                       # size
-        b.u32(n)                       # stride
-        b.u32(0)                       # data_offset
-        b.double_seq(n)
-        self.wheel_momentum = b.build()
-        b = _Builder()
-        b.header('body')
-        b.u32(n)
-        for name in wheel_names:
-            b.string(name)
-        for _ in range(3):             # position, velocity, effort
-            b.double_seq(n)
-        self.wheel_state = b.build()
-        b = _Builder()
-        b.header('body')
-        b.var('d', 8, 4)               # orientation
-        b.doubles_const([0.0] * 9)     # orientation_covariance: exact
-        b.var('d', 8, 3)               # angular_velocity
-        b.doubles_const([0.0] * 9)
-        b.doubles_const([0.0] * 3)     # linear_acceleration: free fall, zero
-        b.doubles_const([0.0] * 9)
-        self.imu = b.build()
-        b = _Builder()
-        b.var('i', 4)
-        b.var('I', 4)
-        self.clock = b.build()
+        self.n = len(wheel_names)
+        lay = {k: b.build() for k, b in layouts(wheel_names).items()}
+        self.attitude = lay['attitude']
+        self.attitude_inertial = lay['attitude_inertial']
+        self.rpy = lay['attitude_rpy']
+        self.body_rate = lay['body_rate']
+        self.angular_momentum = lay['angular_momentum']
+        self.wheel_momentum = lay['wheel_momentum']
+        self.wheel_state = lay['wheel_state']
+        self.imu = lay['imu']
+        self.clock = lay['/clock']
 
     def pack(self, s, clock=False):
         """Return ``{topic: bytes}`` for the Sample ``s`` (SPEC section 4 contents)."""

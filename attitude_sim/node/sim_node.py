@@ -21,6 +21,7 @@ from attitude_sim.engine import CommandRejected, Simulator
 from attitude_sim.node import messages as msgs
 from attitude_sim.node import sensor_messages
 from attitude_sim.node.fastcdr import StatePacker
+from attitude_sim.node.fastpath import make_state_packer
 from attitude_sim.orbit.circular import MU_EARTH, R_EARTH
 from attitude_sim.recording import bag as bagmod
 from attitude_sim.recording import cdr, msgdefs
@@ -163,11 +164,20 @@ class AttitudeSimNode(Node):
         if self.config.record_path:
             self.recorder = _NodeRecorder(self)
         self._diag_timer = self.create_timer(1.0, self.publish_diagnostics)
+        # the per-sample path: the generated state packer (gyrostat) straight from the state,
+        # published through the publishers' handles; a subclass that overrides publish_sample
+        # (attitude_sim.testing observes each Sample) gets it called instead
+        self._fast = None
+        self._state_topics = tuple(msgs.STATE_TOPICS) + (
+            ('/clock',) if '/clock' in self._pubs else ())
+        self._state_publish = tuple(self._pubs[k].handle.publish_raw for k in self._state_topics)
+        overridden = type(self).publish_sample is not AttitudeSimNode.publish_sample
+        self._publish = self.publish_sample if overridden else self._publish_state
         self._anchor()
         self._rtf_window = (time.monotonic(), 0.0)
         self.real_time_factor = float('nan')
         self.publish_descriptions()
-        self.publish_sample()
+        self._publish()
         self._last_sample_wall = self._last_publish
 
     # --- callbacks -----------------------------------------------------------------------
@@ -216,7 +226,7 @@ class AttitudeSimNode(Node):
     def _on_reset(self, request, response):
         self.sim.reset(self.config)
         self._anchor()
-        self.publish_sample()
+        self._publish()
         response.success = True
         response.message = f'reset to the initial state at t = {self.sim.t:.6f} s'
         return response
@@ -294,7 +304,7 @@ class AttitudeSimNode(Node):
                 # message): publish it again, same stamp, so that the loop can start; not
                 # recorded again (the bag holds each sample once)
                 self.heartbeats += 1
-                self.publish_sample(record=False)
+                self._publish(record=False)
             if timeout > 0.0 and not self.paused:
                 return max(0.0, min(0.1, self._last_sample_wall + timeout - time.monotonic()))
             return 0.1
@@ -322,26 +332,42 @@ class AttitudeSimNode(Node):
             # the period was undone: the held command would have made the state non-finite or
             # unresolved (engine.MAX_ROTATION_PER_STEP); rejected like a NaN command
             self._reject(name, self.sim.last_rejection, self._held_msgs.get(name))
-        self.publish_sample()
+        self._publish()
         self._last_sample_wall = self._last_publish
         stop = self.config.stop_after
         if stop > 0.0 and self.sim.t >= stop - 1e-9 * max(1.0, stop):
             self.finished = True
 
     def publish_sample(self, record=True):
-        """Publish (and record, unless a repeat) every state topic, and /clock, now."""
-        s = self.sim.sample()
-        out = self._packer.pack(s, clock='/clock' in self._pubs)
-        pubs = self._pubs
-        for name, data in out.items():
-            pubs[name].publish(data)
+        """
+        Publish (and record, unless a repeat) every state topic, and /clock, now.
+
+        Returns the :class:`attitude_sim.engine.Sample` published (built for the caller: the
+        node's own per-sample path, :meth:`_publish_state`, does not build one).
+        """
+        self._publish_state(record)
+        return self.sim.sample()
+
+    def _publish_state(self, record=True):
+        """Publish (and record, unless a repeat) the state topics and /clock; no Sample."""
+        sim = self.sim
+        fast = self._fast
+        if fast is None or fast[0] is not sim.model or fast[1] is not sim.orbit:
+            made = make_state_packer(sim, '/clock' in self._pubs)
+            fast = self._fast = (sim.model, sim.orbit, None if made is None else made[1])
+        t = sim.t
+        if fast[2] is not None:
+            out = fast[2](t, sim.y, sim.u_applied)
+        else:
+            out = tuple(self._packer.pack(sim.sample(), clock='/clock' in self._pubs).values())
+        for publish, data in zip(self._state_publish, out):
+            publish(data)
         if record and self.recorder is not None:
-            self.recorder.write_sample(out, msgs.stamp_ns(s.t))
+            self.recorder.write_sample(self._state_topics, out, msgs.stamp_ns(t))
         self.published += 1
         self._last_publish = time.monotonic()
         if self._sensor_msgs.topics:
-            self._publish_sensors(s.t, record)
-        return s
+            self._publish_sensors(t, record)
 
     def publish_descriptions(self):
         """Publish (and record) the latched orbit and wheel-set descriptions, stamp 0."""
@@ -533,14 +559,14 @@ class _NodeRecorder:
     def write(self, name, data, ns):
         self.bag.write(self.channels[name][1], ns, data)
 
-    def write_sample(self, out, ns):
+    def write_sample(self, topics, datas, ns):
         # the state packer's topics, their order and payload lengths are fixed at start-up
         # (a change would be refused by the recorder), so the group is registered once
         gid = self._gid
         if gid is None:
-            gid = self._gid = self.bag.group([self.channels[k][1] for k in out],
-                                             [len(d) for d in out.values()])
-        self.bag.write_group(gid, out.values(), ns)
+            gid = self._gid = self.bag.group([self.channels[k][1] for k in topics],
+                                             [len(d) for d in datas])
+        self.bag.write_group(gid, datas, ns)
 
     def record_command(self, name, msg, t, rejected):
         key = name + ('/rejected' if rejected else '')

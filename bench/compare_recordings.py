@@ -1,0 +1,95 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Recordings before/after a change of the node's hot path, compared message by message.
+
+``python bench/compare_recordings.py record OUT [--source DIR]`` records the book scenarios
+below (as fast as possible, ``stop_after`` each) with the attitude_sim package found in
+``DIR`` (a checkout of another commit; default: this one). ``python
+bench/compare_recordings.py compare A B`` compares every MCAP message of each scenario's two
+recordings: topic, log time, publish time and payload bytes, in order. ``/diagnostics`` is
+left out: it carries wall-clock measurements (real-time factor) that differ between any two
+runs. Prints one line per scenario; exit 1 if any differs.
+"""
+
+import argparse
+import glob
+import os
+import pathlib
+import subprocess
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+SCENARIOS = {
+    'leo_gyrostat': 600.0,
+    'leo_slew': 300.0,
+    'leo_sensors': 120.0,
+    'gravity_gradient_pitch': 600.0,
+    'gyrostat_bias_momentum': 300.0,
+    'spin_major_axis': 100.0,
+    'fuel_slug_6_8e': 100.0,
+}
+EXCLUDED = ('/diagnostics',)
+
+
+def record(out, source):
+    """Record every scenario into ``out/<name>`` with the package under ``source``."""
+    env = dict(os.environ, PYTHONPATH=str(source))
+    os.makedirs(out, exist_ok=True)
+    for name, stop in SCENARIOS.items():
+        bag = os.path.join(out, name)
+        cmd = [sys.executable, '-m', 'attitude_sim.node.sim_node', '--ros-args',
+               '--params-file', str(ROOT / 'config' / 'scenarios' / f'{name}.yaml'),
+               '-p', 'rate_factor:=0.0', '-p', f'stop_after:={stop}',
+               '-p', f'record.path:={bag}']
+        subprocess.run(cmd, check=True, env=env, cwd=str(source),
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def messages(bag):
+    """Return [(topic, log_time, publish_time, data)] of a recording, in file order."""
+    from mcap.reader import make_reader
+    out = []
+    for path in sorted(glob.glob(os.path.join(bag, '*.mcap'))):
+        with open(path, 'rb') as f:
+            for _, channel, m in make_reader(f).iter_messages(log_time_order=False):
+                if channel.topic not in EXCLUDED:
+                    out.append((channel.topic, m.log_time, m.publish_time, bytes(m.data)))
+    return out
+
+
+def compare(a, b):
+    """Print the comparison of each scenario; return the number that differ."""
+    bad = 0
+    for name in SCENARIOS:
+        ma, mb = messages(os.path.join(a, name)), messages(os.path.join(b, name))
+        first = next((i for i, (x, y) in enumerate(zip(ma, mb)) if x != y), None)
+        if first is None and len(ma) == len(mb):
+            print(f'{name}: {len(ma)} messages, bit-identical')
+        else:
+            bad += 1
+            where = first if first is not None else min(len(ma), len(mb))
+            print(f'{name}: DIFFERENT ({len(ma)} vs {len(mb)} messages, first at {where}: '
+                  f'{ma[where][0] if where < len(ma) else "-"})')
+    return bad
+
+
+def main(argv=None):
+    """Command line (see the module doc)."""
+    ap = argparse.ArgumentParser()
+    sub = ap.add_subparsers(dest='cmd', required=True)
+    r = sub.add_parser('record')
+    r.add_argument('out')
+    r.add_argument('--source', default=str(ROOT))
+    c = sub.add_parser('compare')
+    c.add_argument('a')
+    c.add_argument('b')
+    args = ap.parse_args(argv)
+    if args.cmd == 'record':
+        record(args.out, pathlib.Path(args.source).resolve())
+        return 0
+    return 1 if compare(args.a, args.b) else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
