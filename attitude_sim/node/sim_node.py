@@ -10,6 +10,7 @@ as fast as possible, lockstep, pause) lives in :meth:`AttitudeSimNode.update`, d
 """
 
 import collections
+import gc
 import math
 import os
 import sys
@@ -55,6 +56,8 @@ AFAP_SPIN_PERIOD = 0.02
 """Wall seconds between event processing while running as fast as possible."""
 RT_SPIN_PERIOD = 0.005
 """Wall seconds between event processing in fast real time (deadlines under 2 ms apart)."""
+GC_YOUNG = 700
+"""Allocations (net) after which the run loop collects the young generation, between periods."""
 LOCKSTEP_HEARTBEAT = 1.0
 """Wall seconds without a command after which a lockstep node republishes its last sample."""
 STATE_QOS = QoSProfile(depth=10)
@@ -449,12 +452,41 @@ class AttitudeSimNode(Node):
     # --- running -------------------------------------------------------------------------
 
     def run(self, executor):
-        """Spin until stop_after, shutdown or a signal; progress logged once a wall second."""
+        """
+        Spin until stop_after, shutdown or a signal; progress logged once a wall second.
+
+        Garbage collection is kept out of the deadlines: what exists at start (modules, rclpy,
+        the model) is frozen out of the collector (``gc.freeze``), automatic collection is off
+        for the loop, and the loop collects itself right after a period, when the next
+        deadline is furthest (:meth:`_collect`). Without this a collection of the older
+        generations, which walks every object of the process, stalled a 1 kHz period by
+        up to 15 ms (bench/RESULTS.md).
+        """
+        # the first log line costs ~10 ms (rcutils sets up its outputs): written now, before
+        # the first deadline, which is then anchored at the start of the loop
+        self._log_progress()
+        gc.collect()
+        gc.freeze()
+        was_enabled = gc.isenabled()
+        gc.disable()
+        if not self.paused:
+            self._anchor()
+        try:
+            self._run(executor)
+        finally:
+            if was_enabled:
+                gc.enable()
+            gc.unfreeze()
+
+    def _run(self, executor):
         last_log = time.monotonic()
         last_spin = 0.0
+        get_count = gc.get_count
         while rclpy.ok() and not self.finished:
             try:
                 wait = self.update()
+                if get_count()[0] >= GC_YOUNG:
+                    self._collect()  # just after a period: the furthest from a deadline
                 now = time.monotonic()
                 if wait > 0.002:
                     # far from the next deadline: wait for events, waking 1 ms early
@@ -462,7 +494,7 @@ class AttitudeSimNode(Node):
                 elif wait > 0.0 and now - last_spin < RT_SPIN_PERIOD:
                     # close to a deadline (fast real time): sleep to it; an rclpy spin_once
                     # (~0.3 ms) would overshoot, so events wait at most RT_SPIN_PERIOD
-                    time.sleep(wait)
+                    time.sleep(max(0.0, wait - (time.monotonic() - now)))
                 elif wait > 0.0 or now - last_spin >= AFAP_SPIN_PERIOD:
                     # as fast as possible, events are processed every AFAP_SPIN_PERIOD of wall
                     # time: a spin_once costs more than a publish period of simulation
@@ -474,6 +506,17 @@ class AttitudeSimNode(Node):
             if now - last_log >= 1.0:
                 last_log = now
                 self._log_progress()
+
+    @staticmethod
+    def _collect():
+        """
+        Collect what the loop allocated, as the automatic collector would (same thresholds).
+
+        The older generations only hold what was created after the start (``gc.freeze``),
+        so even a full collection is short.
+        """
+        _, c1, c2 = gc.get_count()
+        gc.collect(2 if c2 >= 10 else 1 if c1 >= 10 else 0)
 
     def _spin(self, executor, timeout):
         """Process events, then hand the recording its queued messages if due; return when."""
