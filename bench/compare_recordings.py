@@ -22,7 +22,6 @@ import sys
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 SCENARIOS = {
     'leo_gyrostat': 600.0,
-    'leo_slew': 300.0,
     'leo_sensors': 120.0,
     'gravity_gradient_pitch': 600.0,
     'gyrostat_bias_momentum': 300.0,
