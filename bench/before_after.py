@@ -5,11 +5,11 @@ Issue 14's before/after figures, side by side in one run: ``python bench/before_
 
 ``OLD`` is a checkout of the commit before the change (``git archive <commit> | tar -x -C
 OLD``); its package is run from there (working directory and PYTHONPATH). Alternating A B A B,
-every run a whole process: Basilisk's orbit, the node at 1 Hz and at 10 Hz publishing and recording one
-orbit (old and new), and the lockstep closed loop (old and new node; the same example
-controller). Reports wall time and the CPU time (user + system, the process and its children:
-the writing process included) of each, since the machine may be shared: the CPU time is the
-figure less sensitive to the load. Prints JSON.
+every run a whole process: Basilisk's orbit, the node at 1 Hz and at 10 Hz publishing and
+recording one orbit (old and new), and the lockstep closed loop (old and new node; the same
+example controller). Reports wall time and the CPU time (user + system, the process and its
+children: the writing process included) of each, since the machine may be shared: the CPU time
+is the figure less sensitive to the load. Prints JSON.
 """
 
 import json
