@@ -4,9 +4,9 @@
 Issue 14's before/after figures, side by side in one run: ``python bench/before_after.py OLD``.
 
 ``OLD`` is a checkout of the commit before the change (``git archive <commit> | tar -x -C
-OLD``); its package is run from there (working directory and PYTHONPATH). Alternating A B A B, every run a
-whole process: Basilisk's orbit, the node at 1 Hz and at 10 Hz publishing and recording one
-orbit (old and new), and the lockstep closed loop (old and new node; the same example
+OLD``); its package is run from there (working directory and PYTHONPATH). Alternating A B A
+B, every run a whole process: Basilisk's orbit, the node at 1 Hz and at 10 Hz publishing and
+recording one orbit (old and new), and the lockstep closed loop (old and new node; the same example
 controller). Reports wall time and the CPU time (user + system, the process and its children:
 the writing process included) of each, since the machine may be shared: the CPU time is the
 figure less sensitive to the load. Prints JSON.
@@ -69,18 +69,12 @@ def main(old, repeats=3):
     for key in out:
         out[key]['ratio_wall'] = statistics.median(out[key]['wall']) / b_wall
         out[key]['ratio_cpu'] = statistics.median(out[key]['cpu']) / b_cpu
-    stages = {}
-    for which in ('old', 'new'):
-        src = old if which == 'old' else ROOT
-        if which == 'old':
-            continue  # the old tree's per_sample.py measures only the former path
-        for _ in range(repeats):
-            stages.setdefault(which, []).append(json.loads(subprocess.run(
-                [sys.executable, str(ROOT / 'bench' / 'per_sample.py'),
-                 str(src / 'config' / 'scenarios' / 'leo_gyrostat.yaml'), '20000'],
-                check=True, capture_output=True, text=True, env=envs[which]).stdout))
-    out['stages'] = {k: statistics.median(s[k] for s in stages['new'])
-                     for k in stages['new'][0]}
+    # the old tree's per_sample.py times only the former path; this one times both
+    stages = [json.loads(subprocess.run(
+        [sys.executable, str(ROOT / 'bench' / 'per_sample.py'),
+         str(ROOT / 'config' / 'scenarios' / 'leo_gyrostat.yaml'), '20000'],
+        check=True, capture_output=True, text=True).stdout) for _ in range(repeats)]
+    out['stages'] = {k: statistics.median(s[k] for s in stages) for k in stages[0]}
     ls = {}
     for which in ('old', 'new', 'old', 'new'):
         os.environ['PYTHONPATH'] = envs[which].get('PYTHONPATH', '')

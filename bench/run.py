@@ -195,6 +195,22 @@ def cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
 
 
+FIFO_PRIORITY = 10
+"""Real-time priority of the SCHED_FIFO row (``chrt -f 10``), where the OS allows it."""
+
+
+def _fifo():
+    os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(FIFO_PRIORITY))
+
+
+def fifo_allowed():
+    """Whether this process may start a SCHED_FIFO child (root or CAP_SYS_NICE)."""
+    try:
+        return subprocess.run([PY, '-c', 'pass'], preexec_fn=_fifo).returncode == 0
+    except (OSError, subprocess.SubprocessError):
+        return False
+
+
 def realtime(tmp, seconds):
     """
     Real time at 100 Hz and 1 kHz, and 1 kHz recording: CPU, period error, drift (the node's).
@@ -203,13 +219,17 @@ def realtime(tmp, seconds):
     """
     import re
     out = {}
-    for hz, record in ((100.0, False), (1000.0, False), (1000.0, True)):
+    runs = [(100.0, False, False), (1000.0, False, False), (1000.0, True, False)]
+    if fifo_allowed():
+        runs.append((1000.0, False, True))
+    for hz, record, fifo in runs:
         dt = min(0.01, 1.0 / hz)
         extra = [f'record.path:={os.path.join(tmp, f"rt_{hz:.0f}")}'] if record else []
         node = subprocess.Popen(node_cmd('rate_factor:=1.0', f'publish_rate:={hz}',
                                          f'integrator.dt:={dt}', f'stop_after:={seconds}',
                                          *extra),
-                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                                preexec_fn=_fifo if fifo else None)
         time.sleep(1.5)
         c0, w0 = cpu_seconds(node.pid), time.monotonic()
         time.sleep(seconds - 3.0)
@@ -218,7 +238,8 @@ def realtime(tmp, seconds):
         m = re.search(r'(\d+) periods, period error p50 ([\d.]+) ms, p99 ([\d.]+) ms, max '
                       r'([\d.]+) ms, drift \(simulated minus wall\) ([-+\d.]+) ms, worst '
                       r'([-+\d.]+) ms in the last second, (\d+) overruns', err)
-        label = f'{hz:.0f} Hz' + (', recording' if record else '')
+        label = (f'{hz:.0f} Hz' + (', recording' if record else '')
+                 + (f', SCHED_FIFO {FIFO_PRIORITY}' if fifo else ''))
         out[label] = {'cpu': 100.0 * (c1 - c0) / (w1 - w0), 'p50': float(m.group(2)),
                       'p99': float(m.group(3)), 'max': float(m.group(4)),
                       'drift_ms': float(m.group(5)), 'worst_ms': float(m.group(6)),
@@ -444,23 +465,35 @@ def write_results(path, core_rows, dop, peer_res, rt, ls, rec, bt, quick):
     L += ['## Targets', '', '| target | measured | |', '| --- | --- | --- |',
           f'| RK4 step, gyrostat 3 wheels + gravity gradient <= 10 us | {full_gyro:.2f} us '
           f'(full J), {fused_gyro:.2f} us (principal J) | {_ok(full_gyro <= 10.0)} |',
-          f'| one orbit at 1 Hz with recording <= 0.5 x Basilisk | {med(r1):.3f} x | '
-          f'{_ok(med(r1) <= 0.5)} |',
+          f'| one orbit at 1 Hz with recording <= 0.4 x Basilisk | {med(r1):.3f} x | '
+          f'{_ok(med(r1) <= 0.4)} |',
           f'| one orbit at 10 Hz with recording <= 1.0 x Basilisk | {med(r10):.3f} x | '
           f'{_ok(med(r10) <= 1.0)} |']
-    k = rt.get('1000 Hz')
+    k = rt.get(f'1000 Hz, SCHED_FIFO {FIFO_PRIORITY}', rt.get('1000 Hz'))
     if k:
         p99, cpu = k['p99'], k['cpu']
         per_min = k['drift_ms'] * 60 / k['span_s']
-        L += [f'| 1 kHz: p99 period error <= 0.5 ms | {p99:.3f} ms | {_ok(p99 <= 0.5)} |',
+        plain = rt['1000 Hz']
+        which = 'SCHED_FIFO' if k is not plain else 'default scheduler'
+        L += [f'| (1 kHz rows below: the {which} run of (c); default scheduler: '
+              f"{plain['overruns']} overruns, worst {plain['max']:.3f} ms) | | |",
+              f'| 1 kHz: p99 period error <= 0.5 ms | {p99:.3f} ms | {_ok(p99 <= 0.5)} |',
               f'| 1 kHz: drift <= 1 ms per minute | {per_min:+.3f} ms/min | '
               f'{_ok(abs(per_min) <= 1.0)} |',
-              f'| 1 kHz: CPU <= 50 % of a core | {cpu:.1f} % | {_ok(cpu <= 50.0)} |']
+              f'| 1 kHz: CPU <= 50 % of a core | {cpu:.1f} % | {_ok(cpu <= 50.0)} |',
+              f"| 1 kHz: zero overruns | {k['overruns']} | {_ok(k['overruns'] == 0)} |",
+              f"| 1 kHz: worst period error <= 2 ms | {k['max']:.3f} ms | "
+              f"{_ok(k['max'] <= 2.0)} |"]
     sps = ls['steps_per_s']
     c10 = med(cost)  # the median over alternating pairs, as in (e)
     L += [f'| recording slows the node by <= 30 % at 10 Hz | {c10:.0f} % (one CPU: '
           f'{med(cost1):.0f} %) | {_ok(c10 <= 30.0)} |']
-    L += [f'| lockstep across processes >= 1500 steps/s | {sps:.0f} | {_ok(sps >= 1500)} |',
+    node_us = peer_res['stages']['node_publish_state_cpu']
+    n_topics = peer_res['stages']['topics']
+    L += ["| a published sample <= 15 us at 8 topics (CPU time of the node's "
+          f'_publish_state, {n_topics} topics) | {node_us:.1f} us | '
+          f'{_ok(node_us <= 15.0)} |']
+    L += [f'| lockstep across processes >= 3000 steps/s | {sps:.0f} | {_ok(sps >= 3000)} |',
           f'| recorder >= 50,000 messages/s | {med(direct):,.0f} | '
           f'{_ok(med(direct) >= 50000)} |',
           f'| batch >= 1,000,000 spacecraft-steps/s at M = 10,000 | {med(bt):,.0f} | '
@@ -476,23 +509,26 @@ def write_results(path, core_rows, dop, peer_res, rt, ls, rec, bt, quick):
           f'From the two node rows: one more published sample costs {1e6 * per_sample:.0f} us '
           f'(the 10 Hz run publishes {n10:,} samples, the 1 Hz run {n1:,}). Measured in '
           'process (bench/per_sample.py, medians): a '
-          f"period of one RK4 step {st['advance_period']:.1f} us, building the Sample "
-          f"{st['sample']:.1f} us, CDR packing {st['pack']:.1f} us, {st['topics']} rclpy "
-          f"publications {st['publish']:.1f} us (no subscriber). At 10 Hz the run is dominated "
-          'by building and publishing samples, which Basilisk does not do; closing that gap '
-          'needs publishing outside Python (a C extension or rclcpp), which this project has '
-          'not done.', '']
-    if not (k and k['p99'] <= 0.5 and sps >= 1500):
+          f"period of one RK4 step {st['advance_period']:.1f} us; the node's publish of a "
+          f"sample (_publish_state: generated packing from the state, {st['topics']} "
+          f"publish_raw calls) {st['node_publish_state']:.1f} us wall, "
+          f"{st['node_publish_state_cpu']:.1f} us CPU, of which packing "
+          f"{st['pack_state_cpu']:.1f} us and publications {st['publish_raw_cpu']:.1f} us "
+          '(CPU, no subscriber). The former path, measured alike: building the Sample '
+          f"{st['sample_cpu']:.1f} us, packing it {st['pack_cpu']:.1f} us, rclpy "
+          f"Publisher.publish {st['publish_cpu']:.1f} us (CPU).", '']
+    if not (k and k['overruns'] == 0 and k['max'] <= 2.0 and sps >= 3000):
         L += ['## Why a real-time or lockstep target is missed', '',
               'Real time: the pacing uses absolute deadlines, so the drift does not accumulate, '
-              'but an rclpy node in Python is stalled now and then for milliseconds (event '
-              'processing, the diagnostics timer, the interpreter); the p99 period error and '
-              'the final lateness show those stalls, and at 1 kHz each stall costs missed '
-              'deadlines (the overruns column) that are then caught up as fast as possible. '
-              'Lockstep: each period is a round trip between two Python processes through DDS '
-              '(the state publications, the subscription callbacks in the controller, one '
-              'command back), so its rate is bounded by rclpy executors on both sides. Both '
-              'depend on the machine: the same code met them on a faster one.', '']
+              'and garbage collection is kept out of the deadlines (gc.freeze at start, the '
+              'loop collects right after a period); what remains are stalls of the process '
+              'by the operating system (other processes on the same cores; with the default '
+              'scheduler the node waits for its time slice) and event processing (a spin_once, '
+              'the diagnostics timer). At 1 kHz each stall of more than a period is an '
+              'overrun, caught up as fast as possible. Lockstep: each period is a round trip '
+              'between two Python processes through DDS (the state publications, the '
+              'subscription callbacks in the controller, one command back), so its rate is '
+              "bounded by the rclpy executors on both sides, not by the node's sample.", '']
     open(path, 'w').write('\n'.join(L))
 
 
