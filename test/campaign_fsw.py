@@ -3,9 +3,9 @@
 """
 A deterministic FSW for the campaign tests: PD on the LVLH attitude, one command per sample.
 
-Each command is a function of the ``attitude`` and ``body_rate`` samples of one stamp only (the
-example controller also uses the latest ``wheel_momentum``, which has no stamp, so its command
-depends on the order in which the topics arrive). Three wheels on the body axes (u = -T):
+Each command is a function of the ``attitude`` and ``body_rate`` samples of one stamp only (a
+smaller law than the example controller's, without its gyroscopic feed-forward, so that a
+campaign test does not depend on it). Three wheels on the body axes (u = -T):
 
     T_B = -2 kp sign(w) q_v - kd omega^{B/A},  omega^{B/A} = omega - R(q_AB)^T (0, -n, 0)
 
