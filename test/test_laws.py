@@ -7,21 +7,19 @@ Sessions are recorded in-process: the node gets its commands through its subscri
 callbacks (the path a received message takes), one per lockstep period.
 """
 
-import json
 import math
 import subprocess
 import sys
 
-from attitude_sim.check import checker, reader
-from attitude_sim.node.messages import rclpy_decoder
+from attitude_sim.check import checker
 from attitude_sim.node.sim_node import AttitudeSimNode
-from attitude_sim.recording import bag as bagmod
 from geometry_msgs.msg import Vector3Stamped
 import pytest
 import rclpy
 from rclpy.parameter import Parameter
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
+import tamper
 
 pytestmark = pytest.mark.ros
 
@@ -136,7 +134,7 @@ def test_internal_torques_keep_h_constant(internal_bag):
 
 def test_unknown_scenario_is_universal_and_laws_in_one_line(gg_bag, tmp_path):
     """A scenario name without book checks: one line says so, exit 0, no FAIL."""
-    out = _rewrite(gg_bag, tmp_path / 'named', params={'scenario': 'my_mission_case'})
+    out = tamper.rewrite(gg_bag, tmp_path / 'named', params={'scenario': 'my_mission_case'})
     p = subprocess.run([sys.executable, '-m', 'attitude_sim.check.checker', str(out)],
                        capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stdout + p.stderr
@@ -144,25 +142,6 @@ def test_unknown_scenario_is_universal_and_laws_in_one_line(gg_bag, tmp_path):
     assert lines == ["scenario 'my_mission_case' has no book checks: universal and law "
                      'checks only']
     assert 'FAIL' not in p.stdout and 'angular momentum balance' in p.stdout
-
-
-def _rewrite(src, dst, transform=None, params=None):
-    """Copy a recording, transforming messages (topic, i, t, msg) -> (t, msg) or parameters."""
-    rec = reader.read(str(src), decoder=rclpy_decoder)  # written back by BagRecorder.write
-    meta = dict(rec.metadata.get('attitude_sim', {}))
-    if params:
-        p = json.loads(meta['parameters'])
-        p.update(params)
-        meta['parameters'] = json.dumps(p)
-        meta.update({k: v for k, v in params.items() if k == 'scenario'})
-    out = bagmod.BagRecorder(str(dst), metadata={'attitude_sim': meta})
-    for topic, msgs in rec.messages.items():
-        for i, (t, m) in enumerate(msgs):
-            if transform:
-                t, m = transform(topic, i, t, m)
-            out.write(topic, m, t)
-    out.close()
-    return dst
 
 
 def _failed(path):
@@ -179,7 +158,7 @@ def test_body_rates_scaled_over_ten_seconds_fail(bag, request, tmp_path):
             m.vector.y *= 1e-3
             m.vector.z *= 1e-3
         return t, m
-    failed = _failed(_rewrite(request.getfixturevalue(bag), tmp_path / 'rates', tf))
+    failed = _failed(tamper.rewrite(request.getfixturevalue(bag), tmp_path / 'rates', tf))
     assert {'angular momentum balance', 'work-energy',
             'reference DOP853: rate deviation'} <= failed, failed
 
@@ -191,7 +170,7 @@ def test_one_wheel_momentum_offset_fails(bag, request, tmp_path):
         if topic.endswith('/wheel_momentum') and t >= 12e9:
             m.data[0] += 1e-4
         return t, m
-    failed = _failed(_rewrite(request.getfixturevalue(bag), tmp_path / 'h', tf))
+    failed = _failed(tamper.rewrite(request.getfixturevalue(bag), tmp_path / 'h', tf))
     assert {'angular momentum balance', 'work-energy',
             'wheel momentum dh = sum u dt over the steps'} <= failed, failed
 
@@ -202,7 +181,7 @@ def test_applied_torque_not_the_commanded_one_fails(gg_bag, tmp_path):
         if topic.endswith('/wheel_torque_cmd') and i == 40:
             m.data[2] += 1e-6
         return t, m
-    failed = _failed(_rewrite(gg_bag, tmp_path / 'cmd', tf))
+    failed = _failed(tamper.rewrite(gg_bag, tmp_path / 'cmd', tf))
     assert 'applied u = last valid command through the limits' in failed, failed
 
 
@@ -253,7 +232,7 @@ def test_laws_hold_with_friction_noise_speed_limit_and_latency(models_bag):
 
 
 def _with_params(src, dst, **params):
-    return _rewrite(src, dst, params={k.replace('__', '.'): v for k, v in params.items()})
+    return tamper.rewrite(src, dst, params={k.replace('__', '.'): v for k, v in params.items()})
 
 
 def test_friction_stated_wrong_fails_work_energy(models_bag, tmp_path):

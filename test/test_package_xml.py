@@ -64,16 +64,21 @@ def declared():
 
 
 def imported_modules(*dirs):
-    """Top-level modules imported anywhere under the directories (absolute imports only)."""
-    mods = set()
+    """
+    Top-level modules imported anywhere under the directories (absolute imports only).
+
+    Modules of the directories themselves (e.g. ``test/tamper.py``) are local, not dependencies.
+    """
+    mods, local = set(), set()
     for d in dirs:
+        local |= {f.stem for f in (ROOT / d).glob('*.py')}
         for f in sorted((ROOT / d).rglob('*.py')):
             for node in ast.walk(ast.parse(f.read_text(), str(f))):
                 if isinstance(node, ast.Import):
                     mods |= {a.name.split('.')[0] for a in node.names}
                 elif isinstance(node, ast.ImportFrom) and node.level == 0:
                     mods.add(node.module.split('.')[0])
-    return mods - set(sys.stdlib_module_names) - {'attitude_sim'}
+    return mods - set(sys.stdlib_module_names) - {'attitude_sim'} - local
 
 
 def keys_for(mods, ros_packages):

@@ -30,6 +30,7 @@ from rclpy.parameter import Parameter
 from rclpy.qos import HistoryPolicy, LivelinessPolicy, QoSProfile
 from rosbags.highlevel import AnyReader
 from std_msgs.msg import Float64MultiArray
+import tamper
 import yaml
 
 pytestmark = pytest.mark.ros
@@ -381,26 +382,6 @@ def test_checker_reads_a_truncated_file(tmp_path):
     assert code == 0, out
 
 
-def _rewrite(src, dst, transform=None, params=None, drop=None):
-    """Copy a recording, transforming messages (topic, t, msg) -> (t, msg) or parameters."""
-    rec = reader.read(str(src), decoder=rclpy_decoder)  # written back by BagRecorder.write
-    meta = dict(rec.metadata.get('attitude_sim', {}))
-    if params:
-        p = json.loads(meta['parameters'])
-        p.update(params)
-        meta['parameters'] = json.dumps(p)
-    out = bagmod.BagRecorder(str(dst), metadata={'attitude_sim': meta})
-    for topic, msgs in rec.messages.items():
-        for i, (t, m) in enumerate(msgs):
-            if drop and drop(topic, i):
-                continue
-            if transform:
-                t, m = transform(topic, i, t, m)
-            out.write(topic, m, t)
-    out.close()
-    return dst
-
-
 def _fails(path, name_part):
     code, out = run_check(path)
     assert code == 1, out
@@ -415,7 +396,7 @@ def test_checker_fails_on_non_unit_quaternion(principal_bag, tmp_path):
         if topic == '/attitude' and i == 100:
             m.quaternion.w *= 1.0 + 1e-9
         return t, m
-    _fails(_rewrite(principal_bag, tmp_path / 'q', tf), 'unit quaternions')
+    _fails(tamper.rewrite(principal_bag, tmp_path / 'q', tf), 'unit quaternions')
 
 
 def test_checker_fails_on_stamps_out_of_order(principal_bag, tmp_path):
@@ -424,7 +405,7 @@ def test_checker_fails_on_stamps_out_of_order(principal_bag, tmp_path):
         if topic == '/body_rate' and i == 50:
             m.header.stamp.sec += 1
         return t, m
-    _fails(_rewrite(principal_bag, tmp_path / 's', tf), 'header stamp = log time')
+    _fails(tamper.rewrite(principal_bag, tmp_path / 's', tf), 'header stamp = log time')
 
 
 def test_checker_fails_on_inconsistent_lvlh_attitude(principal_bag, tmp_path):
@@ -433,7 +414,7 @@ def test_checker_fails_on_inconsistent_lvlh_attitude(principal_bag, tmp_path):
         if topic == '/attitude' and i == 10:
             m.quaternion.x, m.quaternion.y = m.quaternion.y, m.quaternion.x
         return t, m
-    _fails(_rewrite(principal_bag, tmp_path / 'c', tf), 'attitude = q_NA^-1')
+    _fails(tamper.rewrite(principal_bag, tmp_path / 'c', tf), 'attitude = q_NA^-1')
 
 
 def test_checker_fails_on_momentum_drift(principal_bag, tmp_path):
@@ -443,12 +424,12 @@ def test_checker_fails_on_momentum_drift(principal_bag, tmp_path):
             m.vector.x *= 1.0 + 1e-8
             m.vector.y *= 1.0 + 1e-8
         return t, m
-    _fails(_rewrite(principal_bag, tmp_path / 'h', tf), 'angular momentum')
+    _fails(tamper.rewrite(principal_bag, tmp_path / 'h', tf), 'angular momentum')
 
 
 def test_checker_fails_on_misconfigured_recording(principal_bag, tmp_path):
     """Book family: recorded parameters that are not the book's inertia fail (6.31)-(6.35)."""
-    out = _rewrite(principal_bag, tmp_path / 'p', params={
+    out = tamper.rewrite(principal_bag, tmp_path / 'p', params={
         'inertia': [1500.0, 0.0, -900.0, 0.0, 2700.0, 0.0, -900.0, 0.0, 3000.0]})
     _fails(out, 'principal moment')
 
@@ -458,7 +439,7 @@ def test_checker_fails_when_book_result_is_not_reproduced(tmp_path):
     src = tmp_path / 'rocket'
     run_node(SCENARIOS / 'spinning_rocket_6_9a.yaml', src, 'stop_after:=20.0')
     # claim a larger torque than was simulated: Ap, An of (6.104) scale with it
-    out = _rewrite(src, tmp_path / 'rocket_bad', params={'body_torque': [25.0, 0.0, 0.0]})
+    out = tamper.rewrite(src, tmp_path / 'rocket_bad', params={'body_torque': [25.0, 0.0, 0.0]})
     _fails(out, 'amplitude')
 
 
