@@ -10,6 +10,7 @@ stored in a recording. Every rule violated raises :class:`ConfigError` naming th
 
 from dataclasses import dataclass
 import difflib
+import functools
 import math
 
 from attitude_sim.dynamics import inertia as inertia_mod
@@ -276,9 +277,9 @@ class SimConfig:
     sensors: object = None
     command_latency: float = 0.0
 
-    @property
+    @functools.cached_property
     def steps_per_publish(self):
-        """Integrator steps in one publish period."""
+        """Integrator steps in one publish period (computed once: read every period)."""
         return int(round(1.0 / (self.publish_rate * self.dt)))
 
     @property

@@ -321,6 +321,75 @@ def test_lockstep_is_deterministic_bit_identical(ros):
     assert a[7] != 0.0
 
 
+def test_lockstep_command_wait_takes_body_then_wheel_command(harness):
+    """
+    The lockstep loop's command wait (between full spins) runs the commands' callbacks.
+
+    A body torque command and a wheel command both waiting: the body command is taken first,
+    so both act in the one period the wheel command drives (t 0 -> 0.1 s).
+    """
+    import time
+    h = harness
+    node = h.node
+    tau = Vector3Stamped()
+    tau.vector.x, tau.vector.y, tau.vector.z = 1e-3, -2e-3, 3e-3
+    h.body_cmd.publish(tau)
+    h.cmd.publish(Float64MultiArray(data=[0.01, -0.02, 0.03]))
+    t0 = time.monotonic()
+    while node.received_commands < 2:
+        node._last_full_spin = time.monotonic()  # within the full-spin period: the lean wait
+        node._spin(h.ex, 0.05)
+        assert time.monotonic() - t0 < 10.0, 'commands not delivered'
+    assert node._command_wait is not None
+    assert node.sim.t == pytest.approx(0.1, abs=1e-12)   # one period, driven by the wheel cmd
+    assert node.sim.tau_cmd == (1e-3, -2e-3, 3e-3)
+    assert node.sim.tau_cmd_time == 0.0                  # received before that period
+    assert node.sim.u_applied == pytest.approx((0.01, -0.02, 0.03), abs=0.0)
+
+
+def test_lockstep_run_loop_serves_services_and_commands(ros):
+    """node.run in lockstep: ~/step is answered and commands drive periods (another thread)."""
+    import threading
+    node = AttitudeSimNode(parameter_overrides=[Parameter(k, value=v) for k, v in BASE.items()])
+    client = rclpy.create_node('test_step_client')
+    ex_node, ex_client = SingleThreadedExecutor(), SingleThreadedExecutor()
+    ex_node.add_node(node)
+    ex_client.add_node(client)
+    runner = threading.Thread(target=node.run, args=(ex_node,), daemon=True)
+    runner.start()
+    try:
+        cli = client.create_client(Trigger, '~/step'.replace('~', '/attitude_sim'))
+        assert cli.wait_for_service(timeout_sec=10.0)
+        fut = cli.call_async(Trigger.Request())
+        ex_client.spin_until_future_complete(fut, timeout_sec=10.0)
+        assert fut.done() and fut.result().success
+        pub = client.create_publisher(Float64MultiArray, 'wheel_torque_cmd', QoSProfile(depth=10))
+        import time
+        t0 = time.monotonic()
+        while pub.get_subscription_count() == 0:
+            ex_client.spin_once(timeout_sec=0.01)
+            assert time.monotonic() - t0 < 10.0
+        for k in range(5):
+            before = node.received_commands
+            pub.publish(Float64MultiArray(data=[0.0, 0.0, 0.0]))
+            while node.received_commands == before:
+                ex_client.spin_once(timeout_sec=0.01)
+                assert time.monotonic() - t0 < 20.0, 'command not taken by the run loop'
+        # the ~/step period and one period per command
+        t1 = time.monotonic()
+        while abs(node.sim.t - 0.6) > 1e-9:
+            time.sleep(0.01)
+            assert time.monotonic() - t1 < 5.0, f'at t = {node.sim.t}'
+    finally:
+        node.finished = True
+        runner.join(timeout=10.0)
+        ex_node.shutdown()
+        ex_client.shutdown()
+        node.destroy_node()
+        client.destroy_node()
+    assert not runner.is_alive()
+
+
 def test_stop_after_finishes(ros):
     """stop_after: the node marks itself finished exactly at the requested simulated time."""
     h = Harness(lockstep=False, stop_after=2.0)

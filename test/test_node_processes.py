@@ -62,6 +62,25 @@ def test_invalid_parameters_exit_nonzero_with_one_line(param, rule):
     assert f"'{name}'" in lines[0] and rule in lines[0]
 
 
+@pytest.mark.parametrize('module', ['attitude_sim.node.sim_node',
+                                    'attitude_sim.node.example_controller',
+                                    'attitude_sim.node.replay'])
+@pytest.mark.parametrize('ros_args,what', [
+    (['--params-file', 'no/such/params.yaml'], "params file: '--params-file no/such/params.yaml'"),
+    (['-p', 'stop_after'], "parameter override rule: '-p stop_after'"),
+])
+def test_malformed_ros_args_exit_2_with_one_line(module, ros_args, what):
+    """A params file that cannot be opened, a -p rule that does not parse: one line, exit 2."""
+    pre = ['no-such.mcap'] if module.endswith('replay') else []
+    p = subprocess.run([sys.executable, '-m', module, *pre, '--ros-args', *ros_args],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2
+    lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and 'Traceback' not in p.stderr, p.stderr
+    assert 'invalid ROS arguments' in lines[0] and what in lines[0]
+    assert '/project/src' not in lines[0]  # no C source positions
+
+
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
 def test_signals_stop_cleanly_exit_zero(ros, sig):
     """SIGINT and SIGTERM: exit code 0 once the node is running."""

@@ -30,6 +30,7 @@ import time
 
 from attitude_sim.contract import stamp_s
 from attitude_sim.kinematics import quaternion as quat
+from attitude_sim.node import cli
 from attitude_sim.orbit.circular import CircularOrbit
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
@@ -199,7 +200,8 @@ class ExampleController(Node):
 def main(args=None):
     """Console script ``attitude_sim_example_controller``; ``--help`` starts nothing."""
     argv = sys.argv if args is None else args
-    if any(a in ('-h', '--help') for a in rclpy.utilities.remove_ros_args(list(argv))[1:]):
+    prog = 'attitude_sim_example_controller'
+    if any(a in ('-h', '--help') for a in cli.non_ros_args(argv, prog)[1:]):
         print('usage: attitude_sim_example_controller [-h] [--ros-args [-p NAME:=VALUE ...] '
               '[-r __ns:=/NAMESPACE]]\n\n' + __doc__.strip() + '\n\nIts parameters (with '
               'descriptions) are listed by `ros2 param describe /attitude_controller ...` once '

@@ -28,6 +28,7 @@ import sys
 import time
 
 from attitude_sim.check import reader
+from attitude_sim.node import cli
 from attitude_sim.node.messages import clock_message, rclpy_decoder
 import rclpy
 from rclpy.duration import Duration
@@ -374,7 +375,7 @@ def _run_compare(args):
 def main(argv=None):
     """Console script ``attitude_sim_replay`` (exit 0 done, 1 compare differs, 2 bad input)."""
     argv = sys.argv[1:] if argv is None else argv
-    args_ros = rclpy.utilities.remove_ros_args(['replay'] + list(argv))[1:]
+    args_ros = cli.non_ros_args(['replay'] + list(argv), 'attitude_sim_replay')[1:]
     args = _parser().parse_args(args_ros)
     if args.compare:
         return _run_compare(args)

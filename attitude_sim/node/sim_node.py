@@ -21,6 +21,7 @@ from attitude_sim import config as cfg
 from attitude_sim.cdr import exact as cdr
 from attitude_sim.cdr.fastcdr import StatePacker
 from attitude_sim.engine import CommandRejected, Simulator
+from attitude_sim.node import cli
 from attitude_sim.node import messages as msgs
 from attitude_sim.node import sensor_messages
 from attitude_sim.node.fastpath import make_state_packer
@@ -61,6 +62,9 @@ GC_YOUNG = 700
 """Allocations (net) after which the run loop collects the young generation, between periods."""
 LOCKSTEP_HEARTBEAT = 1.0
 """Wall seconds without a command after which a lockstep node republishes its last sample."""
+LOCKSTEP_FULL_SPIN_PERIOD = 0.01
+"""Wall seconds between full event processing (services, parameters, timers) in lockstep;
+in between, the node waits on its command subscriptions only (:class:`CommandWait`)."""
 STATE_QOS = QoSProfile(depth=10)
 """State topics: reliable, volatile, keep last 10."""
 COMMAND_QOS = QoSProfile(depth=10, reliability=qos_profile_sensor_data.reliability,
@@ -157,10 +161,15 @@ class AttitudeSimNode(Node):
             self.sim.sensor_names, self.sim.wheel_names, self.sim.gyro_variance())
         for topic, cls in self._sensor_msgs.topics.values():
             self._pubs[topic] = self.create_publisher(cls, topic, STATE_QOS)
-        self.create_subscription(Float64MultiArray, 'wheel_torque_cmd', self._on_wheel_cmd,
-                                 COMMAND_QOS)
-        self.create_subscription(Vector3Stamped, 'body_torque_cmd', self._on_body_cmd,
-                                 COMMAND_QOS)
+        # body torque first: a body command and a wheel command ready at once both act in the
+        # period the wheel command drives (CommandWait takes them in this order)
+        self._command_subs = (
+            (self.create_subscription(Vector3Stamped, 'body_torque_cmd', self._on_body_cmd,
+                                      COMMAND_QOS), self._on_body_cmd),
+            (self.create_subscription(Float64MultiArray, 'wheel_torque_cmd', self._on_wheel_cmd,
+                                      COMMAND_QOS), self._on_wheel_cmd))
+        self._command_wait = None
+        self._last_full_spin = 0.0
         self.create_service(Trigger, '~/reset', self._on_reset)
         self.create_service(SetBool, '~/pause', self._on_pause)
         self.create_service(Trigger, '~/step', self._on_step)
@@ -483,7 +492,12 @@ class AttitudeSimNode(Node):
         last_log = time.monotonic()
         last_spin = 0.0
         get_count = gc.get_count
-        while rclpy.ok() and not self.finished:
+        ok = rclpy.ok
+        # the context is checked where a shutdown shows, after processing events (a publish
+        # into a context shut down in between raises RCLError, below): rclpy.ok() costs ~3 us,
+        # a third of a period's RK4 step
+        running = ok()
+        while running and not self.finished:
             try:
                 wait = self.update()
                 if get_count()[0] >= GC_YOUNG:
@@ -492,6 +506,7 @@ class AttitudeSimNode(Node):
                 if wait > 0.002:
                     # far from the next deadline: wait for events, waking 1 ms early
                     last_spin = self._spin(executor, min(wait - 0.001, 0.1))
+                    running = ok()
                 elif wait > 0.0 and now - last_spin < RT_SPIN_PERIOD:
                     # close to a deadline (fast real time): sleep to it; an rclpy spin_once
                     # (~0.3 ms) would overshoot, so events wait at most RT_SPIN_PERIOD
@@ -500,6 +515,7 @@ class AttitudeSimNode(Node):
                     # as fast as possible, events are processed every AFAP_SPIN_PERIOD of wall
                     # time: a spin_once costs more than a publish period of simulation
                     last_spin = self._spin(executor, 0.0)
+                    running = ok()
             except RCLError:
                 if rclpy.ok():
                     raise
@@ -520,8 +536,29 @@ class AttitudeSimNode(Node):
         gc.collect(2 if c2 >= 10 else 1 if c1 >= 10 else 0)
 
     def _spin(self, executor, timeout):
-        """Process events, then hand the recording its queued messages if due; return when."""
+        """
+        Process events, then hand the recording its queued messages if due; return when.
+
+        In lockstep (not paused) a period is one command's round trip, and a ``spin_once`` of
+        the executor, which rebuilds its wait set from every publisher's, service's and
+        timer's entities in Python, cost more than the rest of the period (bench/RESULTS.md):
+        between full spins, every :data:`LOCKSTEP_FULL_SPIN_PERIOD`, the node waits on its two
+        command subscriptions only and runs their callbacks (:class:`CommandWait`).
+        """
+        if self.config.lockstep and not self.paused:
+            now = time.monotonic()
+            left = self._last_full_spin + LOCKSTEP_FULL_SPIN_PERIOD - now
+            if left > 0.0:
+                if self._command_wait is None:
+                    self._command_wait = CommandWait(self.context, self._command_subs)
+                self._command_wait.wait(min(timeout, left))
+                return self._after_spin()
+            self._last_full_spin = now
+            timeout = 0.0
         executor.spin_once(timeout_sec=timeout)
+        return self._after_spin()
+
+    def _after_spin(self):
         if self.recorder is not None:  # at least every 0.25 s: bounds what a kill loses
             self.recorder.maybe_send()
             if self.recorder.error is not None and not self._recording_error_logged:
@@ -568,6 +605,40 @@ class AttitudeSimNode(Node):
             self._recording_failed = self.recorder.error
             self.recorder = None
         return self._recording_failed
+
+
+class CommandWait:
+    """
+    A wait on a few subscriptions only, their callbacks run on arrival (the lockstep loop).
+
+    ``subs`` are (subscription, callback) pairs; per wait, at most one message of each ready
+    subscription is taken, in the order given (what is left is ready at the next wait). Built
+    on rclpy's own wait set, as :func:`rclpy.wait_for_message` is; the executor still serves
+    these subscriptions in its full spins.
+    """
+
+    def __init__(self, context, subs):
+        self._subs = tuple(subs)
+        self._wait_set = _rclpy.WaitSet(len(self._subs), 0, 0, 0, 0, 0, context.handle)
+
+    def wait(self, timeout):
+        """Wait up to ``timeout`` s for a message; run the callbacks; return how many ran."""
+        ws = self._wait_set
+        ws.clear_entities()
+        for sub, _ in self._subs:
+            ws.add_subscription(sub.handle)
+        ws.wait(max(0, int(timeout * 1e9)))
+        ready = ws.get_ready_entities('subscription')
+        ran = 0
+        if ready:
+            for sub, callback in self._subs:
+                if sub.handle.pointer in ready:
+                    with sub.handle:
+                        got = sub.handle.take_message(sub.msg_type, sub.raw)
+                    if got is not None:
+                        callback(got[0])
+                        ran += 1
+        return ran
 
 
 class _NodeRecorder:
@@ -678,7 +749,7 @@ def main(args=None):
     (outside ``--ros-args``): print the usage and the parameter table, exit 0, start nothing.
     """
     argv = sys.argv if args is None else args
-    if any(a in ('-h', '--help') for a in rclpy.utilities.remove_ros_args(list(argv))[1:]):
+    if any(a in ('-h', '--help') for a in cli.non_ros_args(argv, 'attitude_sim_node')[1:]):
         sys.stdout.write(usage())
         return 0
     rclpy.init(args=args)

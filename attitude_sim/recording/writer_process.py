@@ -35,6 +35,7 @@ No pickle: the stream is data only, JSON or binary as above.
 from array import array
 import json
 import os
+import select
 import struct
 import subprocess
 import sys
@@ -337,9 +338,28 @@ class AsyncRecorder:
         except OSError:
             pass  # a dead writer: the error is already recorded
         try:
-            self._proc.wait(timeout)
+            _wait(self._proc, timeout)
         except subprocess.TimeoutExpired:
             self._proc.kill()
+
+
+def _wait(proc, timeout):
+    """
+    ``proc.wait(timeout)`` woken by the child's exit (a Linux pidfd) instead of polling.
+
+    ``Popen.wait`` with a timeout polls with sleeps growing to 50 ms, which a short run paid
+    at its end (the writer finishes the file within a few ms of the last message).
+    """
+    try:
+        fd = os.pidfd_open(proc.pid)
+    except (AttributeError, OSError):
+        return proc.wait(timeout)
+    try:
+        if not select.select([fd], [], [], timeout)[0]:
+            raise subprocess.TimeoutExpired(proc.args, timeout)
+    finally:
+        os.close(fd)
+    return proc.wait()
 
 
 if __name__ == '__main__':
