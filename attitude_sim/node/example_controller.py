@@ -92,6 +92,11 @@ class ExampleController(Node):
         self.n = CircularOrbit.from_altitude(altitude, rate).rate
         self.kp = np.diag(self.inertia) * wn * wn
         self.kd = 2.0 * zeta * wn * np.diag(self.inertia)
+        # the per-sample law runs in plain floats (numpy costs more than the arithmetic on
+        # 3-vectors: ~0.1 ms a command); the gains and the allocation as tuples
+        self._kp2 = tuple(float(2.0 * k) for k in self.kp)
+        self._kd = tuple(float(k) for k in self.kd)
+        self._alloc = tuple(tuple(float(-x) for x in row) for row in self.G_pinv)
         self._latest = dict.fromkeys(TOPICS)
         self._done_stamp = None
         self._done_wall = 0.0
@@ -184,15 +189,17 @@ class ExampleController(Node):
         self.omega = omega
         self.last_error_deg = math.degrees(quat.angle_between(q_AB, quat.IDENTITY))
         w_AN_B = quat.rotate_inverse(q_AB, (0.0, -self.n, 0.0))
-        w_BA = np.array(self.omega) - np.array(w_AN_B)
         sign = 1.0 if q_AB[3] >= 0.0 else -1.0
-        qv = sign * np.array(q_AB[:3])
-        w = np.array(self.omega)
-        torque = -2.0 * self.kp * qv - self.kd * w_BA + np.cross(w, H_B)
-        u = -self.G_pinv @ torque
-        u = np.clip(u, -self.max_torque, self.max_torque)
+        wx, wy, wz = (float(x) for x in omega)
+        hx, hy, hz = (float(x) for x in H_B)
+        gyro = (wy * hz - wz * hy, wz * hx - wx * hz, wx * hy - wy * hx)     # omega x H_B
+        torque = [-self._kp2[k] * sign * q_AB[k] - self._kd[k] * (w - w_AN_B[k]) + gyro[k]
+                  for k, w in enumerate((wx, wy, wz))]
+        lim = self.max_torque
+        u = [max(-lim, min(lim, row[0] * torque[0] + row[1] * torque[1] + row[2] * torque[2]))
+             for row in self._alloc]
         out = Float64MultiArray()
-        out.data = [float(x) for x in u]
+        out.data = u
         self._pub.publish(out)
         self.commands += 1
 
