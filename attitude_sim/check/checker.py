@@ -21,6 +21,7 @@ from attitude_sim import analysis
 from attitude_sim import config as cfg
 from attitude_sim.check import laws, reader, sensor_checks
 from attitude_sim.dynamics import closed_forms as cf
+from attitude_sim.dynamics import equations
 from attitude_sim.dynamics import inertia as inertia_mod
 from attitude_sim.dynamics import invariants
 from attitude_sim.engine import Simulator
@@ -172,7 +173,7 @@ def check_principal_axes(ctx):
     out.append(at_most('C J C^T diagonal (off-diagonal / J)', '(6.36)',
                        float(np.max(np.abs(c @ ctx.J @ c.T - np.diag(moments))) / 3500.0),
                        1e-12))
-    t_kin = 0.5 * np.einsum('ij,jk,ik->i', ctx.s.omega, ctx.J, ctx.s.omega)
+    t_kin = equations.rotational_energy(ctx.J, tuple(np.asarray(ctx.s.omega, dtype=float).T))
     out.append(at_most('kinetic energy T drift', '(6.25)', analysis.relative_drift(t_kin),
                        1e-10))
     return out

@@ -26,6 +26,11 @@ floor of ``ROUNDOFF_ULPS`` ulps per integrator step, growing as a random walk, o
 momentum / energy scale of the run, plus (same factor) the integrator's own error: the balance
 holds for the exact flow from every state, so the run's defect is the sum of RK4's local
 defects, estimated per interval by Richardson (re-integrating each interval at dt and dt/2).
+
+The laws themselves (H, T, the wheel speeds and friction, M_gg, the quaternion kinematics and
+the gyrostat's right-hand side for the derivatives and the re-integration) are not written here:
+:class:`RowLaws` calls their one definition, :mod:`attitude_sim.dynamics.equations`, on the
+recorded samples, and the re-integration is :func:`attitude_sim.dynamics.batch.rk4_step`.
 """
 
 import dataclasses
@@ -33,8 +38,9 @@ import math
 
 from attitude_sim import contract
 from attitude_sim.check import sensor_checks
-from attitude_sim.dynamics import torques
+from attitude_sim.dynamics import batch, equations, sensors, torques
 from attitude_sim.dynamics.state import OMEGA_BN_B as W, Q_NB as Q, StateLayout
+from attitude_sim.kinematics import quaternion as quat
 import numpy as np
 
 EPS = np.finfo(float).eps
@@ -212,105 +218,125 @@ class Inputs:
         return cmd, frac, mixed
 
 
-def _rotate(q, v):
-    """Rotate rows of v (N, 3) by unit quaternions q (N, 4), x y z w: v_X = R(q_XY) v_Y."""
-    qv, w = q[:, :3], q[:, 3:4]
-    t = 2.0 * np.cross(qv, v)
-    return v + w * t + np.cross(qv, t)
+def _columns(rows):
+    """Return the columns of rows (N, k): k 1-D arrays (views), one entry per sample."""
+    return tuple(np.asarray(rows, dtype=float).T)
 
 
-def _rotate_inverse(q, v):
-    return _rotate(q * np.array([-1.0, -1.0, -1.0, 1.0]), v)
+def _stack(columns, n):
+    """Rows (n, k) from k columns (1-D arrays of n entries, or scalars broadcast to n)."""
+    out = np.empty((n, len(columns)))
+    for j, c in enumerate(columns):
+        out[:, j] = c
+    return out
 
 
-def _qdot(q, w):
-    """Rows of dq/dt = 1/2 q * (w, 0) (the kinematics of quaternion.derivative)."""
-    qx, qy, qz, qw = q.T
-    wx, wy, wz = w.T
-    return 0.5 * np.stack([qw * wx + qy * wz - qz * wy, qw * wy + qz * wx - qx * wz,
-                           qw * wz + qx * wy - qy * wx, -(qx * wx + qy * wy + qz * wz)], axis=1)
+def qdot(q, w):
+    """Rows of ``dq_NB/dt`` (N, 4) from rows of q_NB (N, 4) and omega_BN_B (N, 3), 1/s."""
+    return _stack(quat.derivative(_columns(q), _columns(w)), len(q))
 
 
-class _Batch:
-    """The gyrostat equations of :class:`attitude_sim.dynamics.models.Gyrostat`, row-wise."""
+def rotate(q, v):
+    """Rows of ``R(q_XY) v_Y`` (N, 3) from rows of q (N, 4) and v (N, 3)."""
+    return _stack(quat.rotate(_columns(q), _columns(v)), len(q))
 
-    def __init__(self, ctx):
-        c, m = ctx.config, ctx.model
-        self.gyrostat = ctx.sim.kind == 'gyrostat'
-        self.gg = self.gyrostat and m.gravity_gradient
-        self.nw = ctx.sim.n_wheels if self.gyrostat else 0
-        layout = StateLayout(n_wheels=self.nw)
-        self.H_W, self.ANGLE = layout.h_W, layout.wheel_angle
-        self.J = np.array(c.inertia, dtype=float).reshape(3, 3)
-        if self.gyrostat:
-            self.Jr = np.array(m.J_rate)
-            self.Jr_inv = np.array(m.J_rate_inv)
-            self.G = np.array([w.axis for w in c.wheels]).reshape(self.nw, 3)
-            self.inv_js = np.array([1.0 / w.spin_inertia for w in c.wheels])
-            # friction f = b Omega + c tanh(Omega / Omega_s) (sensors.friction_torque)
-            self.f_c = np.array([w.coulomb_friction for w in m.wheels])
-            self.f_b = np.array([w.viscous_friction for w in m.wheels])
-            self.f_s = np.array([w.coulomb_speed for w in m.wheels])
-            self.has_friction = bool(np.any(self.f_c > 0.0) or np.any(self.f_b > 0.0))
-        p, q, _ = ctx.orbit.plane_axes()
-        self.p, self.q = np.array(p), np.array(q)
-        self.n, self.u0 = ctx.orbit.rate, ctx.orbit.arg_latitude
+
+class RowLaws:
+    """
+    The laws of :mod:`attitude_sim.dynamics.equations`, called on the recorded samples.
+
+    Not a copy: every method calls the one definition (:func:`equations.gyrostat`,
+    :func:`equations.gyrostat_momentum_B`, :func:`equations.gyrostat_kinetic_energy`,
+    :func:`equations.wheel_speed`, :func:`equations.nadir_B`,
+    :func:`attitude_sim.dynamics.torques.gravity_gradient`,
+    :func:`attitude_sim.dynamics.sensors.friction_torque`) with numpy columns, one 1-D array
+    per state component and one entry per sample; that arithmetic is elementwise, so each row
+    is what the float path (``Gyrostat.rhs``) gives for that sample. States and results are
+    rows ``(N, n_state)`` in the order of :class:`StateLayout`. ``parameters``: the model's
+    :class:`equations.GyrostatParameters`, or None for a model whose internal state is not
+    recorded (fuel slug, dual spinner: the kinematics only, no gravity gradient).
+    """
+
+    def __init__(self, parameters=None):
+        p = self.p = parameters
+        self.nw = p.n_wheels if p is not None else 0
+        self.gg = p is not None and p.gravity_gradient
+        self.has_friction = p is not None and p.has_friction
+        self.layout = StateLayout(n_wheels=self.nw)
+        self.H_W = self.layout.h_W
+        if p is not None:
+            # parameters as arrays, for the tolerances' scales and bounds (not the laws)
+            self.Jr = np.array(p.J_rate)
+            self.Jr_inv = np.array(p.J_rate_inv)
+            self.G = np.array(p.axes, dtype=float).reshape(self.nw, 3)
+            self.inv_js = np.array(p.inv_js, dtype=float)
 
     def gravity_gradient(self, t, q):
-        """Rows of M_gg = 3 n^2 a3 x J a3 (6.146), body axes, N m (zeros when off)."""
+        """Rows of M_gg (6.146), body axes, N m, at times t (N,) and rows q (zeros when off)."""
         if not self.gg:
             return np.zeros((len(q), 3))
-        ang = self.u0 + self.n * t
-        a3_N = -(np.cos(ang)[:, None] * self.p + np.sin(ang)[:, None] * self.q)
-        a = _rotate_inverse(q, a3_N)
-        return 3.0 * self.n * self.n * np.cross(a, a @ self.J.T)
+        p = self.p
+        a3_B = equations.nadir_B(p.orbit, t, _columns(q))
+        return _stack(torques.gravity_gradient(p.orbit.rate, a3_B, p.J_B), len(q))
+
+    def wheel_speeds(self, h, w):
+        """Rows of the wheel speeds relative to the body (N, nw), rad/s, from rows h and w."""
+        wc, hc = _columns(w), _columns(h)
+        return _stack([equations.wheel_speed(self.p, i, hc[i], wc) for i in range(self.nw)],
+                      len(w))
 
     def speeds(self, y):
-        """Rows of the wheel speeds relative to the body, Omega = h / Js - g.w, rad/s."""
-        return y[:, self.H_W] * self.inv_js - y[:, W] @ self.G.T
+        """Rows of the wheel speeds Omega = h / Js - g.w of states y, rad/s."""
+        return self.wheel_speeds(y[:, self.H_W], y[:, W])
 
     def friction(self, y):
         """Rows of the wheel friction torques f (N m; dh/dt = u - f), zeros without friction."""
-        om = self.speeds(y)
-        if not self.gyrostat or not self.has_friction:
-            return np.zeros_like(om)
-        safe = np.where(self.f_s > 0.0, self.f_s, 1.0)
-        sign = np.where(self.f_s > 0.0, np.tanh(om / safe), np.sign(om))
-        return self.f_b * om + self.f_c * sign
+        if not self.has_friction:
+            return np.zeros((len(y), self.nw))
+        om = _columns(self.speeds(y))
+        return _stack([sensors.friction_torque(om[i], *self.p.friction[i])
+                       for i in range(self.nw)], len(y))
 
     def kinetic_energy(self, y):
-        """Rows of T = 1/2 w.J'w + sum h^2 / 2Js, J."""
-        w, h = y[:, W], y[:, self.H_W]
-        return 0.5 * np.einsum('ni,ij,nj->n', w, self.Jr, w) + 0.5 * np.sum(h * h * self.inv_js,
-                                                                            axis=1)
+        """T = 1/2 w.J'w + sum h^2 / 2Js of states y (N,), J."""
+        c = _columns(y)
+        return equations.gyrostat_kinetic_energy(self.p, c[W], c[self.H_W])
 
     def momentum_N(self, y):
-        """Rows of H_N = R(q) (J'w + sum h g), N m s."""
-        return _rotate(y[:, Q], y[:, W] @ self.Jr.T + y[:, self.H_W] @ self.G)
+        """Rows of H_N = R(q_NB) (J'w + sum h g) of states y, N m s."""
+        c = _columns(y)
+        H_B = equations.gyrostat_momentum_B(self.p, c[W], c[self.H_W])
+        return _stack(quat.rotate(c[Q], H_B), len(y))
+
+    def derivative_columns(self, t, c, u, tau):
+        """Columns of the state derivative (:func:`equations.gyrostat`) of state columns c."""
+        dq, dw, dh, dphi = equations.gyrostat(self.p, t, c[Q], c[W], list(c[self.H_W]),
+                                              list(u), tuple(tau))
+        return [*dq, *dw, *dh, *dphi]
 
     def rhs(self, t, y, u, tau):
-        """Rows of the state derivative with wheel torques u (N, nw) and body torques tau."""
-        q, w, h = y[:, Q], y[:, W], y[:, self.H_W]
-        if self.nw and self.has_friction:
-            u = u - self.friction(y)      # the net torque acts on wheel and body
-        H = w @ self.Jr.T + h @ self.G
-        M = tau + self.gravity_gradient(t, q) - u @ self.G
-        out = np.empty_like(y)
-        out[:, Q] = _qdot(q, w)
-        out[:, W] = (M - np.cross(w, H)) @ self.Jr_inv.T
-        out[:, self.H_W] = u
-        out[:, self.ANGLE] = h * self.inv_js - w @ self.G.T
-        return out
+        """Rows of the state derivative with wheel torques u (N, nw), body torques tau (N, 3)."""
+        cols = self.derivative_columns(t, _columns(y), _columns(u), _columns(tau))
+        return _stack(cols, len(y))
 
-    def rk4_step(self, t, y, dt, u, tau):
-        """Rows of one classical RK4 step, quaternions renormalised (as the engine does)."""
-        h2 = 0.5 * dt
-        k1 = self.rhs(t, y, u, tau)
-        k2 = self.rhs(t + h2, y + h2 * k1, u, tau)
-        k3 = self.rhs(t + h2, y + h2 * k2, u, tau)
-        k4 = self.rhs(t + dt, y + dt * k3, u, tau)
-        out = y + (dt / 6.0) * (k1 + 2.0 * (k2 + k3) + k4)
-        out[:, :4] /= np.linalg.norm(out[:, :4], axis=1)[:, None]
+    def held(self, u, tau):
+        """Return the model with inputs u, tau (rows) held, on component-major states."""
+        return _Held(self, _columns(u), _columns(tau))
+
+
+class _Held:
+    """``rhs(t, Y)`` on component-major states ``(n_state, N)``, for :func:`batch.rk4_step`."""
+
+    def __init__(self, laws, u, tau):
+        self.laws, self.u, self.tau = laws, u, tau
+        self.layout = laws.layout
+
+    def rhs(self, t, y):
+        """Return the derivative of the states y, component-major (n_state, N)."""
+        cols = self.laws.derivative_columns(t, tuple(y), self.u, self.tau)
+        out = np.empty_like(y)
+        for j, c in enumerate(cols):
+            out[j] = c
         return out
 
 
@@ -447,17 +473,19 @@ def integrator_error(ctx, inputs):
         return None
     if c.method == 'dop853':
         return 'dop853'
-    b = ctx.batch
+    b = ctx.laws
     k, dt = inputs.k, inputs.step_dt
-    ya = ctx.states[:-1].copy()
+    # component-major (n_state, N): batch.rk4_step, the RK4 of integrators.rk4_step on columns
+    ya = ctx.states[:-1].T.copy()
     yb = ya.copy()
     t0 = ctx.s.t[:-1]
     for m in range(k):
-        u, tau = _interval_inputs(ctx, inputs, m)
+        held = b.held(*_interval_inputs(ctx, inputs, m))
         tm = t0 + m * dt
-        ya = b.rk4_step(tm, ya, dt, u, tau)
-        yb = b.rk4_step(tm, yb, 0.5 * dt, u, tau)
-        yb = b.rk4_step(tm + 0.5 * dt, yb, 0.5 * dt, u, tau)
+        ya = batch.rk4_step(held, tm, ya, dt)
+        yb = batch.rk4_step(held, tm, yb, 0.5 * dt)
+        yb = batch.rk4_step(held, tm + 0.5 * dt, yb, 0.5 * dt)
+    ya, yb = ya.T, yb.T
     d_h = 16.0 / 15.0 * (b.momentum_N(ya) - b.momentum_N(yb))
     d_t = 16.0 / 15.0 * (b.kinetic_energy(ya) - b.kinetic_energy(yb))
     rel = float(np.max(np.linalg.norm(ctx.s.omega, axis=1))) * dt
@@ -471,26 +499,26 @@ def momentum_state_N(ctx):
     """H_N (N m s) at each sample: from the recorded state for a gyrostat, else as published."""
     if ctx.sim.kind != 'gyrostat':
         return np.array(ctx.s.H_N), False
-    return ctx.batch.momentum_N(ctx.states), True
+    return ctx.laws.momentum_N(ctx.states), True
 
 
 def momentum_balance(ctx, inputs):
     """Angular momentum balance and (gyrostat) published H_N = H from the recorded state."""
     from attitude_sim.check.checker import at_most, Check
     s = ctx.s
-    b = ctx.batch
+    b = ctx.laws
     H, from_state = momentum_state_N(ctx)
     tau0 = np.array(ctx.config.body_torque, dtype=float)
 
     def value(t, y, rows):
-        return _rotate(y[:, Q], b.gravity_gradient(t, y[:, Q]) + tau0)
+        return rotate(y[:, Q], b.gravity_gradient(t, y[:, Q]) + tau0)
 
     def partial(t, y, rows, cmd=None):
-        return _rotate(y[:, Q], inputs.cmd_body[rows] if cmd is None else cmd)
+        return rotate(y[:, Q], inputs.cmd_body[rows] if cmd is None else cmd)
 
     def ydot(t, y, rows):
         d = np.zeros_like(y)
-        d[:, :4] = _qdot(y[:, Q], y[:, W])
+        d[:, Q] = qdot(y[:, Q], y[:, W])
         return d
     cum, quad, mag = _balance(ctx, inputs, value, ydot, partial)
     resid = H - H[0] - cum
@@ -525,7 +553,7 @@ def work_energy(ctx, inputs):
         return [holds('work-energy', 'T = int P dt', 'gyrostat only',
                       f'not checked ({ctx.sim.kind}: its internal state is not recorded)',
                       True, 'law')]
-    b = ctx.batch
+    b = ctx.laws
     nw = inputs.nw
     T = b.kinetic_energy(ctx.states)
     uneven = {int(i) for i in np.nonzero(~inputs.uniform)[0]}
@@ -569,7 +597,7 @@ def work_energy(ctx, inputs):
         for m, um in enumerate(inputs.u_acting[i]):
             w_mid = w_a + (w_b - w_a) * (m + 0.5) / inputs.k
             h_mid = h + 0.5 * (um * sdt - fric[i])
-            inc += float(np.dot(um, h_mid * b.inv_js - b.G @ w_mid)) * sdt
+            inc += float(np.dot(um, b.wheel_speeds(h_mid[None], w_mid[None])[0])) * sdt
             err += float(np.sum(np.abs(um) * (np.abs(b.G @ (w_b - w_a))
                                               + inputs.dt[i] * df[i] * b.inv_js / 4.0))) * sdt
             h = h + um * sdt - fric[i]
@@ -611,7 +639,7 @@ def _noise_power_bound(ctx, inputs):
     """
     if not inputs.nw or inputs.k == 1 or not np.any(inputs.sigma > 0.0):
         return 0.0
-    b = ctx.batch
+    b = ctx.laws
     z = _z_step(inputs)
     js_eff = np.array([1.0 / (b.inv_js[j] + float(b.G[j] @ b.Jr_inv @ b.G[j]))
                        for j in range(inputs.nw)])
@@ -804,7 +832,7 @@ def law_checks(ctx):
         ctx.inputs = inputs
         ctx.law_figures = {}
         ctx.states = _states(ctx)
-        ctx.batch = _Batch(ctx)
+        ctx.laws = RowLaws(ctx.model.parameters if ctx.sim.kind == 'gyrostat' else None)
         return momentum_balance(ctx, inputs) + work_energy(ctx, inputs) + applied_torque(
             ctx, inputs)
     finally:

@@ -12,7 +12,8 @@ Every function here is plain arithmetic (``+ - * /`` and :func:`cos`, :func:`sin
   fused RK4 step (the engine's hot path), model constants as literals, and the numpy
   right-hand sides of the vectorised batch (:mod:`batch`), per-spacecraft inertias as
   variables;
-- numpy arrays, one entry per spacecraft, work as well (elementwise, the same operations).
+- numpy arrays, elementwise, the same operations in the same order: one entry per spacecraft,
+  or one entry per recorded sample in the checker's law checks (:mod:`attitude_sim.check.laws`).
 
 The laws used from elsewhere are called, not copied: quaternion kinematics
 :func:`attitude_sim.kinematics.quaternion.derivative`, the nadir vector in body axes
@@ -155,6 +156,19 @@ def gyrostat_momentum_B(p, w, h):
         hy = hy + h[i] * g[1]
         hz = hz + h[i] * g[2]
     return hx, hy, hz
+
+
+def rotational_energy(J, w):
+    """Return ``1/2 w . J w`` (J) for a 3x3 inertia J given as rows, kg m^2; w in rad/s."""
+    return 0.5 * sum(w[i] * J[i][k] * w[k] for i in range(3) for k in range(3))
+
+
+def gyrostat_kinetic_energy(p, w, h):
+    """Return ``T = 1/2 w.J'w + sum h_i^2 / (2 Js_i)`` (J): body and wheels, Wie (6.169)."""
+    t = rotational_energy(p.J_rate, w)
+    for i in range(p.n_wheels):
+        t = t + 0.5 * h[i] ** 2 * p.inv_js[i]
+    return t
 
 
 def gyrostat(p, t, q, w, h, u, tau_B):

@@ -9,6 +9,7 @@ Every model provides ``angular_momentum_B(y)`` and ``kinetic_energy(y)``; the st
 
 import math
 
+from attitude_sim.dynamics import equations
 from attitude_sim.dynamics.state import OMEGA_BN_B, Q_NB
 from attitude_sim.kinematics import quaternion as quat
 
@@ -43,9 +44,7 @@ def jacobi_energy_scale(model, orbit, t, y):
     ``T_body = 1/2 w.J'w`` leaves out the idle wheels' spin energy sum h^2/2Js, which is
     constant by itself and would otherwise dilute the drift by orders of magnitude.
     """
-    w = y[OMEGA_BN_B]
-    jr = model.J_rate
-    t_body = 0.5 * sum(w[i] * jr[i][k] * w[k] for i in range(3) for k in range(3))
+    t_body = equations.rotational_energy(model.J_rate, y[OMEGA_BN_B])
     _, a2_N, _ = orbit.lvlh_axes(t)
     h_N = angular_momentum_N(model, y)
     return (t_body + abs(model.potential_energy(t, y))

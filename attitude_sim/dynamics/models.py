@@ -134,13 +134,9 @@ class Gyrostat:
         return equations.gyrostat_momentum_B(self.parameters, y[OMEGA_BN_B], y[self.layout.h_W])
 
     def kinetic_energy(self, y):
-        """``T = 1/2 w.J'w + sum h_i^2 / (2 Js_i)``, J."""
-        w = y[OMEGA_BN_B]
-        t = 0.5 * sum(w[i] * self.J_rate[i][k] * w[k] for i in range(3) for k in range(3))
-        inv_js = self.parameters.inv_js
-        for i, h in enumerate(y[self.layout.h_W]):
-            t += 0.5 * h ** 2 * inv_js[i]
-        return t
+        """``T = 1/2 w.J'w + sum h_i^2 / (2 Js_i)``, J: the law of :mod:`equations`."""
+        return equations.gyrostat_kinetic_energy(self.parameters, y[OMEGA_BN_B],
+                                                 y[self.layout.h_W])
 
     def wheel_speeds(self, y):
         """Wheel speeds relative to the body ``Omega_i = h_i / Js_i - g_i . w``, rad/s."""
