@@ -29,11 +29,6 @@ from attitude_sim.check import checker
 DEFAULT_SCENARIO = 'leo_slew'
 
 
-def scenario_file(name):
-    """Path of a scenario file: the source tree's config/ or the installed share/."""
-    return testing.scenario_path(name)
-
-
 def scenario_config(path):
     """Return the validated configuration of a params file (defaults for what it omits)."""
     values = cfg.defaults()
@@ -116,7 +111,7 @@ def main(argv=None):
     ap.add_argument('--stop-after', type=float, metavar='S',
                     help="simulated seconds (default: the scenario's stop_after)")
     args = ap.parse_args(argv)
-    params = scenario_file(args.scenario)
+    params = testing.scenario_path(args.scenario)
     name = pathlib.Path(params).stem
     out = pathlib.Path(args.out).resolve()
     bag = out / name

@@ -63,17 +63,17 @@ def params_yaml(flat):
 
 
 def _scenario_path(name, base_dir):
-    from attitude_sim.demo import scenario_file
+    from attitude_sim.testing import scenario_path
     p = pathlib.Path(name)
     if p.suffix in ('.yaml', '.yml'):
         p = p if p.is_absolute() else pathlib.Path(base_dir) / p
         if not p.exists():
             raise CampaignError('scenario', f'no params file {p}')
         return p
-    p = scenario_file(name)
-    if not p.exists():
-        raise CampaignError('scenario', f"no scenario '{name}' (looked for {p})")
-    return p
+    try:
+        return scenario_path(name)
+    except FileNotFoundError as e:
+        raise CampaignError('scenario', str(e)) from None
 
 
 def _number_list(key, v, n):
