@@ -182,6 +182,8 @@ def test_rotation_dispersion_rms_angle_and_axes():
     ({'fsw': {'python': 'nomodule'}}, 'fsw.python'),
     ({'seed': -1}, 'seed'),
     ({'stop': {'after': 0.0}}, 'stop.after'),
+    ({'scenario': 'no_such_scenario'}, 'scenario'),
+    ({'scenario': 'no_such_file.yaml'}, 'scenario'),
 ])
 def test_invalid_campaign_names_the_key(changes, key):
     """Each broken rule is a CampaignError naming the key."""
