@@ -58,6 +58,9 @@ AFAP_SPIN_PERIOD = 0.02
 """Wall seconds between event processing while running as fast as possible."""
 RT_SPIN_PERIOD = 0.005
 """Wall seconds between event processing in fast real time (deadlines under 2 ms apart)."""
+RT_SPIN_MARGIN = 0.0005
+"""Wall seconds that must be left before the next deadline for a spin_once in fast real
+time (a spin_once takes ~0.3 ms)."""
 GC_YOUNG = 700
 """Allocations (net) after which the run loop collects the young generation, between periods."""
 LOCKSTEP_HEARTBEAT = 1.0
@@ -500,17 +503,27 @@ class AttitudeSimNode(Node):
         while running and not self.finished:
             try:
                 wait = self.update()
+                deadline = time.monotonic() + wait
+                # what waits for no deadline is done right after a period, when the next
+                # deadline is furthest: the collection, the progress line (~0.6 ms in rcutils)
                 if get_count()[0] >= GC_YOUNG:
-                    self._collect()  # just after a period: the furthest from a deadline
+                    self._collect()
                 now = time.monotonic()
-                if wait > 0.002:
+                if now - last_log >= 1.0:
+                    last_log = now
+                    self._log_progress()
+                    now = time.monotonic()
+                left = deadline - now
+                if wait > 0.002 and left > 0.002:
                     # far from the next deadline: wait for events, waking 1 ms early
-                    last_spin = self._spin(executor, min(wait - 0.001, 0.1))
+                    last_spin = self._spin(executor, min(left - 0.001, 0.1))
                     running = ok()
-                elif wait > 0.0 and now - last_spin < RT_SPIN_PERIOD:
-                    # close to a deadline (fast real time): sleep to it; an rclpy spin_once
-                    # (~0.3 ms) would overshoot, so events wait at most RT_SPIN_PERIOD
-                    time.sleep(max(0.0, wait - (time.monotonic() - now)))
+                elif wait > 0.0 and (now - last_spin < RT_SPIN_PERIOD or (
+                        left < RT_SPIN_MARGIN and now - last_spin < 4.0 * RT_SPIN_PERIOD)):
+                    # close to a deadline (fast real time): sleep to it; a spin_once (~0.3 ms)
+                    # is done every RT_SPIN_PERIOD, when RT_SPIN_MARGIN is left before the
+                    # next deadline (else at the latest after 4 RT_SPIN_PERIOD)
+                    time.sleep(max(0.0, deadline - time.monotonic()))
                 elif wait > 0.0 or now - last_spin >= AFAP_SPIN_PERIOD:
                     # as fast as possible, events are processed every AFAP_SPIN_PERIOD of wall
                     # time: a spin_once costs more than a publish period of simulation
@@ -520,9 +533,6 @@ class AttitudeSimNode(Node):
                 if rclpy.ok():
                     raise
                 break  # a signal shut the context down in mid-publish: a clean stop
-            if now - last_log >= 1.0:
-                last_log = now
-                self._log_progress()
 
     @staticmethod
     def _collect():
