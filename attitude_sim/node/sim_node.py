@@ -790,10 +790,13 @@ def main(args=None):
         executor.remove_node(node)
         node.destroy_node()
         rclpy.try_shutdown()
+    code = 0
     if failed is not None:
         print(f'attitude_sim: recording failed: {failed}', file=sys.stderr)
-        return 1
-    return 0
+        code = 1
+    if args is None:
+        cli.exit_now(code)  # run as the program: everything is closed, skip the teardown
+    return code
 
 
 if __name__ == '__main__':
