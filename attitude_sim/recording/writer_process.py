@@ -33,6 +33,7 @@ No pickle: the stream is data only, JSON or binary as above.
 """
 
 from array import array
+import collections
 import json
 import os
 import select
@@ -199,6 +200,10 @@ def main():
     return 0
 
 
+MAX_BEHIND = 64 << 20
+"""Bytes the node may hold for the writing process before it waits for it (64 MiB)."""
+
+
 class AsyncRecorder:
     """Parent side: channel registration, batching, and the child's life cycle."""
 
@@ -216,6 +221,12 @@ class AsyncRecorder:
         self._fd = self._proc.stdin.fileno()
         self.error = None  # set (a sentence) when the writing process can no longer be fed
         _enlarge_pipe(self._fd)
+        # frames the pipe did not take yet: the node does not wait while the child starts
+        # (its interpreter and imports, ~0.15 s) or falls behind briefly, only beyond
+        # MAX_BEHIND bytes (then it waits for room: back-pressure)
+        os.set_blocking(self._fd, False)
+        self._unsent = collections.deque()
+        self._unsent_bytes = 0
         self._write_frame(_control('setup', {'path': path, 'custom_data': custom_data or {},
                                              'metadata': metadata or {}}))
         self._batch = []
@@ -302,24 +313,45 @@ class AsyncRecorder:
     def _write_frame(self, payload):
         if self.error is not None:
             return  # the writer is gone: what is queued now is dropped, never fatal
-        view = memoryview(_FRAME.pack(len(payload)) + payload)
+        self._unsent.append(memoryview(_FRAME.pack(len(payload)) + payload))
+        self._unsent_bytes += len(payload) + _FRAME.size
+        self._drain(wait=self._unsent_bytes > MAX_BEHIND)
+
+    def _drain(self, wait):
+        """Write what the pipe takes now; ``wait``: until all is written (or the child died)."""
+        unsent = self._unsent
         try:
-            while view:
-                n = os.write(self._fd, view)
-                view = view[n:]
+            while unsent:
+                view = unsent[0]
+                try:
+                    n = os.write(self._fd, view)
+                except BlockingIOError:
+                    if not wait:
+                        return
+                    select.select([], [self._fd], [], 1.0)
+                    continue
+                self._unsent_bytes -= n
+                if n == len(view):
+                    unsent.popleft()
+                else:
+                    unsent[0] = view[n:]
         except OSError as e:
+            unsent.clear()
+            self._unsent_bytes = 0
             rc = self._proc.poll()
             why = f'exited with code {rc}' if rc is not None else 'stopped reading'
             self.error = (f'the writing process {why} ({e.strerror}); the bag holds what it '
                           'wrote before, later messages are not recorded')
 
     def send(self):
-        """Hand the queued messages to the writing process (one pipe write)."""
+        """Hand the queued messages to the writing process (one frame; what the pipe takes)."""
         self._close_run()
         if self._batch:
             self._write_frame(b''.join(self._batch))
             self._batch = []
             self._size = 0
+        elif self._unsent and self.error is None:
+            self._drain(wait=False)
         self._last_send = time.monotonic()
 
     def maybe_send(self, period=0.25):
@@ -333,6 +365,8 @@ class AsyncRecorder:
             return
         self.closed = True
         self.send()
+        if self.error is None:
+            self._drain(wait=True)
         try:
             self._proc.stdin.close()
         except OSError:
