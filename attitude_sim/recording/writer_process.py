@@ -12,7 +12,9 @@ topics form a group with fixed payload lengths, consecutive samples a run, sent 
 and its payloads; the child makes the Message records of a run with numpy.
 The child flushes the open chunk and ``metadata.yaml`` once a wall second; when the pipe
 closes (clean stop, or the node killed) it finishes the file. If both processes are killed, at
-most the last second is lost.
+most the last second is lost. The node's pipe writes do not block: what the pipe cannot take
+yet (while the child starts, ~0.15 s) waits in the node, up to :data:`MAX_BEHIND` bytes, and
+would be lost with the node if it were killed then.
 
 The pipe protocol (one protocol, little endian throughout). The stream is a sequence of
 *frames*: a ``uint32`` byte count, then that many bytes holding whole *records* (one pipe write
