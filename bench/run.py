@@ -432,18 +432,32 @@ def main(argv=None):
     ap.add_argument('--out', default=str(ROOT / 'bench' / 'RESULTS.md'))
     ap.add_argument('--long', type=float, default=600.0,
                     help='seconds of the long 1 kHz SCHED_FIFO run beside cyclictest (0: none)')
+    ap.add_argument('--long-json', default='',
+                    help='take the long run from this file (written by --long-only) instead')
+    ap.add_argument('--long-only', default='',
+                    help='run only the long real-time run and write its result to this file')
     args = ap.parse_args(argv)
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     os.environ.setdefault('ROS_DOMAIN_ID', str(60 + os.getpid() % 30))
     tmp = tempfile.mkdtemp(prefix='attitude_sim_bench_')
     reps = 3
+    if args.long_only:
+        res = realtime_long(tmp, args.long)
+        res['measured'] = time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())
+        res['commit'] = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], cwd=ROOT,
+                                       capture_output=True, text=True).stdout.strip()
+        json.dump(res, open(args.long_only, 'w'), indent=1)
+        print(json.dumps(res))
+        return 0
     print('(a) core ...', flush=True)
     core_rows, dop = core(5)
     print('(b) Basilisk ...', flush=True)
     peer_res = peer(tmp, 2 if args.quick else reps)
     print('(c) real time ...', flush=True)
     rt = realtime(tmp, 12.0 if args.quick else 60.0)
-    if args.long > 0 and not args.quick:
+    if args.long_json:
+        rt['long'] = json.load(open(args.long_json))
+    elif args.long > 0 and not args.quick:
         print(f'(c) real time, {args.long:.0f} s beside cyclictest ...', flush=True)
         rt_long = realtime_long(tmp, args.long)
         if rt_long is not None:
@@ -513,7 +527,9 @@ def write_results(path, core_rows, dop, peer_res, rt, ls, rec, bt, quick):
     if long_run is not None:
         x = long_run
         c = x.get('cyclictest')
-        L += ['', f"1 kHz for {x['seconds']:.0f} s under SCHED_FIFO {FIFO_PRIORITY} "
+        when = (f" (run separately on {x['measured']} at commit {x['commit']}, "
+                '`bench/run.py --long-only`)') if 'measured' in x else ''
+        L += ['', f"1 kHz for {x['seconds']:.0f} s under SCHED_FIFO {FIFO_PRIORITY}{when} "
               f"(leo_gyrostat, dt 1 ms): {x['overruns']} overruns over the whole run; over its "
               f"last 200,000 periods period error p50 {x['p50']:.3f} ms, p99 {x['p99']:.3f} ms, "
               f"max {x['max']:.3f} ms; drift {x['drift_ms']:+.3f} ms "
