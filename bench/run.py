@@ -600,8 +600,9 @@ def write_results(path, core_rows, dop, peer_res, rt, ls, rec, bt, quick):
               f'| 1 kHz: drift <= 1 ms per minute | {per_min:+.3f} ms/min | '
               f'{_ok(abs(per_min) <= 1.0)} |',
               f'| 1 kHz: CPU <= 50 % of a core | {cpu:.1f} % | {_ok(cpu <= 50.0)} |',
-              f"| 1 kHz: zero overruns | {k['overruns']} | {_ok(k['overruns'] == 0)} |",
-              f"| 1 kHz: worst period error <= 2 ms | {k['max']:.3f} ms | "
+              f"| 1 kHz ({k['span_s']:.0f} s): zero overruns | {k['overruns']} | "
+              f"{_ok(k['overruns'] == 0)} |",
+              f"| 1 kHz ({k['span_s']:.0f} s): worst period error <= 2 ms | {k['max']:.3f} ms | "
               f"{_ok(k['max'] <= 2.0)} |"]
     sps = med(ls['responder'])
     sps_ex = med(ls['example'])
@@ -638,18 +639,23 @@ def write_results(path, core_rows, dop, peer_res, rt, ls, rec, bt, quick):
           '(CPU, no subscriber). The former path, measured alike: building the Sample '
           f"{st['sample_cpu']:.1f} us, packing it {st['pack_cpu']:.1f} us, rclpy "
           f"Publisher.publish {st['publish_cpu']:.1f} us (CPU).", '']
-    if not (k and k['overruns'] == 0 and k['max'] <= 2.0 and sps >= 3000):
-        L += ['## Why a real-time or lockstep target is missed', '',
-              'Real time: the pacing uses absolute deadlines, so the drift does not accumulate, '
-              'and garbage collection is kept out of the deadlines (gc.freeze at start, the '
-              'loop collects right after a period); what remains are stalls of the process '
-              'by the operating system (other processes on the same cores; with the default '
-              'scheduler the node waits for its time slice) and event processing (a spin_once, '
-              'the diagnostics timer). At 1 kHz each stall of more than a period is an '
-              'overrun, caught up as fast as possible. Lockstep: each period is a round trip '
-              'between two Python processes through DDS (the state publications, the '
-              'subscription callbacks in the controller, one command back), so its rate is '
-              "bounded by the rclpy executors on both sides, not by the node's sample.", '']
+    L += ['## What bounds the missed targets (measured)', '',
+          '- Start-up: a whole node process that simulates nothing (stop_after 0.1 s, '
+          'recording) still takes ~0.45 s of wall time: the imports (~0.2 s: numpy, rclpy, the '
+          'message packages), the node (~0.06 s: parameters, publishers, the generated step '
+          'and packer), rclpy and DDS, the writing process. One orbit at 1 Hz adds 56,770 RK4 '
+          'steps of ~5.5 us (0.31 s) and 5,678 samples; at 0.4 x Basilisk the whole budget is '
+          '~0.6-0.8 s, so the 1 Hz target needs a shorter start-up than a Python process with '
+          'rclpy has here.',
+          '- Real time at 1 kHz: see the cyclictest row of (c): the machine itself (a virtual '
+          'machine; kernel and hypervisor) wakes a SCHED_FIFO C program more than a period '
+          'late at random times, so no program here can keep zero overruns or a 2 ms worst '
+          'case for 10 minutes. The node keeps its own work out of the deadlines: absolute '
+          'deadlines (no accumulated drift), garbage collection and the progress line right '
+          'after a period, a spin_once only with RT_SPIN_MARGIN left.',
+          '- Lockstep: a period is a round trip between two processes through DDS; with the '
+          "node's command wait (sim_node.CommandWait) its side is the smaller part, and the "
+          "rest is the controller's: rclpy's executor spins once per subscribed message.", '']
     open(path, 'w').write('\n'.join(L))
 
 

@@ -535,6 +535,35 @@ def test_async_recorder_runs_and_message_indexes(tmp_path):
     assert checked == len(expected)
 
 
+def test_async_recorder_does_not_wait_for_a_stalled_writer_and_loses_nothing(tmp_path):
+    """
+    The node's writes do not block while the writing process is stopped (SIGSTOP: as when it
+    is still starting); what the pipe could not take waits in the node and is all written
+    once the child runs again (SIGCONT), in order.
+    """
+    out = tmp_path / 'bag'
+    rec = AsyncRecorder(str(out), batch_bytes=1 << 16)
+    a = rec.channel('/a', 'std_msgs/msg/String', None)
+    os.kill(rec._proc.pid, signal.SIGSTOP)
+    try:
+        expected = []
+        payload = bytes(range(256)) * 16           # 4 KiB: 1,024 of them, 4 MiB > the pipe
+        for k in range(1024):
+            rec.write(a, k, payload)
+            expected.append((1 + a, k))
+        rec.send()
+        # the pipe holds at most 1 MiB: the rest waits in the node, nothing blocked
+        assert rec._unsent_bytes > 2 << 20
+    finally:
+        os.kill(rec._proc.pid, signal.SIGCONT)
+    rec.close()
+    assert rec.error is None
+    with open(next(out.glob('*.mcap')), 'rb') as f:
+        got = [(m.channel_id, m.log_time) for m in StreamReader(f).records
+               if isinstance(m, Message) and m.data == payload]
+    assert got == expected
+
+
 def test_async_recorder_refuses_a_group_whose_lengths_change(tmp_path):
     """A payload of another length in a fixed-layout group is a bug: refused, not garbled."""
     rec = AsyncRecorder(str(tmp_path / 'bag'))
