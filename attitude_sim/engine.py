@@ -526,23 +526,39 @@ class Simulator:
 
     def sample(self):
         """Snapshot of the published quantities at the current time."""
-        y = self.y
-        lay = self.layout
-        q_NB = quat.canonical(y[lay.q_NB])
-        q_AB = quat.canonical(quat.multiply(quat.conjugate(self.orbit.q_NA(self.t)), q_NB))
-        if self.kind == 'gyrostat':
-            h = tuple(y[lay.h_W])
-            ang = tuple(y[lay.wheel_angle])
-            spd = tuple(self.model.wheel_speeds(y))
-        else:
-            h = ang = spd = ()
-        w = tuple(y[lay.omega_BN_B])
-        w_AN_B = quat.rotate_inverse(q_AB, self.orbit.omega_AN_A())
-        return Sample(t=self.t, q_NB=q_NB, q_AB=q_AB, rpy=euler.roll_pitch_yaw(q_AB),
-                      omega_BN_B=w, h=h, wheel_angle=ang, wheel_speed=spd,
-                      u_applied=self.u_applied, H_N=invariants.angular_momentum_N(self.model, y),
-                      saturated=self.saturated,
-                      omega_BA_B=(w[0] - w_AN_B[0], w[1] - w_AN_B[1], w[2] - w_AN_B[2]))
+        return Sample(t=self.t, u_applied=self.u_applied, saturated=self.saturated,
+                      **published(self.model, self.orbit, self.t, self.y))
+
+
+def published(model, orbit, t, y):
+    """
+    Return the published quantities of the state ``y`` at time t (s): the Sample's fields.
+
+    ``{'q_NB', 'q_AB', 'rpy', 'omega_BN_B', 'omega_BA_B', 'h', 'wheel_angle', 'wheel_speed',
+    'H_N'}``: ``q_NB`` canonical (w >= 0), ``q_AB = q_NA(t)^-1 q_NB`` canonical, the (1, 2, 3)
+    angles of B relative to LVLH (rad), the body rates relative to N and to A (rad/s, body
+    axes), the wheel momenta, angles and speeds relative to the body (gyrostat only, else
+    empty), and the total angular momentum in ECI (N m s), read through ``model.layout``.
+
+    The one definition of what is published: :meth:`Simulator.sample` evaluates it on floats,
+    and :mod:`attitude_sim.node.fastpath` runs it once on the code generator's symbols to
+    generate the node's state packer (the same operations in the same order).
+    """
+    layout = model.layout
+    q_NB = quat.canonical(y[layout.q_NB])
+    q_AB = quat.canonical(quat.multiply(quat.conjugate(orbit.q_NA(t)), q_NB))
+    if layout.kind == 'gyrostat':
+        h = tuple(y[layout.h_W])
+        ang = tuple(y[layout.wheel_angle])
+        spd = tuple(model.wheel_speeds(y))
+    else:
+        h = ang = spd = ()
+    w = tuple(y[layout.omega_BN_B])
+    w_AN_B = quat.rotate_inverse(q_AB, orbit.omega_AN_A())
+    return {'q_NB': q_NB, 'q_AB': q_AB, 'rpy': euler.roll_pitch_yaw(q_AB), 'omega_BN_B': w,
+            'omega_BA_B': (w[0] - w_AN_B[0], w[1] - w_AN_B[1], w[2] - w_AN_B[2]),
+            'h': h, 'wheel_angle': ang, 'wheel_speed': spd,
+            'H_N': invariants.angular_momentum_N(model, y)}
 
 
 def _matrix(flat):

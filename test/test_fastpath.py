@@ -2,11 +2,14 @@
 # SPDX-License-Identifier: Apache-2.0
 """The node's generated state packer gives the same bytes as Sample + StatePacker (no ROS)."""
 
+import itertools
+import math
 import pathlib
 
 from attitude_sim import config as cfg
 from attitude_sim.cdr.fastcdr import StatePacker
 from attitude_sim.engine import Simulator
+from attitude_sim.kinematics import scalar
 from attitude_sim.node.fastpath import make_state_packer
 import pytest
 import yaml
@@ -90,3 +93,70 @@ def test_fast_path_with_friction_noise_and_latency():
         if k % 10 == 0:
             s.set_wheel_command([0.001 * (k % 3), -0.002, 0.0005])
     _compare(sim, 300, clock=True, command=command)
+
+
+def _negative_zeros(values):
+    return sum(1 for v in values if v == 0.0 and math.copysign(1.0, v) < 0.0)
+
+
+def test_fast_path_keeps_the_sign_of_every_zero():
+    """
+    Exact zeros of either sign in the state (a body held in LVLH, idle wheels): same bytes.
+
+    The packer is generated from the laws with only rewrites exact for signed zeros (no
+    ``0 * x`` or ``x + 0.0`` dropped), so ``-0.0`` comes out wherever the Sample has it.
+    """
+    sim = Simulator(cfg.build_config(_params('leo_gyrostat.yaml')))
+    topics, pack_state = make_state_packer(sim, clock=True)
+    reference = StatePacker(sim.wheel_names)
+    lay = sim.layout
+    n = sim.n_wheels
+    seen = 0
+    for k, (sq, sw, sh) in enumerate(itertools.product((0.0, -0.0), repeat=3)):
+        sim.steps = 1000 * k
+        q_NA = sim.orbit.q_NA(sim.t)
+        y = [0.0] * lay.size
+        # attitude: LVLH-aligned, its negative, and a quaternion with zero components
+        y[lay.q_NB] = (q_NA, tuple(-c for c in q_NA), (sq, 0.6, sq, -0.8))[k % 3]
+        y[lay.omega_BN_B] = (sw, -sim.orbit.rate, sq)
+        y[lay.h_W] = [sh] * n
+        y[lay.wheel_angle] = [sw] * n
+        sim.y = y
+        s = sim.sample()
+        seen += _negative_zeros(list(s.q_NB) + list(s.q_AB) + list(s.omega_BA_B) + list(s.H_N)
+                                + list(s.wheel_speed) + list(s.rpy))
+        assert pack_state(sim.t, sim.y, sim.u_applied) == \
+            tuple(reference.pack(s, clock=True).values()), (sq, sw, sh, k)
+    assert seen > 0  # the states do produce negative zeros in the published quantities
+
+
+@pytest.mark.parametrize('q', [(0.0, 0.0, 0.0, 0.0), (math.nan, 0.0, 0.0, 1.0),
+                               (math.inf, 0.0, 0.0, 1.0)])
+def test_fast_path_raises_the_laws_error(q):
+    """A quaternion without direction: the packer raises normalize's own ValueError."""
+    sim = Simulator(cfg.build_config(_params('leo_gyrostat.yaml')))
+    _, pack_state = make_state_packer(sim, clock=False)
+    sim.y = list(q) + sim.y[4:]
+    with pytest.raises(ValueError) as want:
+        sim.sample()
+    with pytest.raises(ValueError) as got:
+        pack_state(sim.t, sim.y, sim.u_applied)
+    assert str(got.value) == str(want.value)
+    assert 'has no direction' in str(got.value)
+
+
+def test_packer_source_is_traced_from_the_laws(monkeypatch):
+    """
+    The packer follows the laws it is generated from: change one, and the packer changes.
+
+    A different Euler clamp in ``scalar.clamp`` (here: none) and a different q_NA law are
+    seen in the generated source; nothing in fastpath restates them.
+    """
+    sim = Simulator(cfg.build_config(_params('leo_gyrostat.yaml')))
+    before = make_state_packer(sim, clock=False)[1].source
+    assert 'asin(max(-1.0, min(1.0, ' in before
+    monkeypatch.setattr(scalar, 'clamp', lambda x, lo, hi: x)
+    assert 'asin(max(' not in make_state_packer(sim, clock=False)[1].source
+    monkeypatch.undo()
+    monkeypatch.setattr(type(sim.orbit), 'q_NA', lambda self, t: (0.0, 0.0, 0.0, 1.0))
+    assert 'sin(' not in make_state_packer(sim, clock=False)[1].source.replace('asin(', '')

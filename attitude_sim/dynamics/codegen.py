@@ -37,8 +37,10 @@ class Sym:
     """
     A symbolic float: an operation on other symbols, a named variable or a constant.
 
-    ``op`` is 'var', 'const', 'neg', 'call' or one of '+', '-', '*', '/'. Arithmetic with
-    Python floats and other symbols returns symbols; nothing is evaluated.
+    ``op`` is 'var', 'const', 'neg', 'call' (``value`` names the function), 'if' (a choice,
+    see :meth:`symbolic_select`) or one of '+', '-', '*', '/', '<', '>', '&'. Arithmetic and
+    comparisons with Python floats and other symbols return symbols; nothing is evaluated.
+    The ``symbolic_*`` hooks are what :mod:`attitude_sim.kinematics.scalar` calls.
     """
 
     __slots__ = ('op', 'args', 'value')
@@ -62,8 +64,48 @@ class Sym:
         """``name(self)``: cos, sin, tanh or sign (a function of the generated code)."""
         return _make('call', (self,), name)
 
+    @staticmethod
+    def symbolic_call(name, *args):
+        """``name(*args)``, a function of the generated code (sqrt, asin, atan2, max, ...)."""
+        return _make('call', tuple(_sym(a) for a in args), name)
+
+    @staticmethod
+    def symbolic_select(condition, a, b):
+        """Return ``a if condition else b`` (a shared a or b is computed before, in any case)."""
+        return _make('if', (condition, _sym(a), _sym(b)))
+
+    @staticmethod
+    def symbolic_require(condition, error, args):
+        """
+        Record a check of an exact trace: the code raises ``error(*args)`` unless condition.
+
+        ``args``: symbols, numbers, or tuples or lists of them. The checks are written in the order
+        recorded, each before anything computed after it (:func:`exact_trace`).
+        """
+        if _EXACT['checks'] is None:
+            raise TypeError('a checked law (scalar.require) outside codegen.exact_trace')
+        _EXACT['checks'].append((condition, error, args))
+
     def _is(self, c):
         return self.op == 'const' and self.value == c
+
+    def _is_zero(self, sign):
+        """Tell a constant zero that may be dropped: any zero, or in an exact trace one of sign."""
+        if not self._is(0.0):
+            return False
+        return not _EXACT['on'] or math.copysign(1.0, self.value) == sign
+
+    def __lt__(self, other):
+        return _make('<', (self, _sym(other)))
+
+    def __gt__(self, other):
+        return _make('>', (self, _sym(other)))
+
+    def __and__(self, other):
+        return _make('&', (self, _sym(other)))
+
+    def __rand__(self, other):
+        return _make('&', (_sym(other), self))
 
     def __neg__(self):
         if self.op == 'neg':
@@ -74,9 +116,9 @@ class Sym:
 
     def __add__(self, other):
         b = _sym(other)
-        if b._is(0.0):
+        if b._is_zero(-1.0):
             return self
-        if self._is(0.0):
+        if self._is_zero(-1.0):
             return b
         if self.op == 'const' and b.op == 'const':
             return Sym.const(self.value + b.value)
@@ -87,11 +129,14 @@ class Sym:
         return _make('+', (self, b))
 
     def __radd__(self, other):
+        if _EXACT['on'] and other.__class__ is int and other == 0:
+            # sum() starts from int 0, and sums floats compensated from Python 3.12 on
+            raise TypeError('sum() in a law traced exactly: write the additions out')
         return _sym(other) + self
 
     def __sub__(self, other):
         b = _sym(other)
-        if b._is(0.0):
+        if b._is_zero(1.0):
             return self
         if self.op == 'const' and b.op == 'const':
             return Sym.const(self.value - b.value)
@@ -105,7 +150,7 @@ class Sym:
     def __mul__(self, other):
         b = _sym(other)
         for x, y in ((self, b), (b, self)):
-            if x._is(0.0):
+            if x._is(0.0) and not _EXACT['on']:
                 return Sym.const(0.0)
             if x._is(1.0):
                 return y
@@ -143,6 +188,9 @@ so a subexpression shared between RK4 stages (e.g. the nadir vector at t + dt/2 
 and 3, or terms of the held inputs) is computed once. Used by one generator at a time (_LOCK)
 and emptied after it."""
 _LOCK = threading.Lock()
+_EXACT = {'on': False, 'checks': None}
+"""During :func:`exact_trace`: ``on`` (only the rewrites exact for every IEEE double, signed
+zeros included) and the list of recorded checks (:meth:`Sym.symbolic_require`)."""
 
 
 def _make(op, args=(), value=None):
@@ -207,6 +255,28 @@ class Emitter:
             else:
                 self.lines.append(f'{target} = {self._src(e, top=True)}')
 
+    def value(self, e):
+        """Source of ``e`` as an argument: a name or an inline expression (lines as needed)."""
+        return self._src(_sym(e), top=True)
+
+    def check(self, condition, error_name, args):
+        """
+        Append ``if not (condition): raise error_name(args)`` (a recorded check).
+
+        ``args`` as recorded: symbols, numbers, or tuples or lists of them (written as such).
+        """
+        def arg(a):
+            if isinstance(a, tuple):
+                return '(' + ''.join(arg(x) + ', ' for x in a).rstrip(' ') + ')'
+            if isinstance(a, list):
+                return '[' + ', '.join(arg(x) for x in a) + ']'
+            return self._src(_sym(a), top=True)
+        # rendered before the if: a subexpression named on the way is a line of its own
+        text = ', '.join(arg(a) for a in args)
+        cond = self._src(_sym(condition), top=True)
+        self.lines.append(f'if not ({cond}):')
+        self.lines.append(f'    raise {error_name}({text})')
+
     def assign(self, targets_exprs, into=False):
         """:meth:`count` and :meth:`emit` the pairs."""
         self.count([e for _, e in targets_exprs])
@@ -224,7 +294,10 @@ class Emitter:
         if op == 'neg':
             text = f'-{self._src(s.args[0])}'
         elif op == 'call':
-            text = f'{s.value}({self._src(s.args[0], top=True)})'
+            text = f'{s.value}({", ".join(self._src(a, top=True) for a in s.args)})'
+        elif op == 'if':
+            c, a, b = (self._src(x) for x in s.args)
+            text = f'{a} if {c} else {b}'
         else:
             text = f'{self._src(s.args[0])} {op} {self._src(s.args[1])}'
         if self._uses.get(k, 0) > 1:
@@ -233,6 +306,37 @@ class Emitter:
             self._names[k] = name
             return name
         return text if top else f'({text})'
+
+
+class exact_trace:  # noqa: N801 (a context manager used like a function)
+    """
+    ``with exact_trace() as checks:`` trace laws with only the rewrites exact on every double.
+
+    Holds the generators' lock and an empty symbol table, like the generators of this module,
+    and differs from them in two ways. Only rewrites that are exact for every IEEE double,
+    the sign of a zero included, are made: ``1 x = x``, ``-1 x = -x``, ``x + (-0.0) = x``,
+    ``x - 0.0 = x``, ``a + (-b) = a - b``, ``(-a) b = -(a b)``, constants folded; a product
+    with 0 and a sum with +0.0 stay (``-0.0 + 0.0`` is ``+0.0``). And the checks the laws
+    make (:func:`attitude_sim.kinematics.scalar.require`) are collected in ``checks``, in
+    order, as ``(condition, error, args)``; :meth:`Emitter.check` writes one. With them, code
+    generated from the traced laws gives their results bit for bit (and their errors), as
+    the node's state packer must (:mod:`attitude_sim.node.fastpath`). A ``sum()`` of
+    symbols is refused: Python 3.12 sums floats with compensation, symbols plainly.
+    """
+
+    def __enter__(self):
+        _LOCK.acquire()
+        _INTERN.clear()
+        _EXACT['on'] = True
+        _EXACT['checks'] = []
+        return _EXACT['checks']
+
+    def __exit__(self, *exc):
+        _EXACT['on'] = False
+        _EXACT['checks'] = None
+        _INTERN.clear()
+        _LOCK.release()
+        return False
 
 
 def _rhs_pairs(params, s, k, tname, tau=None, targets=None):

@@ -14,12 +14,15 @@ A sequence is named as the book writes it, left to right: ``(1, 2, 3)`` is
   ``(theta3, theta2, theta1)`` in the written order.
 
 Angles in rad. Matrices are tuples of rows. Quaternions go through
-:mod:`attitude_sim.kinematics.quaternion` only.
+:mod:`attitude_sim.kinematics.quaternion` only. :func:`euler_from_dcm` and
+:func:`roll_pitch_yaw` use :mod:`attitude_sim.kinematics.scalar` for their inverse
+trigonometric functions and the clamping, so that they also run on the code generator's
+symbols: the node's state packer computes ``attitude_rpy`` with these very functions.
 """
 
 import math
 
-from attitude_sim.kinematics import quaternion as quat
+from attitude_sim.kinematics import quaternion as quat, scalar
 
 
 def elementary(axis, angle):
@@ -59,22 +62,22 @@ def euler_from_dcm(sequence, dcm):
     sequence = tuple(sequence)
     if sequence == (1, 2, 3):
         # C13 = -s2, C23 = s1 c2, C33 = c1 c2, C12 = c2 s3, C11 = c2 c3 (6.10.1)
-        theta2 = math.asin(max(-1.0, min(1.0, -c[0][2])))
-        theta1 = math.atan2(c[1][2], c[2][2])
-        theta3 = math.atan2(c[0][1], c[0][0])
+        theta2 = scalar.asin(scalar.clamp(-c[0][2], -1.0, 1.0))
+        theta1 = scalar.atan2(c[1][2], c[2][2])
+        theta3 = scalar.atan2(c[0][1], c[0][0])
         return (theta1, theta2, theta3)
     if sequence == (3, 2, 1):
         # C = C3(a) C2(b) C1(g): C31 = s(b), C32 = -c(b) s(g)... written order (a, b, g)
-        b = math.asin(max(-1.0, min(1.0, c[2][0])))
-        g = math.atan2(-c[2][1], c[2][2])
-        a = math.atan2(-c[1][0], c[0][0])
+        b = scalar.asin(scalar.clamp(c[2][0], -1.0, 1.0))
+        g = scalar.atan2(-c[2][1], c[2][2])
+        a = scalar.atan2(-c[1][0], c[0][0])
         return (a, b, g)
     if sequence == (3, 1, 3):
         # C = C3(psi) C1(theta) C3(phi): C33 = c(theta), C31 = s(theta) s(phi),
         # C32 = -s(theta) c(phi), C13 = s(psi) s(theta), C23 = c(psi) s(theta)
-        theta = math.acos(max(-1.0, min(1.0, c[2][2])))
-        phi = math.atan2(c[2][0], -c[2][1])
-        psi = math.atan2(c[0][2], c[1][2])
+        theta = scalar.acos(scalar.clamp(c[2][2], -1.0, 1.0))
+        phi = scalar.atan2(c[2][0], -c[2][1])
+        psi = scalar.atan2(c[0][2], c[1][2])
         return (psi, theta, phi)
     raise ValueError(f'unsupported Euler sequence {sequence}; use (1,2,3), (3,1,3) or (3,2,1)')
 

@@ -11,9 +11,16 @@ Wie's direction-cosine matrix of frame B relative to frame A is ``C^{B/A} = R(q_
 Wie's (q1, q2, q3, q4) of Problem 6.11 are numerically ``(x, y, z, w)`` of ``q_AB``.
 
 All functions take and return plain Python floats (the hot path); matrices are tuples of rows.
+The ones the node's state packer is generated from (:func:`multiply`, :func:`conjugate`,
+:func:`normalize`, :func:`canonical`, :func:`rotate`, :func:`rotate_inverse`,
+:func:`to_rotation_matrix`, :func:`dcm_from_quaternion`) are written with the arithmetic
+operators and :mod:`attitude_sim.kinematics.scalar` only, so that they run on the symbols of
+:mod:`attitude_sim.dynamics.codegen` as well (see :mod:`attitude_sim.node.fastpath`).
 """
 
 import math
+
+from attitude_sim.kinematics import scalar
 
 IDENTITY = (0.0, 0.0, 0.0, 1.0)
 
@@ -35,23 +42,25 @@ def conjugate(q):
 
 def norm(q):
     """Euclidean norm of a quaternion."""
-    return math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+    return scalar.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+
+
+def _no_direction(q, n):
+    return ValueError(f'quaternion {tuple(q)} has no direction (norm {n})')
 
 
 def normalize(q):
     """Return ``q / |q|``; raise ValueError for a zero or non-finite quaternion."""
     n = norm(q)
-    if not (n > 0.0 and math.isfinite(n)):
-        raise ValueError(f'quaternion {tuple(q)} has no direction (norm {n})')
+    # 0 < n < inf: positive and finite (NaN fails both)
+    scalar.require((n > 0.0) & (n < math.inf), _no_direction, q, n)
     return (q[0] / n, q[1] / n, q[2] / n, q[3] / n)
 
 
 def canonical(q):
     """Normalise and choose the sign with ``w >= 0`` (the published form, SPEC section 1)."""
     q = normalize(q)
-    if q[3] < 0.0:
-        return (-q[0], -q[1], -q[2], -q[3])
-    return q
+    return scalar.negate_if(q[3] < 0.0, q)
 
 
 def rotate(q, v):

@@ -10,9 +10,10 @@ Position at argument of latitude u: ``r_N = R3(-raan) R1(-i) [r cos u, r sin u, 
 """
 
 from dataclasses import dataclass
+import functools
 import math
 
-from attitude_sim.kinematics import quaternion as quat
+from attitude_sim.kinematics import quaternion as quat, scalar
 
 R_EARTH = 6378137.0
 """Equatorial radius of the Earth, m (SPEC section 1)."""
@@ -89,21 +90,24 @@ class CircularOrbit:
         m = tuple((a1[i], a2[i], a3[i]) for i in range(3))
         return quat.from_rotation_matrix(m)
 
+    @functools.cached_property
+    def q_NA0(self):
+        """``q_NA`` at t = 0, from the LVLH triad (:meth:`q_NA_from_axes`); computed once."""
+        return self.q_NA_from_axes(0.0)
+
     def q_NA(self, t):
         """
         Orientation of LVLH in ECI, ``q_NA`` (v_N = R(q_NA) v_A); unit, sign continuous in t.
 
         A rotates at the constant ``omega_AN_A = (0, -n, 0)`` (6.138), so
         ``q_NA(t) = q_NA(0) * (0, sin(-n t / 2), 0, cos(-n t / 2))``: two trigonometric
-        calls instead of building the triad (tested against :meth:`q_NA_from_axes`).
+        calls instead of building the triad (tested against :meth:`q_NA_from_axes`). Written
+        with :mod:`attitude_sim.kinematics.scalar`, so that t may also be a symbol of the code
+        generator (the node's state packer is generated from this method).
         """
-        q0 = self.__dict__.get('_q_NA0')
-        if q0 is None:
-            q0 = self.q_NA_from_axes(0.0)
-            object.__setattr__(self, '_q_NA0', q0)
         h = -0.5 * self.rate * t
-        s, c = math.sin(h), math.cos(h)
-        x, y, z, w = q0
+        s, c = scalar.sin(h), scalar.cos(h)
+        x, y, z, w = self.q_NA0
         # q0 * (0, s, 0, c)
         return (x * c - z * s, w * s + y * c, z * c + x * s, w * c - y * s)
 
