@@ -22,6 +22,12 @@ for an infinite or NaN x or in the sign of a zero: on finite states the generate
 models), and every scenario's states equal those of the step generated before issue 14
 (``test/test_state_regression.py``). Like ``sympy.lambdify`` with common-subexpression
 elimination, for one fixed model.
+
+:class:`exact_trace` is the third use: only the rewrites exact for every double (signed zeros
+included), and the checks, sign choices and clamps of the kinematic laws recorded through
+:mod:`attitude_sim.kinematics.scalar`. The node's state packer
+(:mod:`attitude_sim.node.fastpath`) is generated that way from
+:func:`attitude_sim.engine.published` and gives the Sample's values bit for bit.
 """
 
 import functools

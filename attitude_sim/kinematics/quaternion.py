@@ -116,13 +116,12 @@ def dcm_from_quaternion(q_AB):
 
     Rows of the result are the components of b1, b2, b3 in frame A: ``v_B = C v_A``.
     """
-    r = to_rotation_matrix(q_AB)
-    return tuple(tuple(r[j][i] for j in range(3)) for i in range(3))
+    return tuple(zip(*to_rotation_matrix(q_AB)))  # the transpose
 
 
 def quaternion_from_dcm(dcm_BA):
     """Inverse of :func:`dcm_from_quaternion`: ``q_AB`` (w >= 0) from ``C^{B/A}``."""
-    return from_rotation_matrix(tuple(tuple(dcm_BA[j][i] for j in range(3)) for i in range(3)))
+    return from_rotation_matrix(tuple(zip(*dcm_BA)))  # R = C^T
 
 
 def from_axis_angle(axis, angle):
