@@ -13,8 +13,7 @@ from attitude_sim.kinematics import quaternion as quat
 from attitude_sim.kinematics import scalar
 import pytest
 
-FUNCTIONS = {'sqrt': math.sqrt, 'asin': math.asin, 'atan2': math.atan2, 'max': max, 'min': min,
-             'inf': math.inf}
+FUNCTIONS = dict(scalar.FUNCTIONS, inf=math.inf)
 
 
 def _generate(law, n_args):

@@ -14,6 +14,10 @@ themselves: a square root, an inverse sine, ``max(lo, min(hi, x))``, a sign choi
 
 import math
 
+FUNCTIONS = {'sqrt': math.sqrt, 'sin': math.sin, 'cos': math.cos, 'asin': math.asin,
+             'acos': math.acos, 'atan2': math.atan2, 'max': max, 'min': min}
+"""The functions recorded on symbols, by the names the generated code calls them."""
+
 
 def _hook(args, name):
     """Return the named hook of the first symbolic argument, or None when all are numbers."""
@@ -25,58 +29,51 @@ def _hook(args, name):
     return None
 
 
-def _call(name, fn, *args):
+def _call(name, *args):
     h = _hook(args, 'symbolic_call')
-    return fn(*args) if h is None else h(name, *args)
+    return FUNCTIONS[name](*args) if h is None else h(name, *args)
 
 
 def sqrt(x):
     """Square root."""
     if x.__class__ is float:
         return math.sqrt(x)
-    return _call('sqrt', math.sqrt, x)
+    return _call('sqrt', x)
 
 
 def sin(x):
     """Sine (rad)."""
     if x.__class__ is float:
         return math.sin(x)
-    return _call('sin', math.sin, x)
+    return _call('sin', x)
 
 
 def cos(x):
     """Cosine (rad)."""
     if x.__class__ is float:
         return math.cos(x)
-    return _call('cos', math.cos, x)
+    return _call('cos', x)
 
 
 def asin(x):
     """Inverse sine (rad, in [-pi/2, pi/2])."""
     if x.__class__ is float:
         return math.asin(x)
-    return _call('asin', math.asin, x)
+    return _call('asin', x)
 
 
 def acos(x):
     """Inverse cosine (rad, in [0, pi])."""
     if x.__class__ is float:
         return math.acos(x)
-    return _call('acos', math.acos, x)
+    return _call('acos', x)
 
 
 def atan2(y, x):
     """Four-quadrant inverse tangent of y / x (rad)."""
     if y.__class__ is float and x.__class__ is float:
         return math.atan2(y, x)
-    return _call('atan2', math.atan2, y, x)
-
-
-def isfinite(x):
-    """Tell whether x is neither infinite nor NaN."""
-    if x.__class__ is float:
-        return math.isfinite(x)
-    return _call('isfinite', math.isfinite, x)
+    return _call('atan2', y, x)
 
 
 def clamp(x, lo, hi):

@@ -37,12 +37,7 @@ from attitude_sim.cdr import fastcdr
 from attitude_sim.contract import stamp_of
 from attitude_sim.dynamics import codegen
 from attitude_sim.dynamics.codegen import Sym
-
-_FUNCTIONS = {'sqrt': math.sqrt, 'sin': math.sin, 'cos': math.cos, 'asin': math.asin,
-              'acos': math.acos, 'atan2': math.atan2, 'isfinite': math.isfinite,
-              'max': max, 'min': min, 'inf': math.inf}
-"""The functions :mod:`attitude_sim.kinematics.scalar` records, by the names it records (and
-the name an infinite constant is written as)."""
+from attitude_sim.kinematics import scalar
 
 
 def _topic_values(p, u, stamp):
@@ -82,7 +77,8 @@ def source(model, orbit, wheel_names, clock):
         em = codegen.Emitter('_')
         em.count([e for c in checks for e in (c[0], *_flat(c[2]))]
                  + [e for v in values.values() for e in v])
-        ns = dict(_FUNCTIONS, struct=struct, _stamp_of=stamp_of)
+        # the recorded functions by name, inf (normalize's bound) as the Emitter writes it
+        ns = dict(scalar.FUNCTIONS, inf=math.inf, struct=struct, _stamp_of=stamp_of)
         for k, (condition, error, args) in enumerate(checks):
             ns[f'_E{k}'] = error
             em.check(condition, f'_E{k}', args)
