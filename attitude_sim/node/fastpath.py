@@ -4,11 +4,11 @@
 The node's per-sample hot path: from the engine state straight to the CDR bytes of every topic.
 
 :meth:`attitude_sim.engine.Simulator.sample` builds a :class:`~attitude_sim.engine.Sample`
-from :func:`attitude_sim.engine.published` (about 9 us), and
-:class:`~attitude_sim.cdr.fastcdr.StatePacker` then copies it into bytes (3 us). For a
+from :func:`attitude_sim.engine.published` (about 12 us, ``bench/per_sample.py``), and
+:class:`~attitude_sim.cdr.fastcdr.StatePacker` then copies it into bytes (4.6 us). For a
 gyrostat, :func:`make_state_packer` generates one function, for the model and orbit at hand,
-that computes the published quantities and packs them directly, without the intermediate
-tuples and dataclass.
+that computes the published quantities and packs them directly (4.7 us in all), without the
+intermediate tuples and dataclass.
 
 No law is written here. :func:`~attitude_sim.engine.published` itself (canonical q_NB,
 the orbit's q_NA(t), q_AB, the (1, 2, 3) angles, omega^{B/A}, the wheel speeds and H_N, through
@@ -22,9 +22,12 @@ choice of ``canonical``, the clamping before ``asin``) are recorded through
 :mod:`attitude_sim.kinematics.scalar`, a failed check raising the law's own error. The
 recorded operations are written out with the model's and orbit's constants as literals, a
 subexpression used twice computed once, and the stamp is :func:`attitude_sim.contract.stamp_of`.
-The bytes are therefore identical to ``StatePacker.pack(sim.sample())``; ``test/test_fastpath.py``
-checks that bit for bit over driven, tumbling and noisy runs and signed zeros, and the recordings
-of the book scenarios before and after (``bench/compare_recordings.py``).
+The bytes are therefore identical to ``StatePacker.pack(sim.sample())``;
+``test/test_fastpath.py`` checks that bit for bit over driven, tumbling and noisy runs and
+states with signed zeros, and the recordings of the book scenarios were compared before and
+after (``bench/compare_recordings.py``). What is left here is the contract's mapping of the
+quantities onto the topics' fields (:func:`_topic_values`, the order ``StatePacker.pack``
+uses; a difference fails the byte comparison).
 
 Other models (fuel slug, dual spinner) keep the Sample path.
 """
