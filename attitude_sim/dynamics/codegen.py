@@ -23,13 +23,14 @@ models), and every scenario's states equal those of the step generated before is
 (``test/test_state_regression.py``). Like ``sympy.lambdify`` with common-subexpression
 elimination, for one fixed model.
 
-:class:`exact_trace` is the third use: only the rewrites exact for every double (signed zeros
+:func:`exact_trace` is the third use: only the rewrites exact for every double (signed zeros
 included), and the checks, sign choices and clamps of the kinematic laws recorded through
 :mod:`attitude_sim.kinematics.scalar`. The node's state packer
 (:mod:`attitude_sim.node.fastpath`) is generated that way from
 :func:`attitude_sim.engine.published` and gives the Sample's values bit for bit.
 """
 
+import contextlib
 import functools
 import math
 import re
@@ -314,13 +315,15 @@ class Emitter:
         return text if top else f'({text})'
 
 
-class exact_trace:  # noqa: N801 (a context manager used like a function)
+@contextlib.contextmanager
+def exact_trace():
     """
-    ``with exact_trace() as checks:`` trace laws with only the rewrites exact on every double.
+    Trace laws with only the rewrites exact on every double: ``with ... as checks:``.
 
     Holds the generators' lock and an empty symbol table, like the generators of this module,
     and differs from them in two ways. Only rewrites that are exact for every IEEE double,
-    the sign of a zero included, are made: ``1 x = x``, ``-1 x = -x``, ``x + (-0.0) = x``,
+    the sign of a zero and infinities included (NaN: the sign and payload may differ), are
+    made: ``1 x = x``, ``-1 x = -x``, ``x + (-0.0) = x``,
     ``x - 0.0 = x``, ``a + (-b) = a - b``, ``(-a) b = -(a b)``, constants folded; a product
     with 0 and a sum with +0.0 stay (``-0.0 + 0.0`` is ``+0.0``). And the checks the laws
     make (:func:`attitude_sim.kinematics.scalar.require`) are collected in ``checks``, in
@@ -329,20 +332,16 @@ class exact_trace:  # noqa: N801 (a context manager used like a function)
     the node's state packer must (:mod:`attitude_sim.node.fastpath`). A ``sum()`` of
     symbols is refused: Python 3.12 sums floats with compensation, symbols plainly.
     """
-
-    def __enter__(self):
-        _LOCK.acquire()
+    with _LOCK:
         _INTERN.clear()
         _EXACT['on'] = True
         _EXACT['checks'] = []
-        return _EXACT['checks']
-
-    def __exit__(self, *exc):
-        _EXACT['on'] = False
-        _EXACT['checks'] = None
-        _INTERN.clear()
-        _LOCK.release()
-        return False
+        try:
+            yield _EXACT['checks']
+        finally:
+            _EXACT['on'] = False
+            _EXACT['checks'] = None
+            _INTERN.clear()
 
 
 def _rhs_pairs(params, s, k, tname, tau=None, targets=None):

@@ -16,7 +16,7 @@ the orbit's q_NA(t), q_AB, the (1, 2, 3) angles, omega^{B/A}, the wheel speeds a
 :class:`~attitude_sim.orbit.circular.CircularOrbit` and
 :mod:`attitude_sim.dynamics.equations`) is run once on the symbols of
 :mod:`attitude_sim.dynamics.codegen` in an exact trace
-(:class:`~attitude_sim.dynamics.codegen.exact_trace`: only rewrites exact for every double,
+(:func:`~attitude_sim.dynamics.codegen.exact_trace`: only rewrites exact for every double,
 signed zeros included); the branches of the laws (the norm check of ``normalize``, the sign
 choice of ``canonical``, the clamping before ``asin``) are recorded through
 :mod:`attitude_sim.kinematics.scalar`, a failed check raising the law's own error. The
