@@ -537,9 +537,10 @@ def test_async_recorder_runs_and_message_indexes(tmp_path):
 
 def test_async_recorder_does_not_wait_for_a_stalled_writer_and_loses_nothing(tmp_path):
     """
-    The node's writes do not block while the writing process is stopped (SIGSTOP: as when it
-    is still starting); what the pipe could not take waits in the node and is all written
-    once the child runs again (SIGCONT), in order.
+    The node's writes do not block while the writing process is stopped.
+
+    SIGSTOP stands for a child still starting; what the pipe could not take waits in the node
+    and is all written once the child runs again (SIGCONT), in order.
     """
     out = tmp_path / 'bag'
     rec = AsyncRecorder(str(out), batch_bytes=1 << 16)

@@ -179,22 +179,47 @@ class StatePacker:
         self.wheel_state = lay['wheel_state']
         self.imu = lay['imu']
         self.clock = lay['/clock']
+        self._packers = {'attitude': self.attitude, 'attitude_inertial': self.attitude_inertial,
+                         'attitude_rpy': self.rpy, 'body_rate': self.body_rate,
+                         'body_rate_lvlh': self.body_rate,
+                         'wheel_momentum': self.wheel_momentum,
+                         'wheel_state': self.wheel_state,
+                         'angular_momentum': self.angular_momentum, 'imu': self.imu}
 
     def pack(self, s, clock=False):
         """Return ``{topic: bytes}`` for the Sample ``s`` (SPEC section 4 contents)."""
-        sec, nsec = stamp_of(s.t)
-        out = {
-            'attitude': self.attitude((sec, nsec) + tuple(s.q_AB)),
-            'attitude_inertial': self.attitude_inertial((sec, nsec) + tuple(s.q_NB)),
-            'attitude_rpy': self.rpy((sec, nsec) + tuple(s.rpy)),
-            'body_rate': self.body_rate((sec, nsec) + tuple(s.omega_BN_B)),
-            'body_rate_lvlh': self.body_rate((sec, nsec) + tuple(s.omega_BA_B)),
-            'wheel_momentum': self.wheel_momentum(tuple(s.h)),
-            'wheel_state': self.wheel_state((sec, nsec) + tuple(s.wheel_angle)
-                                            + tuple(s.wheel_speed) + tuple(s.u_applied)),
-            'angular_momentum': self.angular_momentum((sec, nsec) + tuple(s.H_N)),
-            'imu': self.imu((sec, nsec) + tuple(s.q_NB) + tuple(s.omega_BN_B)),
-        }
+        stamp = stamp_of(s.t)
+        values = topic_values(lambda name: getattr(s, name), tuple(s.u_applied), stamp)
+        out = {topic: self._packers[topic](v) for topic, v in values.items()}
         if clock:
-            out['/clock'] = self.clock((sec, nsec))
+            out['/clock'] = self.clock(stamp)
         return out
+
+
+def topic_values(published, u_applied, stamp):
+    """
+    Return ``{topic: values}``: every state topic's variable fields, from the quantities.
+
+    The values are in the order of each topic's layout (:func:`layouts`).
+    ``published(name)`` gives a quantity of :class:`attitude_sim.engine.Sample` by name
+    (``q_AB``, ``q_NB``, ``rpy``, ``omega_BN_B``, ``omega_BA_B``, ``h``, ``wheel_angle``,
+    ``wheel_speed``, ``H_N``), ``u_applied`` the applied wheel torques, ``stamp`` (sec,
+    nanosec). The one mapping of the quantities onto the topics: used by :class:`StatePacker`
+    and by the node's generated packer (:mod:`attitude_sim.node.fastpath`), on floats or on
+    symbols.
+    """
+    def g(name):
+        return tuple(published(name))
+    stamp = tuple(stamp)
+    u = tuple(u_applied)
+    return {
+        'attitude': stamp + g('q_AB'),
+        'attitude_inertial': stamp + g('q_NB'),
+        'attitude_rpy': stamp + g('rpy'),
+        'body_rate': stamp + g('omega_BN_B'),
+        'body_rate_lvlh': stamp + g('omega_BA_B'),
+        'wheel_momentum': g('h'),
+        'wheel_state': stamp + g('wheel_angle') + g('wheel_speed') + u,
+        'angular_momentum': stamp + g('H_N'),
+        'imu': stamp + g('q_NB') + g('omega_BN_B'),
+    }

@@ -25,9 +25,8 @@ subexpression used twice computed once, and the stamp is :func:`attitude_sim.con
 The bytes are therefore identical to ``StatePacker.pack(sim.sample())``;
 ``test/test_fastpath.py`` checks that bit for bit over driven, tumbling and noisy runs and
 states with signed zeros, and the recordings of the book scenarios were compared before and
-after (``bench/compare_recordings.py``). What is left here is the contract's mapping of the
-quantities onto the topics' fields (:func:`_topic_values`, the order ``StatePacker.pack``
-uses; a difference fails the byte comparison).
+after (``bench/compare_recordings.py``). The quantities go onto the topics' fields through
+:func:`attitude_sim.cdr.fastcdr.topic_values`, the one mapping, also ``StatePacker.pack``'s.
 
 Other models (fuel slug, dual spinner) keep the Sample path.
 """
@@ -41,21 +40,6 @@ from attitude_sim.contract import stamp_of
 from attitude_sim.dynamics import codegen
 from attitude_sim.dynamics.codegen import Sym
 from attitude_sim.kinematics import scalar
-
-
-def _topic_values(p, u, stamp):
-    """Return the values of each topic, as :class:`fastcdr.StatePacker` packs them."""
-    return {
-        'attitude': stamp + list(p['q_AB']),
-        'attitude_inertial': stamp + list(p['q_NB']),
-        'attitude_rpy': stamp + list(p['rpy']),
-        'body_rate': stamp + list(p['omega_BN_B']),
-        'body_rate_lvlh': stamp + list(p['omega_BA_B']),
-        'wheel_momentum': list(p['h']),
-        'wheel_state': stamp + list(p['wheel_angle']) + list(p['wheel_speed']) + u,
-        'angular_momentum': stamp + list(p['H_N']),
-        'imu': stamp + list(p['q_NB']) + list(p['omega_BN_B']),
-    }
 
 
 def _flat(args):
@@ -74,9 +58,10 @@ def source(model, orbit, wheel_names, clock):
     us = [f'u{i}' for i in range(n)]
     with codegen.exact_trace() as checks:
         p = engine.published(model, orbit, Sym.var('t'), [Sym.var(v) for v in ys])
-        values = _topic_values(p, [Sym.var(v) for v in us], [Sym.var('sec'), Sym.var('nsec')])
+        values = fastcdr.topic_values(p.__getitem__, [Sym.var(v) for v in us],
+                                      (Sym.var('sec'), Sym.var('nsec')))
         if clock:
-            values['/clock'] = [Sym.var('sec'), Sym.var('nsec')]
+            values['/clock'] = (Sym.var('sec'), Sym.var('nsec'))
         em = codegen.Emitter('_')
         em.count([e for c in checks for e in (c[0], *_flat(c[2]))]
                  + [e for v in values.values() for e in v])
