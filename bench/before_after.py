@@ -85,7 +85,7 @@ def main(old, repeats=3):
     for which in ('old', 'new', 'old', 'new'):
         os.environ['PYTHONPATH'] = envs[which].get('PYTHONPATH', '')
         os.chdir(cwds[which])
-        ls.setdefault(which, []).append(bench_run.lockstep(tmp, 3000)['steps_per_s'])
+        ls.setdefault(which, []).append(bench_run.lockstep(tmp, 10000)['steps_per_s'])
     os.environ.pop('PYTHONPATH', None)
     os.chdir(ROOT)
     out['lockstep'] = ls

@@ -349,7 +349,11 @@ def lockstep(tmp, periods, controller='example'):
     ctl.wait(timeout=30)
     obs.kill()
     obs.wait(timeout=30)
-    got = [json.loads(ln) for ln in open(data) if ln.strip()][1:-1]
+    got = [json.loads(ln) for ln in open(data) if ln.strip()]
+    got = got[1:-1] if len(got) >= 4 else got
+    if len(got) < 2 or got[-1][1] <= got[0][1]:
+        raise RuntimeError(f'lockstep ({controller}): {len(got)} /diagnostics messages; run '
+                           'more periods')
     (w0, s0), (w1, s1) = got[0], got[-1]
     return {'steps_per_s': (s1 - s0) / 0.1 / (w1 - w0), 'steps': int(round((s1 - s0) / 0.1)),
             'controller': controller}
