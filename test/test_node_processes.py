@@ -107,6 +107,27 @@ def test_stop_after_exits_zero_from_command_line():
     assert p.returncode == 0, p.stderr
 
 
+def test_recording_works_from_a_directory_that_shadows_the_package(tmp_path):
+    """
+    The writing process imports the package even where the working directory shadows it.
+
+    The console script runs where the working directory has folders ``attitude_sim`` and
+    ``config`` (the parent of a clone). The writer once started as ``python -m`` with the working directory first on its path, imported
+    the folder as a namespace package and died: a 0-byte bag and exit 1.
+    """
+    exe = pathlib.Path(sys.executable).parent / 'attitude_sim_node'
+    if not exe.exists():
+        pytest.skip('console script not installed in this environment')
+    (tmp_path / 'attitude_sim').mkdir()
+    (tmp_path / 'config').mkdir()
+    cmd = [str(exe), *node_cmd('rate_factor:=0.0', 'stop_after:=5.0',
+                               f'record.path:={tmp_path / "out"}')[3:]]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    bags = list((tmp_path / 'out').glob('*.mcap'))
+    assert len(bags) == 1 and bags[0].stat().st_size > 10000, p.stderr
+
+
 def test_client_drives_wheels_across_processes(ros):
     """A separate process sees the wheel momentum ramp at the commanded torque (lockstep)."""
     proc = start(node_cmd('lockstep:=true', 'rate_factor:=0.0'))

@@ -38,6 +38,7 @@ from array import array
 import collections
 import json
 import os
+import pathlib
 import select
 import struct
 import subprocess
@@ -179,6 +180,12 @@ def _child_env():
     env = dict(os.environ)
     env.setdefault('MALLOC_MMAP_THRESHOLD_', str(32 << 20))
     env.setdefault('MALLOC_TRIM_THRESHOLD_', str(128 << 20))
+    # the child imports the package the node runs (first on its path), and not what the
+    # working directory holds: the child starts with -P (no working directory on sys.path),
+    # else a folder named attitude_sim or config there shadows the package
+    root = str(pathlib.Path(__file__).resolve().parents[2])
+    env['PYTHONPATH'] = os.pathsep.join([root] + [p for p in env.get('PYTHONPATH', '').split(
+        os.pathsep) if p and p != root])
     return env
 
 
@@ -218,7 +225,7 @@ class AsyncRecorder:
         # threads: a forked child can deadlock on a lock held by another thread); Python's own
         # descriptors are non-inheritable anyway
         self._proc = subprocess.Popen(
-            [sys.executable, '-m', 'attitude_sim.recording.writer_process'],
+            [sys.executable, '-P', '-m', 'attitude_sim.recording.writer_process'],
             stdin=subprocess.PIPE, bufsize=0, close_fds=False, env=_child_env())
         self._fd = self._proc.stdin.fileno()
         self.error = None  # set (a sentence) when the writing process can no longer be fed
