@@ -25,10 +25,8 @@ fixture ``attitude_sim``, a factory of simulations closed at the end of the test
 """
 
 import collections
-import fcntl
 import os
 import pathlib
-import random
 import shutil
 import signal
 import subprocess
@@ -36,21 +34,10 @@ import sys
 import tempfile
 import time
 
+from attitude_sim import domains
 from attitude_sim.contract import stamp_of
+from attitude_sim.domains import DomainLease, DOMAINS_ENV, LOCK_DIR_ENV  # noqa: F401
 import numpy as np
-
-DOMAINS_ENV = 'ATTITUDE_SIM_DOMAINS'
-"""Environment variable: the ROS domain ids simulations may take, ``LO-HI`` (inclusive)."""
-DEFAULT_DOMAINS = (102, 166)
-"""
-Default domain range. Above the ids people pick by hand (0-101, the range ROS documents as
-safe with any ephemeral-port setting) and below 167: Fast DDS uses ports 7400 + 250 id + ..,
-and Linux's default ephemeral range starts at 32768, which id 102 already reaches (32900);
-the machine's ``net.ipv4.ip_local_port_range`` decides whether a collision is possible. Set
-``ATTITUDE_SIM_DOMAINS`` (e.g. ``60-99``) where this matters.
-"""
-LOCK_DIR_ENV = 'ATTITUDE_SIM_LOCK_DIR'
-"""Environment variable: directory of the domain lock files (default: tmp/attitude_sim_domains)."""
 
 
 class SimulationError(RuntimeError):
@@ -66,61 +53,26 @@ SaturationEvent.__doc__ = ('A wheel limit starting to act: wheel name, simulated
                            "``'max_torque'`` or ``'max_momentum'``.")
 
 
-class DomainLease:
-    """An exclusively locked ROS domain id; released by :meth:`release` or process exit."""
-
-    def __init__(self, domain_id, fd, path):
-        self.domain_id = domain_id
-        self._fd = fd
-        self.path = path
-
-    def release(self):
-        """Unlock the domain id (idempotent)."""
-        if self._fd is not None:
-            os.close(self._fd)
-            self._fd = None
-
-
-def domain_range():
-    """Return the (lo, hi) domain ids from ``ATTITUDE_SIM_DOMAINS`` or the default."""
-    text = os.environ.get(DOMAINS_ENV, '').strip()
-    if not text:
-        return DEFAULT_DOMAINS
-    try:
-        lo, _, hi = text.partition('-')
-        lo, hi = int(lo), int(hi or lo)
-    except ValueError:
-        raise SimulationError(f'{DOMAINS_ENV}={text!r}: expected LO-HI, e.g. 102-166') from None
-    if not 0 <= lo <= hi <= 232:
-        raise SimulationError(f'{DOMAINS_ENV}={text!r}: ids must satisfy 0 <= LO <= HI <= 232')
-    return lo, hi
-
-
 def reserve_domain():
     """
-    Reserve a free ROS domain id from :func:`domain_range` with an exclusive lock file.
+    Reserve a free ROS domain id of :func:`attitude_sim.domains.domain_range` (a lock file).
 
-    Lock files live in ``ATTITUDE_SIM_LOCK_DIR`` (default ``<tmp>/attitude_sim_domains``);
-    ``flock`` locks are per open file, so two simulations of one process get two ids, and a
-    crashed process frees its id. Raises :class:`SimulationError` when every id is taken.
+    Returns the :class:`attitude_sim.domains.DomainLease` (``domain_id``, ``release()``);
+    lock files live in ``ATTITUDE_SIM_LOCK_DIR`` (default ``<tmp>/attitude_sim_domains``).
+    Raises :class:`SimulationError` when every id is taken or the range is malformed.
     """
-    lo, hi = domain_range()
-    lock_dir = os.environ.get(LOCK_DIR_ENV) or os.path.join(tempfile.gettempdir(),
-                                                            'attitude_sim_domains')
-    os.makedirs(lock_dir, exist_ok=True)
-    ids = list(range(lo, hi + 1))
-    start = random.SystemRandom().randrange(len(ids))  # spread concurrent starters
-    for domain_id in ids[start:] + ids[:start]:
-        path = os.path.join(lock_dir, f'{domain_id}.lock')
-        fd = os.open(path, os.O_CREAT | os.O_RDWR, 0o666)
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            os.close(fd)
-            continue
-        return DomainLease(domain_id, fd, path)
-    raise SimulationError(f'every ROS domain id {lo}-{hi} is taken by a running simulation '
-                          f'(lock files in {lock_dir}); set {DOMAINS_ENV} to a wider range')
+    try:
+        lo, hi = domains.domain_range()
+    except ValueError as e:
+        raise SimulationError(str(e)) from None
+    lease = domains.DomainLease(lo, hi, wait=0.0, spread=True)
+    try:
+        lease.acquire()
+    except domains.NoFreeDomain:
+        raise SimulationError(f'every ROS domain id {lo}-{hi} is taken by a running simulation '
+                              f'(lock files in {lease.directory}); set {DOMAINS_ENV} to a wider '
+                              'range') from None
+    return lease
 
 
 def scenario_path(scenario):

@@ -1,13 +1,18 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
-"""Test-run isolation (own DDS domain, localhost only) and the ``ros`` fixture."""
+"""Test-run isolation (a leased DDS domain of its own, localhost only), the ``ros`` fixture."""
 
 import os
-import random
 
+from attitude_sim import domains
 import pytest
 
-os.environ.setdefault('ROS_DOMAIN_ID', str(random.SystemRandom().randint(10, 99)))
+# the test run takes a ROS domain of its own, whatever the shell has exported (a developer's
+# own nodes may run there): leased like a Simulation's (attitude_sim.domains), held until the
+# run ends, so that concurrent test runs, simulations and campaign cases on this machine never
+# share one; the nodes the tests start inherit it
+_LEASE = domains.DomainLease(*domains.domain_range(), wait=600.0, spread=True)
+os.environ['ROS_DOMAIN_ID'] = str(_LEASE.acquire())
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 
 

@@ -17,8 +17,9 @@ import subprocess
 import sys
 import time
 
+from attitude_sim import domains
 from attitude_sim.campaign import case as case_mod
-from attitude_sim.campaign import domains, draws, metrics, report, run, spec
+from attitude_sim.campaign import draws, metrics, report, run, spec
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
 import pyarrow.parquet as pq

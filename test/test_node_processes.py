@@ -112,8 +112,9 @@ def test_recording_works_from_a_directory_that_shadows_the_package(tmp_path):
     The writing process imports the package even where the working directory shadows it.
 
     The console script runs where the working directory has folders ``attitude_sim`` and
-    ``config`` (the parent of a clone). The writer once started as ``python -m`` with the working directory first on its path, imported
-    the folder as a namespace package and died: a 0-byte bag and exit 1.
+    ``config`` (the parent of a clone). The writer once started as ``python -m`` with the
+    working directory first on its path, imported the folder as a namespace package and died:
+    a 0-byte bag and exit 1.
     """
     exe = pathlib.Path(sys.executable).parent / 'attitude_sim_node'
     if not exe.exists():

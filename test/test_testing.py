@@ -2,6 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """attitude_sim.testing: isolation, stepping, commands, history, saturation, timeouts, spawn."""
 
+import os
+import subprocess
 import sys
 import threading
 
@@ -167,3 +169,24 @@ def test_spawned_fsw_process_drives_the_lockstep(attitude_sim):
                                                    parameter_overrides=parameters_for(c)))
     ref.run_until(5.0, timeout=60.0)
     assert np.array_equal(ref.history('wheel_torque_cmd')['u'], u)
+
+
+def test_the_test_run_holds_a_domain_of_its_own():
+    """
+    The test run's ROS_DOMAIN_ID is leased (conftest), not taken from the shell.
+
+    Another process cannot lock it: no simulation, campaign case or other test run on this
+    machine gets it while this run lasts.
+    """
+    from attitude_sim import domains
+    domain = int(os.environ['ROS_DOMAIN_ID'])
+    lo, hi = domains.domain_range()
+    assert lo <= domain <= hi
+    probe = ('import fcntl, os, sys\n'
+             'fd = os.open(sys.argv[1], os.O_RDWR)\n'
+             'try:\n'
+             '    fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)\n'
+             'except OSError:\n'
+             '    sys.exit(3)\n')
+    path = os.path.join(domains.lock_dir(), f'{domain}.lock')
+    assert subprocess.run([sys.executable, '-c', probe, path]).returncode == 3

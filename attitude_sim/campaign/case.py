@@ -11,8 +11,8 @@ recording or a checker error make a row with ``status = 'failed'`` and the reaso
 FSW modes:
 
 - ``executable``: ``attitude_sim_node`` and the FSW program run as two processes on their own
-  ROS domain (:mod:`.domains`), localhost discovery only. The node gets one self-contained
-  params file, ``DIR/cases/<i>/params.yaml`` (base scenario + overrides + draws,
+  ROS domain (:mod:`attitude_sim.domains`), localhost discovery only. The node gets one
+  self-contained params file, ``DIR/cases/<i>/params.yaml`` (base scenario + overrides + draws,
   ``lockstep: true``, ``stop_after``, ``record.path``), the FSW its ``args`` and, if the
   campaign gives FSW parameters, ``--ros-args --params-file DIR/cases/<i>/fsw_params.yaml``.
   Logs go to ``node.log`` and ``fsw.log`` beside them.
@@ -39,8 +39,8 @@ import traceback
 
 from attitude_sim.campaign import draws
 from attitude_sim.campaign import metrics as metrics_mod
-from attitude_sim.campaign.domains import DomainLease
 from attitude_sim.campaign.spec import PACKAGE_EXECUTABLES, params_yaml
+from attitude_sim.domains import DomainLease
 
 TOKEN_FILE = '.campaign_token'
 """Written by the campaign in DIR: a worker that reads the same token shares DIR's disk."""
@@ -192,7 +192,8 @@ def _run_python(spec, case_dir, node_params, fsw_params, domains, timeout, used)
 
     The simulation reads the case's params file, records into ``bag/`` and takes its ROS
     domain from the campaign's range (``ATTITUDE_SIM_DOMAINS``, same lock files as
-    :mod:`.domains`); the entry point attaches the FSW, then the session runs to stop.after.
+    :mod:`attitude_sim.domains`); the entry point attaches the FSW, then the session runs to
+    stop.after.
     """
     try:
         from attitude_sim import testing
