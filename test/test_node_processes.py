@@ -81,6 +81,21 @@ def test_malformed_ros_args_exit_2_with_one_line(module, ros_args, what):
     assert '/project/src' not in lines[0]  # no C source positions
 
 
+@pytest.mark.parametrize('param,rule', [
+    ('bandwidth:=abc', "'bandwidth'"),
+    ('bandwidht:=0.1', "'bandwidht': no such parameter; closest declared name: 'bandwidth'"),
+    ('wheel_axes:=[1.0,0.0]', "'wheel_axes': needs 3 values per wheel"),
+])
+def test_example_controller_refuses_bad_parameters_with_one_line(param, rule):
+    """The example controller, like the node: exit 2, one line naming the parameter."""
+    p = subprocess.run([sys.executable, '-m', 'attitude_sim.node.example_controller',
+                        '--ros-args', '-p', param], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2
+    lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and 'Traceback' not in p.stderr, p.stderr
+    assert rule in lines[0]
+
+
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
 def test_signals_stop_cleanly_exit_zero(ros, sig):
     """SIGINT and SIGTERM: exit code 0 once the node is running."""

@@ -26,8 +26,10 @@ else from ``wheel_momentum``.
 
 import math
 import sys
+import textwrap
 import time
 
+from attitude_sim import config as cfg
 from attitude_sim.contract import stamp_s
 from attitude_sim.kinematics import quaternion as quat
 from attitude_sim.node import cli
@@ -36,6 +38,7 @@ from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
 from rcl_interfaces.msg import ParameterDescriptor
 import rclpy
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -45,6 +48,28 @@ from std_msgs.msg import Float64MultiArray
 
 TOPICS = ('attitude', 'body_rate', 'attitude_inertial', 'angular_momentum')
 """The stamped state topics one command is computed from."""
+
+PARAMETERS = (
+    ('inertia', [120.0, 0.0, 0.0, 0.0, 100.0, 0.0, 0.0, 0.0, 80.0],
+     'spacecraft inertia model, kg m^2, row-major'),
+    ('wheel_axes', [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+     'wheel spin axes, body, 3 per wheel (one command element per wheel: as many wheels as '
+     'the simulator has)'),
+    ('bandwidth', 0.05, 'closed-loop natural frequency, rad/s'),
+    ('damping_ratio', 0.9, 'closed-loop damping ratio'),
+    ('orbit_altitude', 500000.0, 'orbit altitude for the LVLH rate, m'),
+    ('orbit_rate', 0.0, 'orbit rate, rad/s (> 0 overrides the altitude)'),
+    ('max_torque', 0.2, 'command saturation per wheel, N m'),
+    ('use_measured', False, 'feed back sensors/imu and sensors/star_tracker (measured) '
+     'instead of the truth topics'),
+    ('orbit_inclination', 0.0, 'orbit inclination, rad (use_measured)'),
+    ('orbit_raan', 0.0, 'orbit RAAN, rad (use_measured)'),
+    ('orbit_arg_latitude', 0.0, 'argument of latitude at t = 0, rad (use_measured)'),
+    ('wheel_spin_inertia', [0.0], 'wheel spin inertias, kg m^2 (use_measured: to use '
+     'sensors/wheel_speed; [0.0] = use wheel_momentum)'),
+)
+"""The controller's parameters: (name, default, description), declared and listed by --help."""
+_DEFAULTS = {name: (default, desc) for name, default, desc in PARAMETERS}
 
 
 def parameters_for(config, bandwidth=None, damping_ratio=None):
@@ -74,21 +99,32 @@ class ExampleController(Node):
     def __init__(self, **kwargs):
         super().__init__('attitude_controller', **kwargs)
 
-        def p(name, default, desc):
-            return self.declare_parameter(name, default,
-                                          ParameterDescriptor(description=desc)).value
+        values = {name: self.declare_parameter(name, default,
+                                               ParameterDescriptor(description=desc)).value
+                  for name, default, desc in PARAMETERS}
+        # a misspelled name must not be silently ignored (as the simulator node)
+        cfg.check_known(self._parameter_overrides, self._parameters)
 
-        self.inertia = np.array(p('inertia', [120.0, 0.0, 0.0, 0.0, 100.0, 0.0, 0.0, 0.0, 80.0],
-                                  'spacecraft inertia model, kg m^2, row-major')).reshape(3, 3)
-        axes = np.array(p('wheel_axes', [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
-                          'wheel spin axes, body, 3 per wheel'))
+        def p(name):
+            return values[name]
+
+        if len(p('inertia')) != 9:
+            raise cfg.ConfigError('inertia', f'needs 9 values (row-major 3x3), got '
+                                  f'{len(p("inertia"))}')
+        if not p('wheel_axes') or len(p('wheel_axes')) % 3:
+            raise cfg.ConfigError('wheel_axes', f'needs 3 values per wheel, got '
+                                  f'{len(p("wheel_axes"))}')
+        self.inertia = np.array(p('inertia')).reshape(3, 3)
+        axes = np.array(p('wheel_axes'))
+        if not np.all(np.linalg.norm(axes.reshape(-1, 3), axis=1) > 0.0):
+            raise cfg.ConfigError('wheel_axes', 'every axis must be non-zero')
         self.G = (axes.reshape(-1, 3) / np.linalg.norm(axes.reshape(-1, 3), axis=1)[:, None]).T
         self.G_pinv = np.linalg.pinv(self.G)
-        wn = p('bandwidth', 0.05, 'closed-loop natural frequency, rad/s')
-        zeta = p('damping_ratio', 0.9, 'closed-loop damping ratio')
-        altitude = p('orbit_altitude', 500000.0, 'orbit altitude for the LVLH rate, m')
-        rate = p('orbit_rate', 0.0, 'orbit rate, rad/s (> 0 overrides the altitude)')
-        self.max_torque = p('max_torque', 0.2, 'command saturation per wheel, N m')
+        wn = p('bandwidth')
+        zeta = p('damping_ratio')
+        altitude = p('orbit_altitude')
+        rate = p('orbit_rate')
+        self.max_torque = p('max_torque')
         self.n = CircularOrbit.from_altitude(altitude, rate).rate
         self.kp = np.diag(self.inertia) * wn * wn
         self.kd = 2.0 * zeta * wn * np.diag(self.inertia)
@@ -104,8 +140,7 @@ class ExampleController(Node):
         self.last_error_deg = float('nan')
         qos = QoSProfile(depth=10)
         self._pub = self.create_publisher(Float64MultiArray, 'wheel_torque_cmd', qos)
-        self.use_measured = p('use_measured', False, 'feed back sensors/imu and '
-                              'sensors/star_tracker (measured) instead of the truth topics')
+        self.use_measured = p('use_measured')
         if self.use_measured:
             self._setup_measured(p, altitude, rate, qos)
             return
@@ -118,13 +153,12 @@ class ExampleController(Node):
 
     def _setup_measured(self, p, altitude, rate, qos):
         self.orbit = CircularOrbit.from_altitude(
-            altitude, rate, p('orbit_inclination', 0.0, 'orbit inclination, rad'),
-            p('orbit_raan', 0.0, 'orbit RAAN, rad'),
-            p('orbit_arg_latitude', 0.0, 'argument of latitude at t = 0, rad'))
+            altitude, rate, p('orbit_inclination'),
+            p('orbit_raan'),
+            p('orbit_arg_latitude'))
         self._q_NB = None
         self.h = np.zeros(self.G.shape[1])
-        self.js = np.array(p('wheel_spin_inertia', [0.0], 'wheel spin inertias, kg m^2 (to '
-                             'use sensors/wheel_speed; [0.0] = use wheel_momentum)'))
+        self.js = np.array(p('wheel_spin_inertia'))
         self._speeds = None
         self.create_subscription(QuaternionStamped, 'sensors/star_tracker', self._on_star, qos)
         self.create_subscription(Imu, 'sensors/imu', self._on_imu, qos)
@@ -210,12 +244,20 @@ def main(args=None):
     prog = 'attitude_sim_example_controller'
     if any(a in ('-h', '--help') for a in cli.non_ros_args(argv, prog)[1:]):
         print('usage: attitude_sim_example_controller [-h] [--ros-args [-p NAME:=VALUE ...] '
-              '[-r __ns:=/NAMESPACE]]\n\n' + __doc__.strip() + '\n\nIts parameters (with '
-              'descriptions) are listed by `ros2 param describe /attitude_controller ...` once '
-              'it runs; set them with -p NAME:=VALUE.')
+              '[-r __ns:=/NAMESPACE]]\n\n' + __doc__.strip() + '\n\nparameters (set them '
+              'with -p NAME:=VALUE; the types are those of the defaults):')
+        for name, default, desc in PARAMETERS:
+            print(f'  {name} (default {default!r})')
+            print(textwrap.fill(desc, 95, initial_indent=' ' * 6, subsequent_indent=' ' * 6))
         return 0
     rclpy.init(args=args)
-    node = ExampleController()
+    try:
+        node = ExampleController()
+    except (cfg.ConfigError, InvalidParameterTypeException, InvalidParameterValueException) as e:
+        # one line naming the parameter, as the simulator node: no traceback
+        print(f'{prog}: invalid parameters: {" ".join(str(e).split())}', file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
     try:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
