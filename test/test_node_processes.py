@@ -81,6 +81,22 @@ def test_malformed_ros_args_exit_2_with_one_line(module, ros_args, what):
     assert '/project/src' not in lines[0]  # no C source positions
 
 
+@pytest.mark.parametrize('name', ['stop_after', 'orbit.altitude'])
+def test_a_string_for_a_number_the_params_file_sets_is_refused(name):
+    """
+    ``-p stop_after:=abc`` beside a params file that sets stop_after: exit 2, one line.
+
+    rcl drops such a rule in favour of the file's value, silently (the run went on with it).
+    """
+    p = subprocess.run(node_cmd(f'{name}:=abc', 'rate_factor:=0.0',
+                                params_file=ROOT / 'config' / 'scenarios' / 'leo_gyrostat.yaml'),
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2
+    lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and 'Traceback' not in p.stderr, p.stderr
+    assert f"parameter '{name}': must be of type double (got the string 'abc'" in lines[0]
+
+
 @pytest.mark.parametrize('param,rule', [
     ('bandwidth:=abc', "'bandwidth'"),
     ('bandwidht:=0.1', "'bandwidht': no such parameter; closest declared name: 'bandwidth'"),

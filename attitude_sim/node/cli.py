@@ -44,3 +44,43 @@ def exit_now(code):
         except (OSError, ValueError):
             pass
     os._exit(code)
+
+
+def parameter_rules(argv):
+    """Return ``(node, name, value text)`` of each ``-p``/``--param`` rule in ``--ros-args``."""
+    rules, in_ros = [], False
+    it = iter(argv)
+    for a in it:
+        if a == '--ros-args':
+            in_ros = True
+        elif a == '--':
+            in_ros = False
+        elif in_ros and a in ('-p', '--param'):
+            target, _, value = next(it, '').partition(':=')
+            node, _, name = target.rpartition(':')
+            rules.append((node, name, value))
+    return rules
+
+
+def dropped_string_rules(argv, node):
+    """
+    Return ``(name, text, value in force)`` of each ``-p`` string rcl dropped for ``node``.
+
+    rcl merges ``-p`` rules with the params files, and a rule whose value is a string (``-p
+    stop_after:=abc``) for a parameter the params file gives a number loses, silently: the
+    file's value stays in force. Such a rule is a typing error of the user's, found here.
+    """
+    import yaml
+    names = ('', node.get_name(), node.get_fully_qualified_name().lstrip('/'))
+    out = []
+    for target, name, text in parameter_rules(argv):
+        if target not in names:
+            continue
+        given = node._parameter_overrides.get(name)
+        try:
+            parsed = yaml.safe_load(text)
+        except yaml.YAMLError:
+            continue  # rcl refused the rule itself (non_ros_args)
+        if given is not None and isinstance(parsed, str) and not isinstance(given.value, str):
+            out.append((name, text, given.value))
+    return out

@@ -123,8 +123,16 @@ RCLError = _rclpy.RCLError
 class AttitudeSimNode(Node):
     """Simulated spacecraft attitude on ROS 2 (SPEC sections 2-4)."""
 
-    def __init__(self, **kwargs):
+    def __init__(self, argv=None, **kwargs):
+        """``argv``: the command line, whose ``-p`` rules are checked against what rcl kept."""
         super().__init__('attitude_sim', **kwargs)
+        # a string given with -p for a number the params file sets is dropped by rcl, silently
+        for name, text, value in cli.dropped_string_rules(argv or (), self):
+            spec = cfg.SPECS.get(name)
+            kind = spec.type if spec is not None else type(value).__name__
+            raise cfg.ConfigError(name, f'must be of type {kind} (got the string {text!r} from '
+                                  f'-p, which rcl drops for the params file: {value!r} would '
+                                  'act)')
         self.param_values = declare_parameters(self)
         # a misspelled override or params-file entry must not be silently ignored (rclpy keeps
         # every override for this node in _parameter_overrides, declared or not)
@@ -764,7 +772,7 @@ def main(args=None):
         return 0
     rclpy.init(args=args)
     try:
-        node = AttitudeSimNode()
+        node = AttitudeSimNode(argv=argv)
     except cfg.ConfigError as e:
         print(f'attitude_sim: invalid parameters: {e}', file=sys.stderr)
         rclpy.try_shutdown()
