@@ -154,6 +154,26 @@ def test_clock_always_published_and_never_ahead_of_the_data(ros, bag_with_clock,
     node.destroy_node()
 
 
+def test_a_running_subscriber_gets_the_replay_without_wait_subscribers(ros, bag_with_clock):
+    """
+    A subscriber already running receives every message without --wait-subscribers.
+
+    It once got none: the replay started before discovery matched it, and said nothing. Now
+    it waits up to DISCOVERY_GRACE for any subscriber and says how many topics have one.
+    """
+    node = rclpy.create_node('early_listener')
+    got = []
+    node.create_subscription(QuaternionStamped, '/attitude', got.append, QoSProfile(depth=1000))
+    ex = SingleThreadedExecutor()
+    ex.add_node(node)
+    proc = _replay(bag_with_clock, '--rate', 0, '--topics', 'attitude')
+    _, _, err = _spin_until_exit(proc, ex)
+    assert proc.returncode == 0, err
+    assert len(got) == 301
+    assert 'attitude_sim_replay: 1 of 1 topics have subscribers' in err
+    node.destroy_node()
+
+
 # --- lockstep, record, compare ---------------------------------------------------------------
 
 SIM = {

@@ -348,6 +348,10 @@ def _parser():
     return ap
 
 
+DISCOVERY_GRACE = 1.0
+"""Wall seconds a timed replay waits for any subscriber when --wait-subscribers is not given."""
+
+
 def _fail(msg):
     print(f'attitude_sim_replay: {msg}', file=sys.stderr)
     return 2
@@ -421,6 +425,19 @@ def main(argv=None):
         while (not args.lockstep and time.monotonic() < deadline and
                any(p.get_subscription_count() == 0 for p in node.pubs.values())):
             time.sleep(0.05)
+        if not args.lockstep:
+            # discovery between processes takes a moment: without --wait-subscribers, a
+            # subscriber already running would miss the start; wait up to DISCOVERY_GRACE for
+            # any, then say who listens (a replay to nobody is not silent)
+            grace = time.monotonic() + DISCOVERY_GRACE
+            while (args.wait_subscribers <= 0.0 and time.monotonic() < grace
+                   and not any(p.get_subscription_count() for p in node.pubs.values())):
+                time.sleep(0.05)
+            counts = {t: p.get_subscription_count() for t, p in node.pubs.items()}
+            listened = sum(1 for c in counts.values() if c)
+            print(f'attitude_sim_replay: {listened} of {len(counts)} topics have subscribers'
+                  + ('' if listened else ' (none: use --wait-subscribers S to wait for them)'),
+                  file=sys.stderr, flush=True)
         if args.lockstep:
             node.play_lockstep(executor)
         else:
