@@ -492,12 +492,20 @@ class AttitudeSimNode(Node):
         gc.disable()
         if not self.paused:
             self._anchor()
+        t_start, sim_start = time.monotonic(), self.sim.t
         try:
             self._run(executor)
         finally:
             if was_enabled:
                 gc.enable()
             gc.unfreeze()
+        if rclpy.ok(context=self.context):
+            # the end of the run in the log and in the recording (a run shorter than the
+            # diagnostics period would otherwise have no /diagnostics at all)
+            self.publish_diagnostics()
+            wall = time.monotonic() - t_start
+            self.get_logger().info(f'finished: simulated {self.sim.t - sim_start:.1f} s in '
+                                   f'{wall:.2f} s of wall time, {self.published} samples')
 
     def _run(self, executor):
         last_log = time.monotonic()
@@ -591,7 +599,12 @@ class AttitudeSimNode(Node):
         self._progress_window = (now, self.sim.t)
         stop = self.config.stop_after
         pct = f' ({100.0 * self.sim.t / stop:.1f} %)' if stop > 0 else ''
-        self.get_logger().info(f'simulated {self.sim.t:.1f} s{pct}, real-time factor {rtf:.1f}')
+        waiting = ''
+        if self.config.lockstep and self.received_commands == getattr(self, '_progress_cmds', 0):
+            waiting = ', lockstep: waiting for wheel_torque_cmd (one per sample)'
+        self._progress_cmds = self.received_commands
+        self.get_logger().info(f'simulated {self.sim.t:.1f} s{pct}, real-time factor '
+                               f'{rtf:.1f}{waiting}')
 
     def pacing_summary(self):
         """
