@@ -204,8 +204,16 @@ def main():
 
     Standard input carries the pipe protocol of the module docstring, starting with the
     ``setup`` record (path, custom data, metadata).
+
+    Once the bag is finished and closed, the process ends at once (``os._exit``): the
+    interpreter's teardown with numpy and mcap loaded took ~85 ms here, which the node, waiting
+    for this process, paid at the end of every recorded run. A failure raises as usual.
     """
     _child(sys.stdin.buffer)
+    if __name__ == '__main__':
+        for stream in (sys.stdout, sys.stderr):
+            stream.flush()
+        os._exit(0)
     return 0
 
 
