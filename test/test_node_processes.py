@@ -258,6 +258,10 @@ def test_closed_loop_example_controller_from_20_degrees(ros):
         t0 = time.monotonic()
         while sim.poll() is None and time.monotonic() - t0 < 300:
             ex.spin_once(timeout_sec=0.1)
+        # what arrived before the node exited may still wait in this process's queue
+        t1 = time.monotonic()
+        while not (err and err[-1][0] >= 900.0 - 1e-6) and time.monotonic() - t1 < 5.0:
+            ex.spin_once(timeout_sec=0.05)
         assert sim.returncode == 0
         assert err and err[-1][0] == pytest.approx(900.0)
         assert max(e for t, e in err if t < 5.0) > 19.0

@@ -93,20 +93,16 @@ class _Builder:
         return 'b"".join((' + ', '.join(items) + '))', ns
 
     def build(self):
-        """Return ``pack(values) -> bytes`` for the flat list of variable values."""
-        consts, structs, lines, i = {}, {}, [], 0
-        for k, part in enumerate(self.parts):
-            if part[0] == 'c':
-                consts[f'C{k}'] = part[1]
-                lines.append(f'C{k}')
-            else:
-                _, fmt, count = part
-                structs[f'S{k}'] = struct.Struct('<' + fmt).pack
-                lines.append(f'S{k}(*v[{i}:{i + count}])')
-                i += count
-        src = 'def pack(v):\n    return b"".join((E, ' + ', '.join(lines) + '))\n'
-        ns = dict(consts, **structs, E=ENCAPSULATION)
-        exec(compile(src, '<cdr packer>', 'exec'), ns)  # noqa: S102
+        """
+        Return ``pack(values) -> bytes`` for the flat list of variable values.
+
+        The compiled :meth:`expression` of ``v[0], v[1], ...``: one packing source for this
+        function and the node's generated packer.
+        """
+        n = sum(part[2] for part in self.parts if part[0] == 'v')
+        src, ns = self.expression([f'v[{i}]' for i in range(n)], '')
+        code = compile(f'def pack(v):\n    return {src}\n', '<cdr packer>', 'exec')
+        exec(code, ns)  # noqa: S102
         return ns['pack']
 
 

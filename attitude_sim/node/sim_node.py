@@ -151,6 +151,7 @@ class AttitudeSimNode(Node):
         self.published = 0
         self.heartbeats = 0
         self.lockstep_timeouts = 0
+        self._progress_cmds = 0     # received_commands at the last progress line
         self.finished = False
         self.recorder = None
         self._recording_failed = None
@@ -530,7 +531,7 @@ class AttitudeSimNode(Node):
                     self._log_progress()
                     now = time.monotonic()
                 left = deadline - now
-                if wait > 0.002 and left > 0.002:
+                if left > 0.002:
                     # far from the next deadline: wait for events, waking 1 ms early
                     last_spin = self._spin(executor, min(left - 0.001, 0.1))
                     running = ok()
@@ -600,7 +601,7 @@ class AttitudeSimNode(Node):
         stop = self.config.stop_after
         pct = f' ({100.0 * self.sim.t / stop:.1f} %)' if stop > 0 else ''
         waiting = ''
-        if self.config.lockstep and self.received_commands == getattr(self, '_progress_cmds', 0):
+        if self.config.lockstep and self.received_commands == self._progress_cmds:
             waiting = ', lockstep: waiting for wheel_torque_cmd (one per sample)'
         self._progress_cmds = self.received_commands
         self.get_logger().info(f'simulated {self.sim.t:.1f} s{pct}, real-time factor '
