@@ -29,33 +29,45 @@ def _class(t):
     return getattr(mod, t.name)
 
 
-def _value(pos, t, v):
+def _walk(pos, t, v, gaps=None):
+    """
+    Return where field ``v`` of type ``t``, serialized from ``pos``, ends.
+
+    With a list ``gaps``, the (start, end) of every alignment gap is appended to it (one walk
+    gives the exact length and the padding).
+    """
+    def align(p, n):
+        a = _align(p, n)
+        if gaps is not None and a > p:
+            gaps.append((p, a))
+        return a
     if isinstance(t, BasicType):
         n = _SIZES[t.typename]
-        return _align(pos, n) + n
+        return align(pos, n) + n
     if isinstance(t, AbstractString):
+        pos = align(pos, 4) + 4
         if getattr(t, 'typename', '') == 'wstring' or type(t).__name__.endswith('WString'):
-            return _align(pos, 4) + 4 + 2 * len(v)
-        return _align(pos, 4) + 4 + len(v.encode('utf-8')) + 1
+            return pos + 2 * len(v)
+        return pos + len(v.encode('utf-8')) + 1
     if isinstance(t, NamespacedType):
-        return _message(pos, v)
+        return _message(pos, v, gaps)
     if isinstance(t, AbstractNestedType):
         items = list(v)
         if isinstance(t, (UnboundedSequence, BoundedSequence)):
-            pos = _align(pos, 4) + 4
+            pos = align(pos, 4) + 4
         vt = t.value_type
         if isinstance(vt, BasicType) and items:
             n = _SIZES[vt.typename]
-            return _align(pos, n) + n * len(items)
+            return align(pos, n) + n * len(items)
         for item in items:
-            pos = _value(pos, vt, item)
+            pos = _walk(pos, vt, item, gaps)
         return pos
     raise TypeError(f'unsupported field type {t!r}')
 
 
-def _message(pos, msg):
+def _message(pos, msg, gaps=None):
     for name, t in zip(msg.__slots__, type(msg).SLOT_TYPES):
-        pos = _value(pos, t, getattr(msg, name))
+        pos = _walk(pos, t, getattr(msg, name), gaps)
     return pos
 
 
@@ -111,34 +123,6 @@ def _top_level_wide(cls):
     return v
 
 
-def _gaps(pos, t, v, out):
-    """Like :func:`_value`, appending the (start, end) of every alignment gap to ``out``."""
-    def align(p, n):
-        a = _align(p, n)
-        if a > p:
-            out.append((p, a))
-        return a
-    if isinstance(t, BasicType):
-        n = _SIZES[t.typename]
-        return align(pos, n) + n
-    if isinstance(t, AbstractString):
-        return _value(align(pos, 4), t, v)
-    if isinstance(t, NamespacedType):
-        for name, ft in zip(v.__slots__, type(v).SLOT_TYPES):
-            pos = _gaps(pos, ft, getattr(v, name), out)
-        return pos
-    items = list(v)
-    if isinstance(t, (UnboundedSequence, BoundedSequence)):
-        pos = align(pos, 4) + 4
-    vt = t.value_type
-    if isinstance(vt, BasicType) and items:
-        n = _SIZES[vt.typename]
-        return align(pos, n) + n * len(items)
-    for item in items:
-        pos = _gaps(pos, vt, item, out)
-    return pos
-
-
 def zero_padding(data, msg):
     """
     Return ``data`` with every alignment gap zeroed.
@@ -146,25 +130,29 @@ def zero_padding(data, msg):
     rclpy's serializer leaves the padding bytes uninitialised (they differ between two runs
     with the same messages); zeroed, a payload is a function of the message alone.
     """
-    gaps, pos = [], 0
-    for name, t in zip(msg.__slots__, type(msg).SLOT_TYPES):
-        pos = _gaps(pos, t, getattr(msg, name), gaps)
+    return _zeroed(data, msg)[0]
+
+
+def _zeroed(data, msg):
+    """Return (``data`` with its alignment gaps zeroed, the exact payload length)."""
+    gaps = []
+    n = 4 + _message(0, msg, gaps)
     if not gaps:
-        return data
+        return data, n
     b = bytearray(data)
     for a, e in gaps:
         b[4 + a:4 + e] = bytes(e - a)
-    return bytes(b)
+    return bytes(b), n
 
 
 def exact(data, msg):
     """Cut ``serialize_message`` output to the payload's exact length, padding zeroed."""
+    data, n = _zeroed(data, msg)
     cls = type(msg)
     if needs_trim(cls):
         top = _top_level_wide(cls)
-        if not (top is not None and all(len(getattr(msg, n)) for n in top)):
+        if not (top is not None and all(len(getattr(msg, name)) for name in top)):
             # empty 8-byte sequences are over-reported
-            n = payload_length(msg)
             if n < len(data):
                 data = data[:n]
-    return zero_padding(data, msg)
+    return data
