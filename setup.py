@@ -22,6 +22,7 @@ setup(
     name=package_name,
     version=_version(),
     packages=find_packages(exclude=['test']),
+    package_data={'attitude_sim.node': ['fastdds_lockstep.xml']},
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
@@ -42,6 +43,7 @@ setup(
             'attitude_sim_example_controller = attitude_sim.node.example_controller:main',
             'attitude_sim_check = attitude_sim.check.checker:main',
             'attitude_sim_replay = attitude_sim.node.replay:main',
+            'attitude_sim_fleet = attitude_sim.node.fleet:main',
             'attitude_sim_sweep = attitude_sim.sweep:main',
             'attitude_sim_demo = attitude_sim.demo:main',
             'attitude_sim_campaign = attitude_sim.campaign.run:main',

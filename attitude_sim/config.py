@@ -111,7 +111,14 @@ PARAMETERS = (
        '(or ~/step call)'),
     _P('lockstep_timeout', 'double', 0.0, 'lockstep: wall seconds to wait for a '
        'wheel_torque_cmd after publishing a sample; then advance anyway with the held command '
-       '(for FSWs on sim-time timers); 0 = wait forever', low=0.0, high=1e6),
+       '(interactive use: the run is then marked non-deterministic); 0 = wait forever',
+       low=0.0, high=1e6),
+    _P('lockstep_fsw', 'string', 'callback', "lockstep: how the FSW answers. 'callback': one "
+       "wheel_torque_cmd per published sample, t = 0 included; 'timer': at the ticks of a "
+       'timer on /clock (period lockstep_fsw_period, first tick one period after t = 0): '
+       '/clock is published only after every reader acknowledged the sample'),
+    _P('lockstep_fsw_period', 'double', 0.0, "lockstep_fsw 'timer': the FSW's tick period, s, "
+       'a multiple of the publish period; 0 = the publish period', low=0.0, high=1e6),
     _P('start_paused', 'bool', False, 'wait for ~/pause false or ~/step before advancing'),
     _P('stop_after', 'double', 0.0, 'simulated seconds after which the node finishes and exits '
        '0; 0 = never', low=0.0, high=1e12),
@@ -276,6 +283,9 @@ class SimConfig:
     record_path: str
     sensors: object = None
     command_latency: float = 0.0
+    lockstep_fsw: str = 'callback'
+    lockstep_tick: int = 1
+    """lockstep_fsw 'timer': publish periods per FSW tick."""
 
     @functools.cached_property
     def steps_per_publish(self):
@@ -481,6 +491,16 @@ def build_config(values):
     if latency > 0.0 and method == 'dop853' and off_period > 1e-9 * period:
         raise ConfigError('command_latency', f'must be a multiple of the publish period '
                                              f'{period:g} s with integrator.method dop853')
+    fsw = v['lockstep_fsw']
+    if fsw not in ('callback', 'timer'):
+        raise ConfigError('lockstep_fsw', f"must be 'callback' or 'timer' (got {fsw!r})")
+    tick = 1
+    if v['lockstep_fsw_period'] > 0.0:
+        tick = round(v['lockstep_fsw_period'] / period)
+        if tick < 1 or abs(tick * period - v['lockstep_fsw_period']) > 1e-9 * period:
+            raise ConfigError('lockstep_fsw_period', f'must be a multiple of the publish period '
+                                                     f'1/publish_rate = {period:g} s (got '
+                                                     f"{v['lockstep_fsw_period']:g} s)")
     return SimConfig(
         scenario=v['scenario'], inertia=inertia, orbit=orbit,
         gravity_gradient=v['gravity_gradient'], initial_frame=frame, initial_quaternion=q,
@@ -490,7 +510,8 @@ def build_config(values):
         lockstep_timeout=v['lockstep_timeout'], start_paused=v['start_paused'],
         stop_after=v['stop_after'],
         publish_clock=v['publish_clock'], command_timeout=v['command_timeout'],
-        record_path=v['record.path'], sensors=sensors, command_latency=latency)
+        record_path=v['record.path'], sensors=sensors, command_latency=latency,
+        lockstep_fsw=fsw, lockstep_tick=tick)
 
 
 def _wheel_errors(v, names):

@@ -25,6 +25,7 @@ fixture ``attitude_sim``, a factory of simulations closed at the end of the test
 """
 
 import collections
+import math
 import os
 import pathlib
 import shutil
@@ -37,7 +38,12 @@ import time
 from attitude_sim import domains
 from attitude_sim.contract import stamp_of
 from attitude_sim.domains import DomainLease, DOMAINS_ENV, LOCK_DIR_ENV  # noqa: F401
+from attitude_sim.node import fastdds
 import numpy as np
+
+# before this process's first rclpy.init: fast DDS acknowledgements for the lockstep of a timer
+# FSW (attitude_sim.node.fastdds; a profile file the user set is kept)
+fastdds.use_lockstep_profile()
 
 
 class SimulationError(RuntimeError):
@@ -183,6 +189,8 @@ class Simulation:
         self._finished = False
         self._fsw = []
         self._procs = []
+        self._threads = []
+        self._pred = None
         self._samples = []
         self._commands = {'wheel_torque_cmd': [], 'body_torque_cmd': []}
         self._events = []
@@ -202,9 +210,15 @@ class Simulation:
         try:
             rclpy.init(args=args, context=self.context, domain_id=self.domain_id,
                        signal_handler_options=SignalHandlerOptions.NO)
-            self.node = _ObservedNode(self, context=self.context, parameter_overrides=[
+            from attitude_sim.node.sim_node import AttitudeSimNode
+            self.node = AttitudeSimNode(context=self.context, parameter_overrides=[
                 Parameter(k, value=_param_value(k, v)) for k, v in params.items()])
             self.config = self.node.config
+            # observed through the node's public hooks: the node publishes and records by the
+            # same path as a deployed one (the generated packer, the command inbox)
+            self.node.add_sample_observer(self._on_sample)
+            self.node.add_command_observer(self._observe_command)
+            self._on_sample(self.node)   # the first sample, published by the constructor
             self._test_node = rclpy.create_node('attitude_sim_testing', context=self.context)
             self.executor = SingleThreadedExecutor(context=self.context)
             self.executor.add_node(self.node)
@@ -243,6 +257,7 @@ class Simulation:
         env['ROS_DOMAIN_ID'] = str(self.domain_id)
         env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
         env.pop('ROS_STATIC_PEERS', None)
+        fastdds.use_lockstep_profile(env)
         return env
 
     def spawn(self, argv, **popen_kwargs):
@@ -297,12 +312,45 @@ class Simulation:
     def step(self, n=1):
         """Advance ``n`` publish periods with the held commands; return the simulated time."""
         self._require_running()
+        self.node.horizon = math.inf   # an explicit request to advance
+        self._step(n)
+        return self.t
+
+    def _step(self, n=1):
         for _ in range(int(n)):
             if self.node.finished:
                 break
             self.node._advance()
             self._drain(5)
-        return self.t
+
+    def add_fsw_executor(self, executor_factory, node_factory):
+        """
+        Run an FSW node on an executor of its own, in a thread: for FSWs built around one.
+
+        ``executor_factory(context)`` gives the executor (e.g. ``lambda c:
+        MultiThreadedExecutor(context=c)``), ``node_factory(context)`` the node. The thread
+        spins until :meth:`close`. Returns the node.
+        """
+        import threading
+        self._require_open()
+        fsw = node_factory(self.context)
+        executor = executor_factory(self.context)
+        executor.add_node(fsw)
+        stop = threading.Event()
+
+        def spin():
+            while not stop.is_set():
+                try:
+                    executor.spin_once(timeout_sec=0.05)
+                except Exception:  # noqa: B902 - the context is going down at close
+                    if stop.is_set():
+                        return
+                    raise
+        thread = threading.Thread(target=spin, name=f'fsw-{fsw.get_name()}', daemon=True)
+        thread.start()
+        self._fsw.append(fsw)
+        self._threads.append((stop, thread, executor, fsw))
+        return fsw
 
     def _command_publisher(self, attr, msg_type, topic):
         from attitude_sim.node.sim_node import COMMAND_QOS
@@ -327,10 +375,12 @@ class Simulation:
         """
         from std_msgs.msg import Float64MultiArray
         self._require_running()
+        self.node.horizon = math.inf
         pub = self._command_publisher('_cmd_pub', Float64MultiArray, 'wheel_torque_cmd')
         before = self.node.received_commands
         pub.publish(Float64MultiArray(data=[float(x) for x in u]))
-        self._wait(lambda: self.node.received_commands > before and self.node.pending_steps == 0,
+        self._wait(lambda: self.node.received_commands > before and not self.node._inbox
+                   and self.node.pending_steps == 0,
                    timeout, 'the simulator to receive the wheel_torque_cmd')
         self._drain(5)
         return self.t
@@ -339,6 +389,7 @@ class Simulation:
         """Send one ``body_torque_cmd`` (N m, body axes) and wait until it is handled."""
         from geometry_msgs.msg import Vector3Stamped
         self._require_running()
+        self.node.horizon = math.inf
         pub = self._command_publisher('_body_pub', Vector3Stamped, 'body_torque_cmd')
         before = self.node.received_commands
         m = Vector3Stamped()
@@ -357,99 +408,108 @@ class Simulation:
                                         f'{what} (simulated time {self.t:g} s)')
             self._spin(0.01)
 
-    def _kick(self, deadline):
-        """
-        Start a lockstep loop with an FSW that joined after the first sample was published.
-
-        Waits until the FSW's command publisher is matched, then republishes the current sample
-        (to the topics only: the recording has it already). The node's own heartbeat (1 s of
-        wall time without a command) republishes it again if the FSW still missed it.
-        """
-        ns = self.node.get_namespace().rstrip('/')
-        own = 1 if self._cmd_pub is not None else 0
-        while self.node.count_publishers(f'{ns}/wheel_torque_cmd') <= own:
-            if time.monotonic() > deadline:
-                return
-            self._spin(0.01)
-        pubs = self.node._pubs
-        while not all(pubs[n].get_subscription_count() > 0 for n in ('attitude', 'body_rate')
-                      if n in pubs):
-            if time.monotonic() > deadline:
-                return
-            self._spin(0.01)
-        self._drain(5)
-        s = self.node.sim.sample()
-        out = self.node._packer.pack(s, clock='/clock' in pubs)
-        for name, data in out.items():
-            pubs[name].publish(data)
-
     def run_until(self, until, timeout=60.0):
         """
         Advance simulated time until ``until`` (s) is reached or ``until(sim)`` is true.
 
-        With an FSW attached (:meth:`add_node`, :meth:`spawn`) in lockstep, its commands drive
-        the periods; without one, the simulation steps itself with the held commands; with
-        ``lockstep: false`` the node paces itself by ``rate_factor``. Raises
+        With an FSW attached (:meth:`add_node`, :meth:`add_fsw_executor`, :meth:`spawn`) in
+        lockstep, its commands drive the periods (the node waits until the FSW has joined:
+        :meth:`attitude_sim.node.sim_node.AttitudeSimNode.fsw_ready`); without one, the
+        simulation steps itself with the held commands; with ``lockstep: false`` the node
+        paces itself by ``rate_factor``. It never goes past ``until``: the node holds at that
+        time (commands arriving there wait for the next call), and a predicate is evaluated
+        after every sample, the run stopping at the first one where it holds. Raises
         :class:`SimulationTimeout` after ``timeout`` wall seconds, naming what was awaited and
-        the last command received, and :class:`SimulationError` if ``stop_after`` ends the
+        what the simulator waits for, and :class:`SimulationError` if ``stop_after`` ends the
         run first. Returns the simulated time.
         """
         self._require_running()
+        node = self.node
         if callable(until):
             pred = until
             what = f'predicate {getattr(until, "__name__", repr(until))}'
+            node.horizon = math.inf
         else:
             target = float(until)
-            eps = 1e-9 * max(1.0, abs(target))
+            if target < self.t - 1e-9 * max(1.0, abs(target)):
+                raise SimulationError(f'simulated time {target:g} s has passed (t = {self.t:g} s)')
 
             def pred(sim):
-                return sim.t >= target - eps
+                return node._at_horizon()
             what = f'simulated time {target:g} s'
-        start = time.monotonic()
-        deadline = start + timeout
+            node.horizon = target
+        deadline = time.monotonic() + timeout
         lockstep = self.config.lockstep
         driven = bool(self._fsw or self._procs) and lockstep
-        kicked = False
-        while not pred(self):
-            if self.node.finished:
-                raise SimulationError(f'stop_after ({self.config.stop_after:g} s) ended the run '
-                                      f'at t = {self.t:g} s before {what}')
-            now = time.monotonic()
-            if now > deadline:
-                raise SimulationTimeout(self._timeout_message(what, timeout))
-            if not lockstep and not self.node.paused:
-                # free running: the node's own pacing (rate_factor; 0 = as fast as possible)
-                wait = self.node.update()
-                self.executor.spin_once(timeout_sec=min(max(wait, 0.0), 0.05))
-                continue
-            if not driven:
-                self.step()
-                continue
-            if not kicked:
-                kicked = True
-                if not self._commands['wheel_torque_cmd']:
-                    self._kick(deadline)
-            for p in self._procs:
-                if p.poll() is not None:
-                    raise SimulationError(f'FSW process {p.args!r} exited with code '
-                                          f'{p.returncode} at simulated time {self.t:g} s')
-            self._spin(0.05)
+        self._pred = None if not callable(until) else pred
+        try:
+            if pred(self):
+                return self.t
+            if driven and node._inbox:
+                node._take_inbox()   # commands that waited at the previous horizon
+            while not (pred(self) or node._at_horizon()):
+                if node.finished:
+                    raise SimulationError(f'stop_after ({self.config.stop_after:g} s) ended the '
+                                          f'run at t = {self.t:g} s before {what}')
+                if time.monotonic() > deadline:
+                    raise SimulationTimeout(self._timeout_message(what, timeout))
+                if not lockstep and not node.paused:
+                    # free running: the node's own pacing (rate_factor; 0 = as fast as possible)
+                    wait = node.update()
+                    self.executor.spin_once(timeout_sec=min(max(wait, 0.0), 0.05))
+                    continue
+                if not driven:
+                    self._step()
+                    continue
+                for p in self._procs:
+                    if p.poll() is not None:
+                        raise SimulationError(f'FSW process {p.args!r} exited with code '
+                                              f'{p.returncode} at simulated time {self.t:g} s')
+                self._spin(0.05)
+        finally:
+            self._pred = None
+            node.horizon = math.inf if callable(until) else node.horizon
         return self.t
 
     def _timeout_message(self, what, timeout):
+        node = self.node
         cmds = self._commands['wheel_torque_cmd']
         last = (f'the last wheel_torque_cmd arrived at simulated time {cmds[-1][0]:g} s'
                 if cmds else 'no wheel_torque_cmd has arrived')
         fsw = [n.get_name() for n in self._fsw]
         fsw += [' '.join(map(str, p.args)) for p in self._procs]
         who = f'FSW: {", ".join(fsw)}' if fsw else 'no FSW attached'
-        return (f'timed out after {timeout:g} s (wall) waiting for {what}: simulated time is '
-                f'{self.t:g} s, {last} ({self.node.received_commands} received, '
-                f'{self.node.rejected_commands} rejected; {who}). In lockstep the simulator '
-                'waits for one wheel_torque_cmd per published sample: did the FSW stop '
-                'answering?')
+        if not self.config.lockstep:
+            waits = 'the simulator runs free (lockstep false)'
+        elif not node._fsw_seen:
+            waits = ('the simulator waits for the FSW to join: ' + self._readiness())
+        elif node._clock_pending is not None:
+            waits = ('the simulator waits for every reader to acknowledge the sample at '
+                     f't = {self.t:g} s before publishing /clock')
+        else:
+            waits = (f'the simulator waits for the wheel_torque_cmd answering the sample at '
+                     f't = {self.t:g} s')
+        return (f'timed out after {timeout:g} s (wall) waiting for {what}: {waits}; '
+                f'{last} ({node.received_commands} received, {node.rejected_commands} '
+                f'rejected; {who})')
+
+    def _readiness(self):
+        """Return what the FSW's joining still lacks (for the timeout message)."""
+        node = self.node
+        ns = node.get_namespace().rstrip('/')
+        if node.count_publishers(f'{ns}/wheel_torque_cmd') == 0:
+            return f'no publisher of {ns}/wheel_torque_cmd'
+        unmatched = [p.topic_name for p in node._data_pubs + (
+            (node._pubs['/clock'],) if '/clock' in node._pubs else ())
+            if p.get_subscription_count() < node.count_subscribers(p.topic_name)]
+        return 'subscriptions not yet matched on ' + ', '.join(unmatched)
 
     # --- observations --------------------------------------------------------------------
+
+    def _on_sample(self, node):
+        self._observe(node.sim.sample(), node.sim)
+        if self._pred is not None and self._pred(self):
+            node.horizon = node.sim.t   # the first sample where the predicate holds: stop here
 
     def _observe(self, sample, sim):
         if self._samples and self._samples[-1].t == sample.t:
@@ -556,6 +616,14 @@ class Simulation:
         errors = []
         for p in self._procs:
             stop_process(p)
+        for stop, thread, executor, fsw in self._threads:
+            stop.set()
+            thread.join(2.0)
+            try:
+                executor.remove_node(fsw)
+                executor.shutdown(timeout_sec=1.0)
+            except Exception:  # noqa: B902 - a user's executor failing to stop must not leak
+                pass
         try:
             if self.node is not None and not self._finished:
                 self._finished = True
@@ -616,47 +684,3 @@ def _param_value(name, v):
     if hasattr(v, 'tolist'):
         return v.tolist()
     return v
-
-
-def _observed_node_class():
-    from attitude_sim.node.sim_node import AttitudeSimNode
-
-    class ObservedNode(AttitudeSimNode):
-        """The simulator node, reporting each published sample and each valid command."""
-
-        def __init__(self, owner, **kwargs):
-            self._owner = owner
-            super().__init__(**kwargs)
-
-        def publish_sample(self, record=True):
-            s = super().publish_sample(record)
-            if record:  # a lockstep heartbeat repeats the last sample: observed once
-                self._owner._observe(s, self.sim)
-            return s
-
-        def _on_wheel_cmd(self, msg):
-            # the time of receipt: in lockstep the callback itself advances the period
-            before, t = self.rejected_commands, self.sim.t
-            super()._on_wheel_cmd(msg)
-            if self.rejected_commands == before:
-                self._owner._observe_command('wheel_torque_cmd', msg.data, t)
-
-        def _on_body_cmd(self, msg):
-            before, t = self.rejected_commands, self.sim.t
-            super()._on_body_cmd(msg)
-            if self.rejected_commands == before:
-                v = msg.vector
-                self._owner._observe_command('body_torque_cmd', (v.x, v.y, v.z), t)
-    return ObservedNode
-
-
-class _LazyNode:
-    cls = None
-
-    def __call__(self, *args, **kwargs):
-        if _LazyNode.cls is None:
-            _LazyNode.cls = _observed_node_class()
-        return _LazyNode.cls(*args, **kwargs)
-
-
-_ObservedNode = _LazyNode()

@@ -33,6 +33,7 @@ from attitude_sim import config as cfg
 from attitude_sim.contract import stamp_s
 from attitude_sim.kinematics import quaternion as quat
 from attitude_sim.node import cli
+from attitude_sim.node import fastdds
 from attitude_sim.orbit.circular import CircularOrbit
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
@@ -250,6 +251,7 @@ def main(args=None):
             print(f'  {name} (default {default!r})')
             print(textwrap.fill(desc, 95, initial_indent=' ' * 6, subsequent_indent=' ' * 6))
         return 0
+    fastdds.use_lockstep_profile()
     rclpy.init(args=args)
     try:
         node = ExampleController()

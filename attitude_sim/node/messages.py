@@ -114,7 +114,8 @@ def clock_message(t):
 
 def diagnostics_message(t, node_name, level, summary, values):
     """One-status DiagnosticArray; ``values`` is a list of (key, value) pairs."""
-    status = DiagnosticStatus(level=level, name='attitude_sim: simulation', message=summary,
+    status = DiagnosticStatus(level=level, name=f'{node_name.lstrip("/")}: simulation',
+                              message=summary,
                               hardware_id=node_name)
     status.values = [KeyValue(key=k, value=str(v)) for k, v in values]
     arr = DiagnosticArray()

@@ -22,6 +22,7 @@ from attitude_sim.cdr import exact as cdr
 from attitude_sim.cdr.fastcdr import StatePacker
 from attitude_sim.engine import CommandRejected, Simulator
 from attitude_sim.node import cli
+from attitude_sim.node import fastdds
 from attitude_sim.node import messages as msgs
 from attitude_sim.node import sensor_messages
 from attitude_sim.node.fastpath import make_state_packer
@@ -33,6 +34,7 @@ from geometry_msgs.msg import Vector3Stamped
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
 from rcl_interfaces.msg import SetParametersResult
 import rclpy
+from rclpy.duration import Duration
 from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterValueException,
                               ParameterUninitializedException)
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
@@ -65,6 +67,14 @@ GC_YOUNG = 700
 """Allocations (net) after which the run loop collects the young generation, between periods."""
 LOCKSTEP_HEARTBEAT = 1.0
 """Wall seconds without a command after which a lockstep node republishes its last sample."""
+FSW_READY_POLL = 0.01
+"""Wall seconds between checks, in lockstep, whether an FSW has joined (graph queries)."""
+ACK_SLICE = 0.005
+"""Wall seconds of one wait for acknowledgements (lockstep_fsw 'timer'), between event
+processing."""
+ACK_WARN = 5.0
+"""Wall seconds after which a wait for acknowledgements is logged (a reader that does not
+acknowledge: a stopped process, until DDS drops it)."""
 LOCKSTEP_FULL_SPIN_PERIOD = 0.01
 """Wall seconds between full event processing (services, parameters, timers) in lockstep;
 in between, the node waits on its command subscriptions only (:class:`CommandWait`)."""
@@ -118,6 +128,7 @@ def _plain(value):
 
 
 RCLError = _rclpy.RCLError
+_ACK_SLICE = Duration(nanoseconds=int(ACK_SLICE * 1e9))
 
 
 class AttitudeSimNode(Node):
@@ -143,6 +154,23 @@ class AttitudeSimNode(Node):
         self.period = self.config.steps_per_publish * self.config.dt
         self.paused = self.config.start_paused
         self.pending_steps = 0
+        self.horizon = math.inf
+        """Simulated time (s) the node does not advance past (attitude_sim.testing's
+        ``run_until``); commands that arrive there wait in the inbox."""
+        self._inbox = collections.deque()   # lockstep: commands not yet taken (order kept)
+        self._timer_fsw = self.config.lockstep and self.config.lockstep_fsw == 'timer'
+        self._clock_pending = None          # timer FSW: /clock bytes waiting for the acks
+        self._ack_pubs = ()                 # ... and the publishers that must be acknowledged
+        self._ack_since = 0.0
+        self._fsw_seen = False              # an FSW has been ready (lockstep)
+        self._kick_due = False              # it joined after the current sample: republish
+        self._next_ready_poll = 0.0
+        self.ack_waits = 0
+        self.shared_clock = None
+        """The /clock publisher of a fleet (attitude_sim.node.fleet), which this node's FSW
+        must hear too; None for a node on its own."""
+        self._sample_observers = []
+        self._command_observers = []
         self.rejected_commands = 0
         self.received_commands = 0
         self._held_msgs = {}        # the last valid command message of each kind
@@ -196,8 +224,9 @@ class AttitudeSimNode(Node):
         self._state_topics = tuple(msgs.STATE_TOPICS) + (
             ('/clock',) if '/clock' in self._pubs else ())
         self._state_publish = tuple(self._pubs[k].handle.publish_raw for k in self._state_topics)
-        overridden = type(self).publish_sample is not AttitudeSimNode.publish_sample
-        self._publish = self.publish_sample if overridden else self._publish_state
+        self._data_pubs = tuple(self._pubs[k] for k in msgs.STATE_TOPICS) + tuple(
+            self._pubs[topic] for topic, _ in self._sensor_msgs.topics.values())
+        self._publish = self._publish_state
         self._anchor()
         self._rtf_window = (time.monotonic(), 0.0)
         self.real_time_factor = float('nan')
@@ -216,33 +245,96 @@ class AttitudeSimNode(Node):
 
     def _on_wheel_cmd(self, msg):
         self.received_commands += 1
-        lockstep = self.config.lockstep
-        if lockstep:
-            # steps asked for before this command (~/step) run with the command held before it
-            self._run_pending_steps()
+        if self.config.lockstep:
+            # taken in order of arrival; each answer drives its own period at once, so that
+            # two commands arriving before the next update() each drive their own period
+            self._inbox.append(('wheel_torque_cmd', msg))
+            self._take_inbox()
+        else:
+            self._take_wheel(msg)
+
+    def _on_body_cmd(self, msg):
+        self.received_commands += 1
+        if self.config.lockstep:
+            self._inbox.append(('body_torque_cmd', msg))
+            self._take_inbox()
+        else:
+            self._take_body(msg)
+
+    def _take_wheel(self, msg):
+        """Hold a wheel command (recorded); return False if it is rejected."""
         try:
             self.sim.set_wheel_command(msg.data)
         except CommandRejected as e:
             self._reject('wheel_torque_cmd', e, msg)
-            return
+            return False
         self._record_command('wheel_torque_cmd', msg, False)
         self._held_msgs['wheel_torque_cmd'] = msg
-        if lockstep:
-            # one period per command, with this command: advanced here, so that two commands
-            # arriving before the next update() each drive their own period
-            self.pending_steps += 1
-            self._run_pending_steps()
+        for observer in self._command_observers:
+            observer('wheel_torque_cmd', tuple(msg.data), self.sim.t)
+        return True
 
-    def _on_body_cmd(self, msg):
-        self.received_commands += 1
+    def _take_body(self, msg):
         v = msg.vector
         try:
             self.sim.set_body_torque_command((v.x, v.y, v.z))
         except CommandRejected as e:
             self._reject('body_torque_cmd', e, msg)
-            return
+            return False
         self._record_command('body_torque_cmd', msg, False)
         self._held_msgs['body_torque_cmd'] = msg
+        for observer in self._command_observers:
+            observer('body_torque_cmd', (v.x, v.y, v.z), self.sim.t)
+        return True
+
+    def _at_horizon(self):
+        h = self.horizon
+        return self.sim.t >= h - 1e-9 * max(1.0, abs(h))
+
+    def _take_inbox(self):
+        """
+        Take the commands received in lockstep, in order, up to the horizon.
+
+        A body torque is held. A wheel command is held and, if it answers the current sample,
+        drives one period with it: every valid one with ``lockstep_fsw`` 'callback'; with
+        'timer' the one that comes while the node waits at a tick whose /clock is out (one
+        that comes at another time is held from then on).
+        """
+        inbox = self._inbox
+        while inbox:
+            # at the horizon, commands wait; after the end they are still taken (recorded)
+            if self._at_horizon() and not self.finished:
+                return
+            name, msg = inbox.popleft()
+            if name == 'body_torque_cmd':
+                self._take_body(msg)
+                continue
+            # steps asked for before this command (~/step) run with the command held before it
+            self._run_pending_steps()
+            if self._at_horizon() and not self.finished:
+                inbox.appendleft((name, msg))
+                return
+            answers = not self.finished and (not self._timer_fsw or self._awaiting_tick())
+            if self._take_wheel(msg) and answers:
+                self._advance()
+
+    def _awaiting_tick(self):
+        """lockstep_fsw 'timer': the current sample is a tick whose /clock is published."""
+        n = self.sim.steps // self.config.steps_per_publish
+        return self._clock_pending is None and n > 0 and n % self.config.lockstep_tick == 0
+
+    def add_sample_observer(self, observer):
+        """
+        Call ``observer(node)`` after each recorded sample is published (not for repeats).
+
+        The public hook of :mod:`attitude_sim.testing`: the sample is published by the same
+        path as without observers; ``node.sim.sample()`` gives its quantities.
+        """
+        self._sample_observers.append(observer)
+
+    def add_command_observer(self, observer):
+        """Call ``observer(topic, values, t)`` for each valid command taken (t: simulated s)."""
+        self._command_observers.append(observer)
 
     def _record_command(self, name, msg, rejected):
         if self.recorder is not None:
@@ -305,6 +397,7 @@ class AttitudeSimNode(Node):
         """Re-anchor wall-clock pacing at the current simulated time (after pause/changes)."""
         self._wall0 = time.monotonic()
         self._sim0 = self.sim.t
+        self._epoch = getattr(self, '_epoch', -1) + 1   # period errors never span an anchor
 
     def update(self):
         """Advance as the pacing mode allows; return seconds to wait for events."""
@@ -314,25 +407,46 @@ class AttitudeSimNode(Node):
             self._run_pending_steps()
             if not self.config.lockstep or self.finished:
                 return 0.1
+            if self._clock_pending is not None and not self._publish_clock_when_acked():
+                return 0.0
+            if self._inbox:
+                self._take_inbox()
             now = time.monotonic()
+            if not self._fsw_seen and now >= self._next_ready_poll:
+                self._next_ready_poll = now + FSW_READY_POLL
+                if self.fsw_ready():
+                    self._fsw_seen = True
+                    if self._kick_due or self._timer_fsw:
+                        # it joined after the current sample was published: publish it again
+                        # (same stamp, not recorded) so that the loop starts
+                        self._kick_due = False
+                        self._publish(record=False)
+                        return 0.0
+            if self._timer_fsw and self._fsw_seen and not self.paused \
+                    and not self._at_horizon() and not self._awaiting_tick() \
+                    and self._clock_pending is None:
+                # not a tick (t = 0, or between ticks): nobody answers, advance with the held
+                # command
+                self._advance()
+                return 0.0
             timeout = self.config.lockstep_timeout
-            if timeout > 0.0 and not self.paused:
+            if timeout > 0.0 and not self.paused and not self._at_horizon():
                 left = self._last_sample_wall + timeout - now
                 if left <= 0.0:
-                    # no answer within lockstep_timeout: advance with the held command, so
-                    # that an FSW whose timers run on /clock sees time move
+                    # no answer within lockstep_timeout: advance with the held command (a
+                    # wall-clock deadline: the run is no longer reproducible)
                     self.lockstep_timeouts += 1
                     self._advance()
                     return min(timeout, 0.1)
             if now - self._last_publish > LOCKSTEP_HEARTBEAT:
-                # nobody answered the last sample (a controller that joined late, a lost
-                # message): publish it again, same stamp, so that the loop can start; not
-                # recorded again (the bag holds each sample once)
+                # nobody answered the last sample (a lost message): publish it again, same
+                # stamp, so that the loop can go on; not recorded again (the bag holds each
+                # sample once)
                 self.heartbeats += 1
                 self._publish(record=False)
             if timeout > 0.0 and not self.paused:
                 return max(0.0, min(0.1, self._last_sample_wall + timeout - time.monotonic()))
-            return 0.1
+            return 0.1 if self._fsw_seen else FSW_READY_POLL
         if self.rate_factor <= 0.0:
             self._advance()
             return 0.0
@@ -342,13 +456,50 @@ class AttitudeSimNode(Node):
             return due - now
         if now - due > self.period / self.rate_factor:
             self.overruns += 1
-        self._pace_times.append((time.monotonic(), self.sim.t + self.period))
+        self._pace_times.append((time.monotonic(), self.sim.t + self.period, self._epoch))
         self._advance()
         due_next = self._wall0 + (self.sim.t + self.period - self._sim0) / self.rate_factor
         return max(0.0, due_next - time.monotonic())
 
+    def fsw_ready(self):
+        """
+        Tell whether a flight software has joined: it can answer and hears every sample.
+
+        True when a publisher of ``wheel_torque_cmd`` is in the graph and every subscription
+        the graph shows on the topics this node publishes is matched (whatever topics the FSW
+        reads: truth, sensors, /clock).
+        """
+        ns = self.get_namespace().rstrip('/')
+        if self.count_publishers(f'{ns}/wheel_torque_cmd') == 0:
+            return False
+        for pub in self._data_pubs + self._clock_pubs():
+            if pub.get_subscription_count() < self.count_subscribers(pub.topic_name):
+                return False
+        return True
+
+    def _clock_pubs(self):
+        if '/clock' in self._pubs:
+            return (self._pubs['/clock'],)
+        return () if self.shared_clock is None else (self.shared_clock,)
+
+    def _publish_clock_when_acked(self):
+        """lockstep_fsw 'timer': publish the pending /clock once the sample is acknowledged."""
+        for pub in self._ack_pubs:
+            if not pub.wait_for_all_acked(_ACK_SLICE):
+                now = time.monotonic()
+                if now - self._ack_since > ACK_WARN:
+                    self._ack_since = now
+                    self.get_logger().warning(
+                        f'lockstep: waiting for every reader of {pub.topic_name} to acknowledge '
+                        f'the sample at t = {self.sim.t:g} s before publishing /clock')
+                return False
+        self._pubs['/clock'].handle.publish_raw(self._clock_pending)
+        self._clock_pending = None
+        self._ack_pubs = ()
+        return True
+
     def _run_pending_steps(self):
-        while self.pending_steps > 0 and not self.finished:
+        while self.pending_steps > 0 and not self.finished and not self._at_horizon():
             self.pending_steps -= 1
             self._advance()
 
@@ -374,25 +525,50 @@ class AttitudeSimNode(Node):
         return self.sim.sample()
 
     def _publish_state(self, record=True):
-        """Publish (and record, unless a repeat) the state topics and /clock; no Sample."""
+        """
+        Publish (and record, unless a repeat) the state topics, the sensors, then /clock.
+
+        /clock comes last, so that it never announces a time whose samples were not sent;
+        with ``lockstep_fsw`` 'timer' it is held back until every reader has acknowledged the
+        sample (:meth:`_publish_clock_when_acked`).
+        """
         sim = self.sim
         fast = self._fast
+        clock = '/clock' in self._pubs
         if fast is None or fast[0] is not sim.model or fast[1] is not sim.orbit:
-            made = make_state_packer(sim, '/clock' in self._pubs)
+            made = make_state_packer(sim, clock)
             fast = self._fast = (sim.model, sim.orbit, None if made is None else made[1])
         t = sim.t
         if fast[2] is not None:
             out = fast[2](t, sim.y, sim.u_applied)
         else:
-            out = tuple(self._packer.pack(sim.sample(), clock='/clock' in self._pubs).values())
-        for publish, data in zip(self._state_publish, out):
-            publish(data)
+            out = tuple(self._packer.pack(sim.sample(), clock=clock).values())
+        publishers = self._state_publish
+        if clock:
+            for publish, data in zip(publishers[:-1], out):
+                publish(data)
+        else:
+            for publish, data in zip(publishers, out):
+                publish(data)
         if record and self.recorder is not None:
             self.recorder.write_sample(self._state_topics, out, msgs.stamp_ns(t))
         self.published += 1
         self._last_publish = time.monotonic()
         if self._sensor_msgs.topics:
             self._publish_sensors(t, record)
+        if self.config.lockstep and not self._fsw_seen and not self._kick_due:
+            self._kick_due = True   # published before any FSW was there (checked in update)
+        if clock:
+            if self._timer_fsw:
+                self._clock_pending = out[-1]
+                self._ack_pubs = self._data_pubs
+                self._ack_since = time.monotonic()
+                self.ack_waits += 1
+            else:
+                publishers[-1](out[-1])
+        if record:
+            for observer in self._sample_observers:
+                observer(self)
 
     def publish_descriptions(self):
         """Publish (and record) the latched orbit and wheel-set descriptions, stamp 0."""
@@ -419,16 +595,31 @@ class AttitudeSimNode(Node):
         self._rtf_window = (now, self.sim.t)
         drift = self.sim.invariant_drift()
         sat = [n for n, s in zip(self.sim.wheel_names, self.sim.saturated) if s]
-        level, summary = msgs.OK, 'ok'
-        if self.overruns or sat or self.rejected_commands or drift > 1e-6:
-            level, summary = msgs.WARN, 'warning'
+        warnings = []
+        if self.overruns:
+            warnings.append(f'{self.overruns} real-time overruns')
+        if sat:
+            warnings.append('saturated wheels: ' + ','.join(sat))
+        if self.rejected_commands:
+            warnings.append(f'{self.rejected_commands} commands rejected')
+        if 1e-6 < drift <= 1e-3:
+            warnings.append(f'invariant drift {drift:.1e} above 1e-6')
+        if self.lockstep_timeouts:
+            warnings.append(f'not reproducible: lockstep_timeout advanced '
+                            f'{self.lockstep_timeouts} periods')
+        errors = []
         if drift > 1e-3:
-            level, summary = msgs.ERROR, 'invariant drift above 1e-3'
+            errors.append(f'invariant drift {drift:.1e} above 1e-3')
         if self.sim.rejected_periods > self._diag_rejected_periods:
-            level, summary = msgs.ERROR, 'a held command was rejected: ' + self.sim.last_rejection
+            errors.append('a held command was rejected: ' + self.sim.last_rejection)
             self._diag_rejected_periods = self.sim.rejected_periods
         if self.recording_error is not None:
-            level, summary = msgs.ERROR, 'recording failed'
+            errors.append(f'recording failed: {self.recording_error}')
+        level, summary = msgs.OK, 'ok'
+        if errors:
+            level, summary = msgs.ERROR, '; '.join(errors + warnings)
+        elif warnings:
+            level, summary = msgs.WARN, '; '.join(warnings)
         values = [('sim_time', f'{self.sim.t:.6f}'),
                   ('real_time_factor', f'{self.real_time_factor:.3f}'),
                   ('overruns', self.overruns),
@@ -442,10 +633,21 @@ class AttitudeSimNode(Node):
                   ('paused', self.paused),
                   ('lockstep_heartbeats', self.heartbeats),
                   ('lockstep_timeouts', self.lockstep_timeouts),
+                  ('lockstep_fsw', self.config.lockstep_fsw if self.config.lockstep else ''),
+                  ('deterministic', self.determinism()),
                   ('recording', self.recording_status())]
         m = msgs.diagnostics_message(self.sim.t, self.get_fully_qualified_name(), level,
                                      summary, values)
         self._emit({'/diagnostics': m}, self.sim.t)
+
+    def determinism(self):
+        """``yes``, or ``no: <why>`` (the diagnostics value; the recording has it too)."""
+        if not self.config.lockstep:
+            return 'no: not in lockstep (paced by the wall clock)'
+        if self.config.lockstep_timeout > 0.0:
+            return (f'no: lockstep_timeout {self.config.lockstep_timeout:g} s (wall clock), '
+                    f'{self.lockstep_timeouts} periods advanced by it')
+        return 'yes'
 
     @property
     def recording_error(self):
@@ -500,6 +702,12 @@ class AttitudeSimNode(Node):
             if was_enabled:
                 gc.enable()
             gc.unfreeze()
+        if self._clock_pending is not None and rclpy.ok(context=self.context):
+            # the last sample's /clock (timer FSW), once acknowledged (bounded: the FSW may
+            # have gone)
+            end = time.monotonic() + 1.0
+            while not self._publish_clock_when_acked() and time.monotonic() < end:
+                pass
         if rclpy.ok(context=self.context):
             # the end of the run in the log and in the recording (a run shorter than the
             # diagnostics period would otherwise have no /diagnostics at all)
@@ -612,20 +820,23 @@ class AttitudeSimNode(Node):
         Real-time pacing measured at the node (s): period errors and the drift.
 
         Period error: each interval between the starts of consecutive publish periods minus
-        the nominal period / rate_factor. Offset of a period: its deadline (scaled simulated
-        time) minus the wall time it started at, relative to the last anchor (start, pause,
-        reset). Drift: the median offset over the last wall second (what has accumulated), and
-        the worst offset in that second (transient stalls included).
+        the nominal period / rate_factor, for consecutive periods between the same two anchors
+        (start, pause, reset, rate change: time spent paused is no period error). Offset of a
+        period: its deadline (scaled simulated time) minus the wall time it started at,
+        relative to the last anchor. Drift: the median offset over the last wall second (what
+        has accumulated), and the worst offset in that second (transient stalls included).
         """
-        paces = list(self._pace_times)
-        if len(paces) < 3 or self.rate_factor <= 0.0:
+        paces = [p for p in self._pace_times if p[2] == self._epoch]
+        pairs = [(a[0], b[0]) for a, b in zip(self._pace_times, list(self._pace_times)[1:])
+                 if a[2] == b[2]]
+        if len(paces) < 3 or not pairs or self.rate_factor <= 0.0:
             return None
-        times = [w for w, _ in paces]
+        times = [p[0] for p in paces]
         nominal = self.period / self.rate_factor
-        err = sorted(abs((b - a) - nominal) for a, b in zip(times, times[1:]))
-        offsets = [(s - self._sim0) / self.rate_factor - (w - self._wall0) for w, s in paces]
+        err = sorted(abs((b - a) - nominal) for a, b in pairs)
+        offsets = [(s - self._sim0) / self.rate_factor - (w - self._wall0) for w, s, _ in paces]
         last = [o for o, t in zip(offsets, times) if t >= times[-1] - 1.0]
-        return {'periods': len(times), 'p50': err[len(err) // 2],
+        return {'periods': len(self._pace_times), 'p50': err[len(err) // 2],
                 'p99': err[min(len(err) - 1, int(0.99 * len(err)))], 'max': err[-1],
                 'drift': sorted(last)[len(last) // 2], 'worst_offset': min(last),
                 'overruns': self.overruns}
@@ -784,6 +995,7 @@ def main(args=None):
     if any(a in ('-h', '--help') for a in cli.non_ros_args(argv, 'attitude_sim_node')[1:]):
         sys.stdout.write(usage())
         return 0
+    fastdds.use_lockstep_profile()
     rclpy.init(args=args)
     try:
         node = AttitudeSimNode(argv=argv)
