@@ -89,8 +89,8 @@ def test_shape_runs_bit_identical_twice_with_no_stale_tick(tmp_path, shape, mode
         # ticks at 0.1 .. 10.0 s: the first one period after t = 0, each answered once
         assert sum_a['first_tick'] == pytest.approx(0.1)
         assert PERIODS - 1 <= len(cmds) <= PERIODS
-        assert {round(t * 1e-9, 6) for t, _ in cmds} >= {round(0.1 * k, 6)
-                                                          for k in range(1, PERIODS)}
+        ticks = {round(0.1 * k, 6) for k in range(1, PERIODS)}
+        assert {round(t * 1e-9, 6) for t, _ in cmds} >= ticks
     assert sum_a['commands'] == sum_b['commands']
 
 
