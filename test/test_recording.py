@@ -51,6 +51,26 @@ def run_node(params_file, out, *params, timeout=300):
     return p
 
 
+def writer_pid(proc, timeout=30.0):
+    """Return the pid of the node's writing process (its child interpreter), or None."""
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < timeout and proc.poll() is None:
+        children = pathlib.Path(f'/proc/{proc.pid}/task/{proc.pid}/children')
+        try:
+            pids = children.read_text().split()
+        except OSError:
+            pids = []
+        for pid in pids:
+            try:
+                cmdline = pathlib.Path(f'/proc/{pid}/cmdline').read_bytes()
+            except OSError:
+                continue
+            if b'attitude_sim.recording.writer_process' in cmdline:
+                return int(pid)
+        time.sleep(0.01)
+    return None
+
+
 def run_check(path, *extra):
     """Run attitude_sim_check; return (exit code, stdout)."""
     p = subprocess.run([sys.executable, '-m', 'attitude_sim.check.checker', str(path),
@@ -297,10 +317,13 @@ def test_sigkill_leaves_a_file_readable_to_the_last_second(ros, tmp_path):
     cmd = [sys.executable, '-m', 'attitude_sim.node.sim_node', '--ros-args', '--params-file',
            str(ROOT / 'config' / 'attitude_sim.yaml'), '-p', f'rate_factor:={rate}',
            '-p', f'record.path:={out}']
-    # its own session, so that the kill takes the node and its writing process together: the
-    # harshest case (the writer alone would finish the file when the node's pipe closes)
+    # the kill takes the node and its writing process together (the writer runs in a session
+    # of its own, and alone would finish the file when the node's pipe closes): the harshest
+    # case
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
+    writer = writer_pid(proc)
+    assert writer is not None
     node = rclpy.create_node('kill_observer')
     seen = []
     from geometry_msgs.msg import QuaternionStamped
@@ -311,6 +334,7 @@ def test_sigkill_leaves_a_file_readable_to_the_last_second(ros, tmp_path):
     while (not seen or reader.stamp_s(seen[-1].header) < 60.0) and time.monotonic() - t0 < 60:
         ex.spin_once(timeout_sec=0.05)
     t_seen = reader.stamp_s(seen[-1].header)
+    os.kill(writer, signal.SIGKILL)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait(timeout=10)
     time.sleep(0.5)
@@ -339,15 +363,7 @@ def test_a_dead_writer_is_a_clear_error_not_a_crash(tmp_path):
            str(SCENARIOS / 'leo_gyrostat.yaml'), '-p', 'stop_after:=4000.0',
            '-p', 'rate_factor:=500.0', '-p', f'record.path:={out}']
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    # the writer is the node's child interpreter running writer_process
-    t0 = time.monotonic()
-    writer = None
-    while writer is None and time.monotonic() - t0 < 30:
-        for pid in pathlib.Path(f'/proc/{proc.pid}/task/{proc.pid}/children').read_text().split():
-            cmdline = pathlib.Path(f'/proc/{pid}/cmdline').read_bytes()
-            if b'attitude_sim.recording.writer_process' in cmdline:
-                writer = int(pid)
-        time.sleep(0.05)
+    writer = writer_pid(proc)
     assert writer is not None
     time.sleep(2.0)  # about 1000 s simulated, a few flushes
     os.kill(writer, signal.SIGKILL)

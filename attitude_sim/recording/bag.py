@@ -14,7 +14,9 @@ publish_time = simulated time in ns (:func:`attitude_sim.contract.time_ns`). The
 of each channel is derived from a QoS profile object (:func:`offered_qos`). The open chunk is
 closed and written out at least once a wall second (and whenever it exceeds ``chunk_size``),
 and ``metadata.yaml`` is rewritten then, so that a killed process leaves a file readable up to
-its last second.
+its last second. A write that fails (disk full, no permission, I/O error) raises
+:class:`BagWriteError`, whose message names the cause and the file
+(``No space left on device writing /path/x_0.mcap``).
 """
 
 import json
@@ -83,6 +85,44 @@ class BagError(RuntimeError):
     """The bag cannot be created (path exists, not writable, ...)."""
 
 
+class BagWriteError(BagError):
+    """Writing the bag failed (ENOSPC, EACCES, EIO, ...): the cause and the file, one line."""
+
+    def __init__(self, err, path):
+        """``err``: the OSError; ``path``: the file written (if the error does not name it)."""
+        super().__init__(f'{err.strerror or err} writing {err.filename or path}')
+        self.errno = err.errno
+
+
+class _BagFile:
+    """The MCAP file of a bag: what the writer calls, its OSErrors as BagWriteError."""
+
+    def __init__(self, path):
+        self.path = path
+        self._f = open(path, 'wb')
+
+    def write(self, data):
+        try:
+            return self._f.write(data)
+        except OSError as e:
+            raise BagWriteError(e, self.path) from None
+
+    def tell(self):
+        return self._f.tell()
+
+    def flush(self):
+        try:
+            self._f.flush()
+        except OSError as e:
+            raise BagWriteError(e, self.path) from None
+
+    def close(self):
+        try:
+            self._f.close()
+        except OSError as e:
+            raise BagWriteError(e, self.path) from None
+
+
 def check_path(path):
     """Raise BagError unless ``path`` can become a new bag directory."""
     path = os.path.abspath(path)
@@ -103,7 +143,7 @@ class BagRecorder:
         try:
             os.makedirs(self.path, exist_ok=True)
             self.file_name = os.path.basename(self.path.rstrip('/')) + '_0.mcap'
-            self._stream = open(os.path.join(self.path, self.file_name), 'wb')
+            self._stream = _BagFile(os.path.join(self.path, self.file_name))
         except OSError as e:
             raise BagError(f'cannot create {self.path}: {e}') from None
         self._writer = LeanWriter(self._stream, chunk_size=chunk_size)
@@ -212,10 +252,13 @@ class BagRecorder:
             'ros_distro': ROS_DISTRO,
         }
         tmp = os.path.join(self.path, 'metadata.yaml.tmp')
-        with open(tmp, 'w', encoding='utf-8') as f:
-            yaml.dump({'rosbag2_bagfile_information': info}, f, Dumper=_NoAliases,
-                      sort_keys=False)
-        os.replace(tmp, os.path.join(self.path, 'metadata.yaml'))
+        try:
+            with open(tmp, 'w', encoding='utf-8') as f:
+                yaml.dump({'rosbag2_bagfile_information': info}, f, Dumper=_NoAliases,
+                          sort_keys=False)
+            os.replace(tmp, os.path.join(self.path, 'metadata.yaml'))
+        except OSError as e:
+            raise BagWriteError(e, tmp) from None
 
     def close(self):
         """Finish the MCAP (summary, indexes) and write the final metadata.yaml."""

@@ -16,6 +16,21 @@ most the last second is lost. The node's pipe writes do not block: what the pipe
 yet (while the child starts, ~0.15 s) waits in the node, up to :data:`MAX_BEHIND` bytes, and
 would be lost with the node if it were killed then.
 
+Stops. The child runs in a session (and process group) of its own and ignores SIGINT and
+SIGTERM from its first instruction (they are blocked from before its exec until it ignores
+them), so that a signal to the node's process group (Ctrl-C, ``timeout``, a CI runner) or to
+every process of a systemd unit reaches the node only: the node stops and closes the pipe, and
+the child finishes the file. It ends at the end of its input, so it never outlives a node
+killed with SIGKILL by more than the time it takes to finish the file.
+
+Failures. A writing failure (disk full, no permission, I/O error: any OSError) ends the child
+with exit code 1 and one line on its standard output, the status channel (it writes nothing
+else there): the cause and the file, e.g. ``No space left on device writing /path/x_0.mcap``.
+It prints no traceback, and does not try to finish the file (the bag keeps what was written
+before; readers see it as unfinished). The node finds the child gone (its next pipe write
+fails, or :meth:`AsyncRecorder.maybe_send` finds it exited) and reads the line:
+:attr:`AsyncRecorder.error`. Exit code 0 means the bag was finished.
+
 The pipe protocol (one protocol, little endian throughout). The stream is a sequence of
 *frames*: a ``uint32`` byte count, then that many bytes holding whole *records* (one pipe write
 per frame; a frame cut short by a dying node is dropped). A record is the header
@@ -40,6 +55,7 @@ import json
 import os
 import pathlib
 import select
+import signal
 import struct
 import subprocess
 import sys
@@ -124,7 +140,7 @@ def _control(what, args):
 
 
 def _child(stream):
-    from attitude_sim.recording.bag import BagRecorder
+    from attitude_sim.recording.bag import BagError, BagRecorder
     bag = None
     ids, groups = {}, {}
     try:
@@ -163,9 +179,16 @@ def _child(stream):
                     groups[gid] = _Group([ids[m] for m in members], lengths)
             if bag is not None:
                 bag.maybe_flush()
-    finally:
+    except (BagError, OSError):
+        # a writing failure leaves the file as it is: finishing it would fail again, or append
+        # a summary after a partly written chunk
+        raise
+    except BaseException:
         if bag is not None:
-            bag.close()
+            bag.close()  # a bug: what was written is still finished
+        raise
+    if bag is not None:
+        bag.close()
 
 
 def _child_env():
@@ -198,24 +221,61 @@ def _enlarge_pipe(fd, size=1 << 20):
         pass  # the default 64 KiB still works, with more waiting
 
 
+_STOPS = (signal.SIGINT, signal.SIGTERM)
+
+
+def _ignore_stops():
+    """Ignore SIGINT and SIGTERM (pending ones, blocked by the node at the spawn, are dropped)."""
+    for sig in _STOPS:
+        signal.signal(sig, signal.SIG_IGN)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, _STOPS)
+
+
+def _reason(e):
+    """One line for a writing failure: the bag's own message, else the OSError's cause."""
+    from attitude_sim.recording.bag import BagError
+    if isinstance(e, BagError):
+        return str(e)
+    return f'{e.strerror or e}' + (f' on {e.filename}' if e.filename else '')
+
+
 def main():
     """
     Entry of the writing process: ``python -m attitude_sim.recording.writer_process``.
 
     Standard input carries the pipe protocol of the module docstring, starting with the
-    ``setup`` record (path, custom data, metadata).
+    ``setup`` record (path, custom data, metadata); standard output is the status channel.
+    SIGINT and SIGTERM are ignored: the process ends at the end of its input.
 
     Once the bag is finished and closed, the process ends at once (``os._exit``): the
     interpreter's teardown with numpy and mcap loaded took ~85 ms here, which the node, waiting
-    for this process, paid at the end of every recorded run. A failure raises as usual.
+    for this process, paid at the end of every recorded run. A writing failure (OSError) ends
+    it with exit code 1 and its cause as one line on standard output, no traceback (and no
+    teardown, which would try the failed write again when it closes the file). Anything else
+    is a bug and raises as usual.
     """
-    _child(sys.stdin.buffer)
-    if __name__ == '__main__':
+    _ignore_stops()
+    from attitude_sim.recording.bag import BagError
+    try:
+        _child(sys.stdin.buffer)
+        code = 0
+    except (BagError, OSError) as e:
+        try:
+            os.write(sys.stdout.fileno(), (_reason(e).replace('\n', ' ') + '\n').encode())
+        except OSError:
+            pass  # the node is gone: nobody to tell
+        code = 1
+    if __name__ == '__main__' or code:
         for stream in (sys.stdout, sys.stderr):
-            stream.flush()
-        os._exit(0)
+            try:
+                stream.flush()
+            except (OSError, ValueError):
+                pass
+        os._exit(code)
     return 0
 
+
+_UNFINISHED = 'the bag is unfinished: it holds what was written before'
 
 MAX_BEHIND = 64 << 20
 """Bytes the node may hold for the writing process before it waits for it (64 MiB)."""
@@ -228,13 +288,20 @@ class AsyncRecorder:
         from attitude_sim.recording.bag import check_path
         check_path(path)  # errors (a non-empty directory) are raised here, before the child
         # a plain child interpreter (not multiprocessing's spawn, which would import the node's
-        # main module and rclpy again): it imports only the bag writer
-        # close_fds=False lets subprocess use posix_spawn (no fork of a process with DDS
-        # threads: a forked child can deadlock on a lock held by another thread); Python's own
-        # descriptors are non-inheritable anyway
-        self._proc = subprocess.Popen(
-            [sys.executable, '-P', '-m', 'attitude_sim.recording.writer_process'],
-            stdin=subprocess.PIPE, bufsize=0, close_fds=False, env=_child_env())
+        # main module and rclpy again): it imports only the bag writer. Its own session: the
+        # signals of the node's process group do not reach it (module docstring, Stops), and
+        # SIGINT and SIGTERM are blocked from here until it ignores them (the signal mask is
+        # inherited across the exec; this thread's only, for the spawn). subprocess runs no
+        # Python between fork and exec (vfork, no preexec_fn: a forked copy of a process with
+        # DDS threads must not take locks); Python's own descriptors are non-inheritable
+        blocked = signal.pthread_sigmask(signal.SIG_BLOCK, _STOPS)
+        try:
+            self._proc = subprocess.Popen(
+                [sys.executable, '-P', '-m', 'attitude_sim.recording.writer_process'],
+                stdin=subprocess.PIPE, stdout=subprocess.PIPE, bufsize=0, close_fds=False,
+                start_new_session=True, env=_child_env())
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
         self._fd = self._proc.stdin.fileno()
         self.error = None  # set (a sentence) when the writing process can no longer be fed
         _enlarge_pipe(self._fd)
@@ -353,12 +420,40 @@ class AsyncRecorder:
                 else:
                     unsent[0] = view[n:]
         except OSError as e:
-            unsent.clear()
-            self._unsent_bytes = 0
-            rc = self._proc.poll()
-            why = f'exited with code {rc}' if rc is not None else 'stopped reading'
-            self.error = (f'the writing process {why} ({e.strerror}); the bag holds what it '
-                          'wrote before, later messages are not recorded')
+            self._failed(e.strerror)
+
+    def _failed(self, how, rc=None):
+        """
+        Set :attr:`error` (once): the writing process ended or stopped reading.
+
+        Its reason is its status line (module docstring, Failures), else its exit code (killed
+        by a signal, ...), else ``how`` it stopped. It closed the pipe because it is ending:
+        it is given a moment to end, to read its status line.
+        """
+        self._unsent.clear()
+        self._unsent_bytes = 0
+        if self.error is not None:
+            return
+        if rc is None:
+            try:
+                rc = _wait(self._proc, 2.0)
+            except subprocess.TimeoutExpired:
+                pass
+        reason = ''
+        if rc is not None:  # ended: its status channel holds all it wrote
+            try:
+                lines = self._proc.stdout.read().decode('utf-8', 'replace').splitlines()
+                reason = next((ln.strip() for ln in reversed(lines) if ln.strip()), '')
+            except (OSError, ValueError):
+                pass
+        if not reason:
+            if rc is None:
+                reason = f'the writing process stopped reading ({how})'
+            elif rc < 0:
+                reason = f'the writing process exited with code {rc} ({_signal_name(-rc)})'
+            else:
+                reason = f'the writing process exited with code {rc} ({how})'
+        self.error = f'{reason}; {_UNFINISHED}'
 
     def send(self):
         """Hand the queued messages to the writing process (one frame; what the pipe takes)."""
@@ -372,12 +467,26 @@ class AsyncRecorder:
         self._last_send = time.monotonic()
 
     def maybe_send(self, period=0.25):
-        """Send if the last send is ``period`` wall seconds old (bounds the loss on a kill)."""
+        """
+        Send if the last send is ``period`` wall seconds old (bounds the loss on a kill).
+
+        Then also look whether the writing process has ended (a writing failure): found even
+        when nothing is sent (a paused node).
+        """
         if time.monotonic() - self._last_send >= period:
             self.send()
+            if self.error is None:
+                rc = self._proc.poll()
+                if rc is not None:
+                    self._failed('it ended', rc)
 
     def close(self, timeout=120.0):
-        """Send the rest, let the child finish the file, and wait for it."""
+        """
+        Send the rest, let the child finish the file, and wait for it.
+
+        Afterwards :attr:`error` is None only if the bag was finished (the child's exit code
+        0); else it says why not.
+        """
         if self.closed:
             return
         self.closed = True
@@ -389,9 +498,24 @@ class AsyncRecorder:
         except OSError:
             pass  # a dead writer: the error is already recorded
         try:
-            _wait(self._proc, timeout)
+            rc = _wait(self._proc, timeout)
         except subprocess.TimeoutExpired:
             self._proc.kill()
+            self._proc.wait()
+            rc = None
+            if self.error is None:
+                self.error = (f'the writing process did not finish the bag within {timeout:g} '
+                              's and was killed; ' + _UNFINISHED)
+        if rc:
+            self._failed('while finishing the bag', rc)
+        self._proc.stdout.close()
+
+
+def _signal_name(number):
+    try:
+        return signal.Signals(number).name
+    except ValueError:
+        return f'signal {number}'
 
 
 def _wait(proc, timeout):
