@@ -13,6 +13,7 @@ import collections
 import gc
 import math
 import os
+import signal
 import sys
 import textwrap
 import time
@@ -41,6 +42,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, qos_profile_sensor_data, QoSProfile
 from rclpy.serialization import serialize_message
+from rclpy.signals import install_signal_handlers, SignalHandlerOptions, uninstall_signal_handlers
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import SetBool, Trigger
@@ -772,32 +774,69 @@ def usage():
     return '\n'.join(lines) + '\n'
 
 
+_STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+
+class _Stops:
+    """
+    SIGINT and SIGTERM, to the node alone or to its process group, stop it alike and cleanly.
+
+    rclpy's default (``rclpy.init``, Jazzy 7.1.6) installs one C handler for both signals: it
+    shuts the contexts down from a thread of its own, then calls the handler that was there
+    before it: for SIGTERM none (SIG_DFL is not called), for SIGINT Python's, which raises
+    KeyboardInterrupt wherever the main thread is, in the middle of closing the recording
+    too. Here both first get a Python handler that only notes the stop (no exception
+    anywhere); rclpy's handler, which chains to it, is installed once the node is built (a
+    signal during start-up stops the node after it is built, not halfway: entities made on a
+    context shut down raise) and uninstalled when the run ends (a second signal while the
+    recording is finished is noted, nothing more).
+    """
+
+    def __init__(self):
+        self.requested = False
+        self._before = {sig: signal.signal(sig, self._note) for sig in _STOP_SIGNALS}
+
+    def _note(self, signum, frame):
+        self.requested = True
+
+    def restore(self):
+        for sig, handler in self._before.items():
+            signal.signal(sig, handler)
+
+
 def main(args=None):
     """
     Console script ``attitude_sim_node``: exit 0 on stop_after, SIGINT or SIGTERM.
 
-    Exit 2: invalid parameters (nothing started). Exit 1: the run went on but its recording
-    failed (the writing process died; the bag holds what it wrote before). ``-h``/``--help``
-    (outside ``--ros-args``): print the usage and the parameter table, exit 0, start nothing.
+    Exit 0 only with a finished recording (if one was asked for). Exit 2: invalid parameters
+    (nothing started). Exit 1: the run went on but its recording failed (a writing error such
+    as a full disk, reported once with its cause, or the writing process died; the bag holds
+    what was written before). ``-h``/``--help`` (outside ``--ros-args``): print the usage and
+    the parameter table, exit 0, start nothing. SIGINT and SIGTERM: :class:`_Stops`.
     """
     argv = sys.argv if args is None else args
     if any(a in ('-h', '--help') for a in cli.non_ros_args(argv, 'attitude_sim_node')[1:]):
         sys.stdout.write(usage())
         return 0
-    rclpy.init(args=args)
+    stops = _Stops()
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     try:
         node = AttitudeSimNode(argv=argv)
     except cfg.ConfigError as e:
         print(f'attitude_sim: invalid parameters: {e}', file=sys.stderr)
         rclpy.try_shutdown()
+        stops.restore()
         return 2
+    install_signal_handlers(SignalHandlerOptions.ALL)
     executor = make_executor()
     executor.add_node(node)
     try:
-        node.run(executor)
+        if not stops.requested:  # else a signal came during start-up: stop at once
+            node.run(executor)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        uninstall_signal_handlers()
         pacing = node.pacing_summary()
         if pacing is not None:
             print('attitude_sim: real-time pacing: {periods} periods, period error p50 '
@@ -814,10 +853,12 @@ def main(args=None):
         rclpy.try_shutdown()
     code = 0
     if failed is not None:
-        print(f'attitude_sim: recording failed: {failed}', file=sys.stderr)
+        if not node._recording_error_logged:  # reported once: during the run, or here
+            print(f'attitude_sim: recording failed: {failed}', file=sys.stderr)
         code = 1
     if args is None:
         cli.exit_now(code)  # run as the program: everything is closed, skip the teardown
+    stops.restore()
     return code
 
 
