@@ -480,7 +480,13 @@ def test_replay_delivers_identical_messages_in_order(ros, principal_bag):
     t0 = time.monotonic()
     while proc.poll() is None and time.monotonic() - t0 < 120:
         ex.spin_once(timeout_sec=0.05)
-    for _ in range(40):
+    # the replay ends once every message is acknowledged, i.e. in this reader's cache, not
+    # yet taken: take them all (one callback per spin_once), bounded by a generous deadline
+    want_n = {t: len(rec.messages[t]) for t in topics}
+    deadline = time.monotonic() + 30.0
+    while time.monotonic() < deadline and (
+            any(len(got[t]) < want_n[t] for t in topics)
+            or len(clock) < len(rec.messages['/clock'])):
         ex.spin_once(timeout_sec=0.05)
     assert proc.returncode == 0, proc.stderr.read()
     for t in topics:

@@ -229,7 +229,9 @@ def test_disk_full_is_on_diagnostics(ros, small_disk):
         assert node.published == 6001
         status = [m['/diagnostics'] for m in emitted if '/diagnostics' in m][-1].status[0]
         values = {kv.key: kv.value for kv in status.values}
-        assert status.level == msgs.ERROR and status.message == 'recording failed'
+        assert status.level == msgs.ERROR
+        assert status.message.startswith('recording failed: No space left on device'), \
+            status.message
         assert values['recording'].startswith(
             f'failed: No space left on device writing {out}/'), values['recording']
         assert node.finish().startswith('No space left on device writing ')
