@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import difflib
 import functools
 import math
+import numbers
 
 from attitude_sim.dynamics import inertia as inertia_mod
 from attitude_sim.orbit.circular import CircularOrbit
@@ -320,6 +321,67 @@ def check_known(given, declared):
     raise ConfigError(unknown[0], rule)
 
 
+EXACT_INTEGER = 2 ** 53
+"""Largest magnitude up to which a double holds every integer: an int beyond it is refused."""
+
+
+def _given(x):
+    """Describe a value in an error message: its kind and its text."""
+    if isinstance(x, bool):
+        return f'the bool {x}'
+    if isinstance(x, str):
+        return f'the string {x!r}'
+    if isinstance(x, numbers.Integral):
+        return f'the integer {x}'
+    return repr(x)
+
+
+def as_double(name, x):
+    """
+    Return ``x``, given for the double parameter ``name``, as a float; ConfigError if it is none.
+
+    An integer is taken exactly: up to 2**53 in magnitude every integer is a double; beyond,
+    most are not, and such an integer is refused rather than rounded.
+    """
+    if isinstance(x, bool) or not isinstance(x, numbers.Real):
+        raise ConfigError(name, f'must be of type double (got {_given(x)})')
+    if isinstance(x, numbers.Integral):
+        if abs(int(x)) > EXACT_INTEGER:
+            raise ConfigError(name, f'the integer {int(x)} is not exactly a double (|n| > 2**53 '
+                                    f'= {EXACT_INTEGER}): write it as a double')
+        return float(int(x))
+    return float(x)
+
+
+def _is_sequence(v):
+    return hasattr(v, '__len__') and hasattr(v, '__iter__') and not isinstance(v, (str, bytes))
+
+
+def declared_value(name, value):
+    """
+    Return ``value`` as the type ``name`` is declared with, integers for doubles converted.
+
+    For the node's parameters as rclpy hands them over (params file, ``-p``, a run-time set):
+    an int (or ints in an array) given for a double (array) becomes its exact float
+    (:func:`as_double`); any other type than the declared one raises :class:`ConfigError`.
+    """
+    kind = SPECS[name].type
+    if kind == 'double':
+        return as_double(name, value)
+    if kind == 'double[]':
+        if not _is_sequence(value):
+            raise ConfigError(name, f'must be of type double[] (got {_given(value)})')
+        return [as_double(name, x) for x in value]
+    scalar = {'bool': bool, 'int': numbers.Integral, 'string': str}.get(kind)
+    if scalar is not None:
+        if isinstance(value, scalar) and (kind == 'bool' or not isinstance(value, bool)):
+            return value
+        raise ConfigError(name, f'must be of type {kind} (got {_given(value)})')
+    if not _is_sequence(value) or not all(isinstance(x, str) for x in value):
+        raise ConfigError(name, f'must be of type {kind} (got {_given(value)})')
+    return list(value)
+
+
 def _finite(name, values):
     for v in values:
         if not math.isfinite(v):
@@ -327,7 +389,9 @@ def _finite(name, values):
 
 
 def _array(v, name, length=None):
-    vals = [float(x) for x in (v or [])]
+    if v is not None and not _is_sequence(v):
+        raise ConfigError(name, f'must be of type double[] (got {_given(v)})')
+    vals = [as_double(name, x) for x in (v or [])]
     _finite(name, vals)
     if length is not None and len(vals) != length:
         raise ConfigError(name, f'must have {length} elements (got {len(vals)})')
@@ -361,9 +425,7 @@ def build_config(values):
         if x is None:
             raise ConfigError(p.name, 'is required: ' + p.description)
         if p.type == 'double':
-            if isinstance(x, bool) or not isinstance(x, (int, float)):
-                raise ConfigError(p.name, f'must be a double (got {x!r})')
-            x = float(x)
+            x = as_double(p.name, x)
             _finite(p.name, [x])
             if p.low is not None and not p.low <= x <= p.high:
                 raise ConfigError(p.name, f'must be in [{p.low:g}, {p.high:g}] (got {x:g})')

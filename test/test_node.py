@@ -451,7 +451,8 @@ def test_physical_parameters_read_only_rate_factor_writable(ros):
     ({'initial.rate_frame': 'body'}, 'initial.rate_frame'),
     ({'initial.quaternion': [0.0, 0.0, 0.0, 0.0]}, 'initial.quaternion'),
     ({'integrator.method': 'euler'}, 'integrator.method'),
-    ({'orbit.altitude': 5}, 'orbit.altitude'),
+    ({'orbit.altitude': 'low'}, 'orbit.altitude'),
+    ({'stop_after': 2 ** 53 + 1}, 'stop_after'),
     ({'publish_rate': -1.0}, 'publish_rate'),
 ])
 def test_invalid_parameters_refuse_to_start(ros, override, param):

@@ -49,7 +49,7 @@ def start(cmd):
     ('wheels.spin_inertia:=[0.05,0.05]', 'one value per wheel'),
     ('integrator.dt:=0.0', 'integrator.dt'),
     ('initial.frame:=body', "'lvlh' or 'eci'"),
-    ('orbit.altitude:=500000', 'double'),
+    ('orbit.altitude:=9007199254740993', 'not exactly a double (|n| > 2**53'),
 ])
 def test_invalid_parameters_exit_nonzero_with_one_line(param, rule):
     """The node exits non-zero at start with one line naming the parameter, no traceback."""

@@ -76,14 +76,42 @@ def _scenario_path(name, base_dir):
         raise CampaignError('scenario', str(e)) from None
 
 
+def _double(key, x):
+    """Return a number as a float, an integer exactly (:func:`config.as_double`)."""
+    try:
+        return cfg.as_double(key, x)
+    except cfg.ConfigError as e:
+        raise CampaignError(key, e.rule) from None
+
+
 def _number_list(key, v, n):
     """Return a scalar (broadcast to n) or a list of n numbers as n floats."""
     if isinstance(v, (int, float)) and not isinstance(v, bool):
-        return [float(v)] * n
+        return [_double(key, v)] * n
     if isinstance(v, list) and len(v) == n and all(
             isinstance(x, (int, float)) and not isinstance(x, bool) for x in v):
-        return [float(x) for x in v]
+        return [_double(key, x) for x in v]
     raise CampaignError(key, f'must be a number or a list of {n} numbers, got {v!r}')
+
+
+def _as_declared(flat, key, named=False):
+    """
+    Return node parameters with integers for double (array) parameters as exact floats.
+
+    What the node would do with them (:func:`config.declared_value`), done once here, so that
+    every case's params file holds doubles and an integer beyond 2**53 (or a string for a
+    double) is refused at once, under the campaign key ``key(name)`` (``named``: the rule
+    names the parameter too).
+    """
+    out = dict(flat)
+    for name, v in flat.items():
+        spec = cfg.SPECS.get(name)
+        if spec is not None and spec.type in ('double', 'double[]') and v is not None:
+            try:
+                out[name] = cfg.declared_value(name, v)
+            except cfg.ConfigError as e:
+                raise CampaignError(key(name), str(e) if named else e.rule) from None
+    return out
 
 
 def _base_value(name, base):
@@ -169,6 +197,9 @@ def _dispersion(name, d, base, fsw_params):
         if opts.get('mode', 'random') not in ('random', 'cycle'):
             raise CampaignError(key + '.mode', "must be 'random' or 'cycle'")
         out['values'] = opts['values']
+        if target == 'node':
+            out['values'] = [_as_declared({name: v}, lambda _: key + '.values')[name]
+                             for v in opts['values']]
         out['mode'] = opts.get('mode', 'random')
     if kind == 'normal' and name == 'inertia':
         s = out['sigma']
@@ -260,11 +291,13 @@ def resolve(doc, base_dir='.', cases=None, source='<dict>'):
     for k in ('scenario', 'seed', 'fsw', 'stop', 'metrics'):
         if k not in doc:
             raise CampaignError(k, 'required')
-    base = read_params_file(_scenario_path(str(doc['scenario']), base_dir))
+    base = _as_declared(read_params_file(_scenario_path(str(doc['scenario']), base_dir)),
+                        lambda name: 'scenario', named=True)
     overrides = cfg.flatten(doc.get('parameters') or {})
     for k in overrides:
         if k not in cfg.SPECS:
             raise CampaignError(f'parameters.{k}', 'not a parameter of attitude_sim_node')
+    overrides = _as_declared(overrides, lambda name: f'parameters.{name}')
     for k in ('lockstep', 'stop_after', 'record.path'):
         if k in overrides:
             raise CampaignError(f'parameters.{k}', 'set by the campaign (lockstep, stop.after, '

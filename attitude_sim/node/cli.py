@@ -2,9 +2,13 @@
 # SPDX-License-Identifier: Apache-2.0
 """Command-line plumbing shared by the executables: the ``--ros-args`` part, checked once."""
 
+import contextlib
 import os
+import pathlib
 import re
+import shutil
 import sys
+import tempfile
 
 import rclpy
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
@@ -84,3 +88,127 @@ def dropped_string_rules(argv, node):
         if given is not None and isinstance(parsed, str) and not isinstance(given.value, str):
             out.append((name, text, given.value))
     return out
+
+
+_RCL_BOOLS = {'y', 'Y', 'yes', 'Yes', 'YES', 'true', 'True', 'TRUE', 'on', 'On', 'ON',
+              'n', 'N', 'no', 'No', 'NO', 'false', 'False', 'FALSE', 'off', 'Off', 'OFF'}
+_RCL_INT = re.compile(r'\s*([+-]?)(0[xX][0-9a-fA-F]+|[1-9][0-9]*|0[0-7]*)')
+
+
+def _rcl_integer(node):
+    """
+    Return the integer rcl reads a YAML node as, or None (not a scalar rcl takes as an int).
+
+    rcl types each plain (unquoted) scalar itself: a bool word, else what ``strtol`` reads in
+    full with base 0 (``10``, ``-3``, ``0x1f``, ``010`` = 8), else a double, else a string.
+    Integers beyond int64 (a double for rcl, rounded) are returned too: they are refused.
+    """
+    import yaml
+    if not isinstance(node, yaml.ScalarNode) or node.style is not None \
+            or node.value in _RCL_BOOLS:
+        return None
+    m = _RCL_INT.fullmatch(node.value)
+    if m is None:
+        return None
+    digits = m.group(2)
+    base = 16 if digits[:2] in ('0x', '0X') else 8 if digits[0] == '0' and len(digits) > 1 \
+        else 10
+    n = int(digits, base)
+    return -n if m.group(1) == '-' else n
+
+
+def _integer_edits(node, doubles, path=None):
+    """
+    Yield ``(name, scalar node, n)`` for each integer given for a parameter named in ``doubles``.
+
+    ``node``: a params file's document (``path`` None: node names and namespaces down to
+    ``ros__parameters``) or a parameter's value (``path``: its name, as a tuple of parts).
+    """
+    import yaml
+    if isinstance(node, yaml.MappingNode):
+        for key, value in node.value:
+            if not isinstance(key, yaml.ScalarNode):
+                continue
+            if path is not None:
+                yield from _integer_edits(value, doubles, path + (key.value,))
+            else:
+                yield from _integer_edits(value, doubles,
+                                          () if key.value == 'ros__parameters' else None)
+    elif path is not None and '.'.join(path) in doubles:
+        for scalar in node.value if isinstance(node, yaml.SequenceNode) else [node]:
+            n = _rcl_integer(scalar)
+            if n is not None:
+                yield '.'.join(path), scalar, n
+
+
+def _as_doubles(text, doubles, path, check):
+    """Return ``text`` (YAML) with each integer for a double written as its double, or None."""
+    import yaml
+    try:
+        root = yaml.compose(text)
+    except yaml.YAMLError:
+        return None  # rcl says what is wrong with it
+    edits = sorted(((s.start_mark.index, s.end_mark.index, check(name, n))
+                    for name, s, n in _integer_edits(root, doubles, path)), reverse=True)
+    for start, end, double in edits:
+        text = text[:start] + repr(double) + text[end:]
+    return text if edits else None
+
+
+@contextlib.contextmanager
+def integers_as_doubles(argv, doubles, check, program):
+    """
+    Yield ``argv`` with every integer given for a parameter in ``doubles`` written as a double.
+
+    rcl types the ROS arguments' YAML by itself, before the node declares anything: an integer
+    for a double parameter reaches rclpy as an integer, a sequence mixing integers and doubles
+    (``inertia: [100, 0, 0.5, ...]``) is no array at all and rcl refuses the whole params file
+    ("Sequence should be of same type"), and a ``-p`` double loses silently against an integer
+    of a params file (rcl keeps both; rclpy takes the integer). So the integers of ``-p``
+    values are rewritten in place, and a params file that holds some is given to rcl as a
+    copy with them rewritten (in a temporary directory, removed when the context ends: rcl has
+    read it by then). ``check(name, n)`` returns the double of ``n`` or raises ValueError
+    (:func:`attitude_sim.config.as_double`): then one line on stderr and exit 2. Files that
+    cannot be read or parsed are left to rcl, which reports them.
+    """
+    out, in_ros, tmp = [], False, None
+    try:
+        it = iter(argv)
+        for a in it:
+            out.append(a)
+            if a == '--ros-args':
+                in_ros = True
+            elif a == '--':
+                in_ros = False
+            elif in_ros and a in ('-p', '--param', '--params-file'):
+                arg = next(it, None)
+                if arg is None:
+                    break
+                if a == '--params-file':
+                    try:
+                        text = pathlib.Path(arg).read_text()
+                    except (OSError, UnicodeDecodeError):
+                        text = None
+                    new = _as_doubles(text, doubles, None, check) if text else None
+                    if new is not None:
+                        tmp = tmp or tempfile.mkdtemp(prefix='attitude_sim_params_')
+                        copy = os.path.join(tmp, f'{len(out)}_{os.path.basename(arg)}')
+                        pathlib.Path(copy).write_text(new)
+                        arg = copy
+                else:
+                    target, sep, value = arg.partition(':=')
+                    name = target.rpartition(':')[2]
+                    new = _as_doubles(value, doubles, (name,), check) if sep else None
+                    if new is not None:
+                        arg = f'{target}:={new}'
+                out.append(arg)
+    except ValueError as e:
+        print(f'{program}: {e}', file=sys.stderr)
+        if tmp:
+            shutil.rmtree(tmp, ignore_errors=True)
+        raise SystemExit(2) from None
+    try:
+        yield out
+    finally:
+        if tmp:
+            shutil.rmtree(tmp, ignore_errors=True)

@@ -81,9 +81,12 @@ def declare_parameters(node):
     """
     Declare every parameter of :data:`attitude_sim.config.PARAMETERS`; return name->value.
 
+    An integer override of a double (array) parameter is declared as its exact double
+    (:func:`attitude_sim.config.declared_value`), so the parameter keeps its declared type.
     Type and range errors of overrides become :class:`attitude_sim.config.ConfigError`.
     """
     values = {}
+    overrides = node._parameter_overrides
     for p in cfg.PARAMETERS:
         ptype, uninit = _TYPES[p.type]
         d = ParameterDescriptor(name=p.name, type=ptype, description=p.description,
@@ -95,8 +98,12 @@ def declare_parameters(node):
             default = uninit
         elif default is None:
             default = Parameter.Type.DOUBLE_ARRAY
+        given = overrides.get(p.name)
+        ignore_override = given is not None and _has_int(p, given.value)
+        if ignore_override:
+            default = cfg.declared_value(p.name, _plain(given.value))
         try:
-            par = node.declare_parameter(p.name, default, d)
+            par = node.declare_parameter(p.name, default, d, ignore_override=ignore_override)
             values[p.name] = par.value
         except InvalidParameterTypeException as e:
             raise cfg.ConfigError(p.name, f'must be of type {p.type} ({e.args[0]})') from None
@@ -115,6 +122,23 @@ def _plain(value):
     if isinstance(value, (list, tuple)) or hasattr(value, 'tolist'):
         return list(value)
     return value
+
+
+def _has_int(spec, value):
+    """Tell whether a value for a double (array) parameter holds an integer (bools aside)."""
+    if spec.type not in ('double', 'double[]'):
+        return False
+    items = _plain(value) if spec.type == 'double[]' else [value]
+    return isinstance(items, list) and any(
+        isinstance(x, int) and not isinstance(x, bool) for x in items)
+
+
+class _Refused(Parameter):
+    """A run-time change refused before rclpy's type check: the value in force, and why."""
+
+    def __init__(self, current, reason):
+        super().__init__(current.name, current.type_, current.value)
+        self.reason = reason
 
 
 RCLError = _rclpy.RCLError
@@ -186,6 +210,7 @@ class AttitudeSimNode(Node):
         self.create_service(SetBool, '~/pause', self._on_pause)
         self.create_service(Trigger, '~/step', self._on_step)
         self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.add_pre_set_parameters_callback(self._on_pre_set_parameters)
         if self.config.record_path:
             self.recorder = _NodeRecorder(self)
         self._diag_timer = self.create_timer(1.0, self.publish_diagnostics)
@@ -273,12 +298,39 @@ class AttitudeSimNode(Node):
         response.message = f'stepping one publish period ({self.period:g} s)'
         return response
 
+    def _on_pre_set_parameters(self, params):
+        """
+        Give each run-time change of a writable parameter its declared type, before rclpy's check.
+
+        An integer for a double (``ros2 param set /attitude_sim rate_factor 2``) becomes its
+        exact double, so that the parameter stays a double. A value that has no such form (a
+        string, an integer beyond 2**53) is replaced by the value in force, marked
+        :class:`_Refused`, for :meth:`_on_set_parameters` to refuse with the rule: rclpy's own
+        type check would refuse it without naming the parameter.
+        """
+        out = []
+        for p in params:
+            spec = cfg.SPECS.get(p.name)
+            if spec is None or spec.read_only or p.type_ == Parameter.Type.NOT_SET:
+                out.append(p)   # rclpy's own, undeclared, read-only or an undeclare: as given
+                continue
+            try:
+                value = cfg.declared_value(p.name, _plain(p.value))
+            except cfg.ConfigError as e:
+                out.append(_Refused(self.get_parameter(p.name), str(e)))
+                continue
+            out.append(Parameter(p.name, Parameter.Type(_TYPES[spec.type][0]), value))
+        return out
+
     def _on_set_parameters(self, params):
         """
         Validate run-time changes (rate_factor, initial.*) as a whole; refuse with the reason.
 
         ``initial.*`` changes take effect at the next ``~/reset``.
         """
+        for p in params:
+            if isinstance(p, _Refused):
+                return SetParametersResult(successful=False, reason=p.reason)
         for p in params:
             if p.name == 'rate_factor':
                 if not (isinstance(p.value, float) and math.isfinite(p.value) and p.value >= 0):
@@ -781,10 +833,14 @@ def main(args=None):
     (outside ``--ros-args``): print the usage and the parameter table, exit 0, start nothing.
     """
     argv = sys.argv if args is None else args
-    if any(a in ('-h', '--help') for a in cli.non_ros_args(argv, 'attitude_sim_node')[1:]):
-        sys.stdout.write(usage())
-        return 0
-    rclpy.init(args=args)
+    doubles = {p.name for p in cfg.PARAMETERS if p.type in ('double', 'double[]')}
+    with cli.integers_as_doubles(argv, doubles, cfg.as_double,
+                                 'attitude_sim: invalid parameters') as ros_argv:
+        if any(a in ('-h', '--help')
+               for a in cli.non_ros_args(ros_argv, 'attitude_sim_node')[1:]):
+            sys.stdout.write(usage())
+            return 0
+        rclpy.init(args=ros_argv)
     try:
         node = AttitudeSimNode(argv=argv)
     except cfg.ConfigError as e:
