@@ -120,18 +120,28 @@ _FIELDS = {
 
 
 class CheckResult:
-    """The offline checker's verdict on a session: ``passed``, ``checks`` (rows), ``notes``."""
+    """
+    The offline checker's verdict on a session: ``passed``, ``checks`` (rows), ``notes``.
+
+    ``passed``: no judged check failed; the rows not judged (a precondition the session does
+    not meet, e.g. too short for a sensor statistic) are listed in :attr:`not_judged`.
+    """
 
     def __init__(self, path, checks, notes):
         self.path = str(path)
         self.checks = list(checks)
         self.notes = list(notes)
-        self.passed = all(c.passed for c in self.checks)
+        self.passed = not any(c.failed for c in self.checks)
 
     @property
     def failed(self):
         """Return the rows that failed."""
-        return [c for c in self.checks if not c.passed]
+        return [c for c in self.checks if c.failed]
+
+    @property
+    def not_judged(self):
+        """Return the rows not judged (``reason`` says why)."""
+        return [c for c in self.checks if not c.judged]
 
     def row(self, name_part):
         """Return the first row whose name contains ``name_part`` (KeyError if none)."""

@@ -106,7 +106,7 @@ def _key(name):
 def test_laws_pass_on_a_commanded_session_with_gravity_gradient(gg_bag):
     """Momentum balance, work-energy, applied torque, DOP853 reference: all pass."""
     ctx, checks = _checks(gg_bag)
-    failed = [c for c in checks.values() if not c.passed]
+    failed = [c for c in checks.values() if c.failed]
     assert not failed, checker.format_table(list(checks.values()))
     mom = checks['angular momentum balance']
     energy = checks['work-energy']
@@ -129,7 +129,7 @@ def test_internal_torques_keep_h_constant(internal_bag):
     assert mom.passed and 'only internal torques' in mom.expected
     # nothing to integrate: the tolerance is the round-off floor alone, about 1e-11 N m s
     assert mom.tolerance < 1e-10
-    assert all(c.passed for c in checks.values()), checker.format_table(list(checks.values()))
+    assert checker.verdict(checks.values()), checker.format_table(list(checks.values()))
 
 
 def test_unknown_scenario_is_universal_and_laws_in_one_line(gg_bag, tmp_path):
@@ -146,7 +146,7 @@ def test_unknown_scenario_is_universal_and_laws_in_one_line(gg_bag, tmp_path):
 
 def _failed(path):
     _, checks = _checks(path)
-    return {name for name, c in checks.items() if not c.passed}
+    return {name for name, c in checks.items() if c.failed}
 
 
 @pytest.mark.parametrize('bag', ['gg_bag', 'internal_bag'])
@@ -190,7 +190,7 @@ def test_a_reset_session_is_checked_up_to_the_reset(tmp_path):
     bag = record(tmp_path / 'reset', {'gravity_gradient': True}, 200, reset_at=12.0)
     ctx, checks = _checks(bag)
     assert any('session reset (~/reset) at t = 12 s' in n for n in ctx.notes), ctx.notes
-    assert all(c.passed for c in checks.values()), checker.format_table(list(checks.values()))
+    assert checker.verdict(checks.values()), checker.format_table(list(checks.values()))
     assert len(ctx.law_series.t) == 121
 
 
@@ -219,7 +219,7 @@ def models_bag(tmp_path_factory):
 def test_laws_hold_with_friction_noise_speed_limit_and_latency(models_bag):
     """Every law, friction and reference check passes; the session exercised each model."""
     ctx, checks = _checks(models_bag)
-    failed = [c for c in checks.values() if not c.passed]
+    failed = [c for c in checks.values() if c.failed]
     assert not failed, checker.format_table(list(checks.values()))
     inputs = ctx.inputs
     assert inputs.latency_steps == 1 and inputs.mixed_body.any()   # body switch mid-period

@@ -141,8 +141,7 @@ def test_sensor_topics_recorded_as_published_and_checked(sensor_run):
     for key in ('gyro x Allan', 'gyro z Allan', 'across boresight (e1)', 'about boresight',
                 'wheel speed residual', 'friction dh/dt = u - f, wheel wy'):
         assert key in names
-    assert all(c.passed for c in checks), checker.format_table([c for c in checks
-                                                                if not c.passed])
+    assert checker.verdict(checks), checker.format_table([c for c in checks if c.failed])
 
 
 @pytest.mark.parametrize('param,value,failing', [
@@ -163,7 +162,7 @@ def test_checker_fails_when_a_model_is_not_what_was_recorded(sensor_run, param, 
     params[param] = value
     rec.metadata['attitude_sim']['parameters'] = json.dumps(params)
     _, checks = checker.run_checks(rec)
-    bad = [c.name for c in checks if not c.passed]
+    bad = [c.name for c in checks if c.failed]
     assert any(failing in n for n in bad), bad
 
 

@@ -245,7 +245,7 @@ def check_and_measure(spec, bag):
     notes = list(getattr(ctx, 'notes', []))
     (pathlib.Path(bag).parent / 'check.txt').write_text(
         '\n'.join(notes + [checker.format_table(checks)]) + '\n')
-    failed = [c.name for c in checks if not c.passed]
+    failed = [c.name for c in checks if c.failed]
     if not rec.complete:
         failed.append(f'recording unfinished ({rec.error or "no footer"})')
     wheels = ctx.config.wheels

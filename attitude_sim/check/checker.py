@@ -7,11 +7,13 @@ Universal checks (every recording): unit quaternions with w >= 0, monotonic stam
 log times, ``attitude`` consistent with ``attitude_inertial`` and the orbit, the active model's
 invariant. Book checks: selected by the recorded ``scenario`` (SPEC section 6). Every expected
 value is computed here from the recorded parameters and the book's closed forms; every
-measured value from the recorded messages. Exit 0 only if every check passes.
+measured value from the recorded messages. A check whose precondition the session does not
+meet (too short for its statistics, wheels driven where it needs them idle) is reported as not
+judged, with the reason. Exit 0 only if no judged check fails.
 """
 
 import argparse
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 import json
 import math
 import os
@@ -32,7 +34,13 @@ import numpy as np
 
 @dataclass
 class Check:
-    """One line of the checker's table."""
+    """
+    One line of the checker's table: PASS, FAIL or NOT JUDGED.
+
+    ``judged`` False: the session does not meet a precondition of the check (too short for
+    its statistics, wheels driven where the check needs them idle, ...), ``reason`` says which;
+    such a row has ``passed`` False but is no failure (:attr:`failed`, :func:`verdict`).
+    """
 
     name: str
     equation: str
@@ -42,6 +50,28 @@ class Check:
     tolerance: float
     passed: bool
     family: str = 'book'
+    judged: bool = True
+    reason: str = ''
+
+    @property
+    def failed(self):
+        """Tell whether the check was judged and did not pass."""
+        return self.judged and not self.passed
+
+    @property
+    def result(self):
+        """Return 'PASS', 'FAIL' or 'NOT JUDGED'."""
+        return 'PASS' if self.passed else 'FAIL' if self.judged else 'NOT JUDGED'
+
+
+def not_judged(check, reason):
+    """Return ``check`` as not judged: its precondition is not met, ``reason`` says why."""
+    return replace(check, passed=False, judged=False, error=0.0, reason=reason)
+
+
+def verdict(checks):
+    """Tell whether no check failed (rows not judged do not count)."""
+    return not any(c.failed for c in checks)
 
 
 def close(name, eq, expected, measured, tol, relative=True, family='book'):
@@ -141,8 +171,11 @@ def invariant_checks(ctx, tol):
     """Check the conserved quantity of the active model, if one holds in the run."""
     s = ctx.s
     if ctx.externally_driven or sensor_checks.friction_breaks_invariant(ctx):
-        return [holds('invariant', 'SPEC 6', 'none (torques acted): see the law checks', 'n/a',
-                      True, 'universal')]
+        why = ('torques acted (a body torque or the wheels)' if ctx.externally_driven else
+               'wheel friction dissipates energy under gravity gradient')
+        return [not_judged(holds('invariant', 'SPEC 6', 'none (torques acted): see the law '
+                                 'checks', 'n/a', True, 'universal'),
+                           f'{why}: no quantity is conserved; the law checks judge the session')]
     if ctx.sim.kind == 'gyrostat' and ctx.model.gravity_gradient:
         e = np.array([invariants.jacobi_energy(ctx.model, ctx.orbit, t, ctx.state(i))
                       for i, t in enumerate(s.t)])
@@ -240,7 +273,14 @@ def check_spin(ctx):
     window = (t > t[0] + 5.0 / value) & (t < t_end)
     measured = analysis.growth_rate(t[window], amp[window]) if window.sum() > 10 else 0.0
     tumble = float(np.max(amp) / abs(n))
-    return [close('exponential growth rate', '(6.89)', value, measured, 5e-3),
+    growth = close('exponential growth rate', '(6.89)', value, measured, 5e-3)
+    if window.sum() <= 10 and not np.any(large):
+        # the session ended before the linear growth (after 5 time constants) was sampled;
+        # a perturbation that left the linear regime before then is a failure
+        growth = not_judged(growth, f'session too short: the growth is fitted from t = '
+                            f'{t[0] + 5.0 / value:.4g} s (5 / rate) on, over more than 10 '
+                            f'samples; {int(window.sum())} there')
+    return [growth,
             holds('unstable: tumbles (max |w_perp| / n)', '6.7 text', '> 0.1',
                   f'{tumble:.3g}', tumble > 0.1)]
 
@@ -354,9 +394,15 @@ def check_gg_unstable(ctx):
         # a growing oscillation: fit the envelope through its local maxima
         idx = [i for i in idx[1:-1] if dev[i] >= dev[i - 1] and dev[i] >= dev[i + 1]]
     measured = analysis.growth_rate(t[idx], dev[idx]) if len(idx) >= 3 else 0.0
+    rate = close('divergence rate (largest Re root)', '(6.167)', sigma, measured, 2e-2)
+    if len(idx) < 3 and not np.any(large):
+        # the session ended before the linear divergence was sampled (see check_spin)
+        rate = not_judged(rate, f'session too short: the divergence is fitted from t = '
+                          f'{t[0] + 5.0 / sigma:.4g} s (5 / rate) on, over 3 or more samples '
+                          f'(local maxima if it oscillates); {len(idx)} there')
     return [holds('(k1, k3) outside the stable regions of Fig. 6.9', '(6.163), (6.168)',
                   'unstable', cf.gg_region(k1, k3), cf.gg_region(k1, k3) == 'unstable'),
-            close('divergence rate (largest Re root)', '(6.167)', sigma, measured, 2e-2),
+            rate,
             holds('diverges (max roll/yaw / initial)', '6.10.2 text', '> 100',
                   f'{float(np.max(dev) / dev[0]):.3g}', float(np.max(dev) / dev[0]) > 100.0)]
 
@@ -412,8 +458,12 @@ def check_dual_spinner(ctx):
 def check_leo_gyrostat(ctx):
     """6.10-6.11 demo: wheels idle, so the universal Jacobi check is the book check here."""
     idle = bool(ctx.s.effort.size == 0 or np.all(ctx.s.effort == 0.0))
-    return [holds('wheels idle (Jacobi energy applies)', 'SPEC 6', 'idle',
-                  'idle' if idle else 'driven', idle)]
+    row = holds('wheels idle (Jacobi energy applies)', 'SPEC 6', 'idle',
+                'idle' if idle else 'driven', idle)
+    if not idle:
+        row = not_judged(row, 'the wheels were driven: the Jacobi energy is not conserved; the '
+                              'law checks judge the session')
+    return [row]
 
 
 SCENARIOS = {
@@ -542,14 +592,23 @@ def reference_checks(ctx):
 
 
 def format_table(checks):
-    """Return the checker's table as text."""
+    """Return the checker's table as text, then a line per row not judged with its reason."""
     head = ('check', 'equation', 'expected', 'measured', 'error', 'tolerance', 'result')
-    rows = [head] + [(c.name, c.equation, c.expected, c.measured, f'{c.error:.2e}',
-                      f'{c.tolerance:.1e}', 'PASS' if c.passed else 'FAIL') for c in checks]
+    rows = [head] + [(c.name, c.equation, c.expected, c.measured,
+                      f'{c.error:.2e}' if c.judged else '-',
+                      f'{c.tolerance:.1e}' if c.judged else '-', c.result) for c in checks]
     widths = [max(len(str(r[i])) for r in rows) for i in range(len(head))]
     lines = ['  '.join(str(v).ljust(w) for v, w in zip(r, widths)) for r in rows]
     lines.insert(1, '  '.join('-' * w for w in widths))
+    lines += [f'not judged: {c.name}: {c.reason}' for c in checks if not c.judged]
     return '\n'.join(lines)
+
+
+def summary(checks):
+    """Return the count line: passed, failed and (if any) not judged."""
+    line = f'{sum(c.passed for c in checks)} passed, {sum(c.failed for c in checks)} failed'
+    skipped = sum(not c.judged for c in checks)
+    return line + (f', {skipped} not judged' if skipped else '')
 
 
 def main(argv=None):
@@ -588,12 +647,14 @@ def main(argv=None):
     for note in ctx.notes:
         print(note)
     print(format_table(checks))
-    passed = all(c.passed for c in checks)
-    print(f'{sum(c.passed for c in checks)} passed, {sum(not c.passed for c in checks)} failed')
+    passed = verdict(checks)
+    print(summary(checks))
     if args.json:
         with open(args.json, 'w') as f:
             json.dump({'path': args.path, 'scenario': rec.scenario, 'complete': rec.complete,
-                       'passed': passed, 'checks': [asdict(c) for c in checks]}, f, indent=2)
+                       'passed': passed, 'not_judged': sum(not c.judged for c in checks),
+                       'checks': [dict(asdict(c), result=c.result) for c in checks]}, f,
+                      indent=2)
     if args.report:
         from attitude_sim.check import report
         where = report.write(args.report, ctx, checks)

@@ -547,12 +547,14 @@ def momentum_balance(ctx, inputs):
 
 def work_energy(ctx, inputs):
     """Check work-energy with motor power (gyrostats: slug and rotor states are not recorded)."""
-    from attitude_sim.check.checker import Check, holds
+    from attitude_sim.check.checker import Check, holds, not_judged
     s = ctx.s
     if ctx.sim.kind != 'gyrostat':
-        return [holds('work-energy', 'T = int P dt', 'gyrostat only',
-                      f'not checked ({ctx.sim.kind}: its internal state is not recorded)',
-                      True, 'law')]
+        return [not_judged(holds('work-energy', 'T = int P dt', 'gyrostat only',
+                                 f'not checked ({ctx.sim.kind}: its internal state is not '
+                                 'recorded)', True, 'law'),
+                           f'the internal state of the {ctx.sim.kind} model (slug, or rotor '
+                           'and damper) is not recorded: its energy cannot be computed')]
     b = ctx.laws
     nw = inputs.nw
     T = b.kinetic_energy(ctx.states)

@@ -304,7 +304,8 @@ def write(out_dir, ctx, checks):
     sc = ctx.config.sensors
     if sc is not None and sc.gyro is not None and (sc.gyro.arw or sc.gyro.rrw):
         plots += [p for p in [plot_allan(ctx, out_dir)] if p]
-    passed = all(c.passed for c in checks)
+    from attitude_sim.check.checker import verdict
+    passed = verdict(checks)
     lines = [f'# attitude_sim check: {scen}', '',
              f'Recording: `{ctx.rec.path}` ({ctx.rec.count()} messages, '
              f'{"complete" if ctx.rec.complete else "unfinished"}).', '',
@@ -314,9 +315,13 @@ def write(out_dir, ctx, checks):
              '| check | equation | expected | measured | error | tolerance | result |',
              '| --- | --- | --- | --- | --- | --- | --- |']
     for c in checks:
+        err, tol = (f'{c.error:.2e}', f'{c.tolerance:.1e}') if c.judged else ('-', '-')
         lines.append(f'| {c.name} | {c.equation} | {c.expected} | {c.measured} | '
-                     f'{c.error:.2e} | {c.tolerance:.1e} | {"PASS" if c.passed else "FAIL"} |')
+                     f'{err} | {tol} | {c.result} |')
     lines.append('')
+    skipped = [c for c in checks if not c.judged]
+    if skipped:
+        lines += [f'- not judged: {c.name}: {c.reason}' for c in skipped] + ['']
     for p in plots:
         lines += [f'![{p}]({p})', '']
     path = os.path.join(out_dir, 'report.md')

@@ -28,6 +28,8 @@ import numpy as np
 
 ALPHA = 1e-4
 """False-alarm probability of each statistical bound (per tau and axis, per axis)."""
+MIN_SAMPLES = 20
+"""Sensor samples a statistical check needs; a session too short for them is not judged."""
 
 GYRO_TOPIC = 'sensors/imu'
 STAR_TOPIC = 'sensors/star_tracker'
@@ -37,6 +39,33 @@ SPEED_TOPIC = 'sensors/wheel_speed'
 def _check(name, eq, expected, measured, error, tol, ok):
     from attitude_sim.check.checker import Check
     return Check(name, eq, expected, measured, float(error), float(tol), bool(ok), 'sensors')
+
+
+def _not_judged(row, reason):
+    from attitude_sim.check.checker import not_judged
+    return not_judged(row, reason)
+
+
+def expected_samples(ctx, period):
+    """Return how many sensor outputs of ``period`` fall in the session (t = 0, T, 2T, ...)."""
+    span = float(ctx.s.t[-1] - ctx.s.t[0]) if len(ctx.s.t) else 0.0
+    return int(math.floor(span / period + 1e-9)) + 1
+
+
+def _samples_row(ctx, row, n, period):
+    """
+    Return the samples row of a statistical check that has fewer than :data:`MIN_SAMPLES`.
+
+    Not judged when the session is too short to hold them and none of its samples is missing;
+    a FAIL (``row``) when samples that the session should hold are missing.
+    """
+    want = expected_samples(ctx, period)
+    if want >= MIN_SAMPLES or n < want:
+        return row
+    span = float(ctx.s.t[-1] - ctx.s.t[0])
+    return _not_judged(row, f'session too short: {span:g} s holds {want} samples at '
+                            f'{1.0 / period:g} Hz, the statistics need {MIN_SAMPLES} (a session '
+                            f'of {(MIN_SAMPLES - 1) * period:g} s or more)')
 
 
 def _chi2(df):
@@ -200,8 +229,8 @@ def gyro_checks(ctx, g):
     eq = 'IEEE 952 (ARW tau^-1/2, RRW tau^+1/2)'
     out = [_check('gyro samples on truth stamps', 'SPEC 7', f'>= 20 at {g.period:g} s',
                   str(len(t)), 0.0 if len(t) >= 20 else 1.0, 0.0, len(t) >= 20)]
-    if len(t) < 20:
-        return out
+    if len(t) < MIN_SAMPLES:
+        return [_samples_row(ctx, out[0], len(t), g.period)]
     if g.arw == 0.0 and g.rrw == 0.0:
         worst = float(np.max(np.abs(e - np.array(g.bias))))
         tol = g.quantization / 2.0 + 1e-15
@@ -209,9 +238,12 @@ def gyro_checks(ctx, g):
                           f'{worst:.3e}', worst, tol, worst <= tol))
         return out
     if g.quantization > 0.5 * model.sigma_white:
-        out.append(_check('gyro quantization fine enough for the Allan check', eq,
-                          f'q <= sigma/2 = {0.5 * model.sigma_white:.3g}',
-                          f'{g.quantization:.3g}', 1.0, 0.0, False))
+        out.append(_not_judged(
+            _check('gyro quantization fine enough for the Allan check', eq,
+                   f'q <= sigma/2 = {0.5 * model.sigma_white:.3g}', f'{g.quantization:.3g}',
+                   1.0, 0.0, False),
+            'the quantization is coarser than half the white noise per sample, so its error '
+            'is not the q^2/12 white noise the model adds: the Allan deviation is not judged'))
         return out
     rows = allan_table(e, g)
     for axis, lab in enumerate('xyz'):
@@ -263,9 +295,10 @@ def star_tracker_checks(ctx, st):
                                                   (q.x, q.y, q.z, q.w)))
         res.append(d)
     res = np.array(res).reshape(-1, 3)
-    if len(res) < 20:
-        return [_check('star tracker samples on truth stamps', 'SPEC 7', '>= 20',
-                       str(len(res)), 1.0, 0.0, False)]
+    if len(res) < MIN_SAMPLES:
+        return [_samples_row(ctx, _check('star tracker samples on truth stamps', 'SPEC 7',
+                                         '>= 20', str(len(res)), 1.0, 0.0, False),
+                             len(res), st.period)]
     eq = 'exp(dtheta/2) error, chi2 N dof'
     return [_sigma_check('star tracker residual across boresight (e1)', eq, res @ e1,
                          st.noise_cross),
@@ -283,9 +316,10 @@ def wheel_speed_checks(ctx, ws):
         if i is not None:
             res.append(np.array(m.velocity) - ctx.s.wheel_speed[i])
     res = np.array(res)
-    if len(res) < 20:
-        return [_check('wheel speed samples on truth stamps', 'SPEC 7', '>= 20', str(len(res)),
-                       1.0, 0.0, False)]
+    if len(res) < MIN_SAMPLES:
+        return [_samples_row(ctx, _check('wheel speed samples on truth stamps', 'SPEC 7',
+                                         '>= 20', str(len(res)), 1.0, 0.0, False),
+                             len(res), ws.period)]
     q = ws.quantization
     if ws.noise == 0.0:
         worst = float(np.max(np.abs(res)))
@@ -293,8 +327,11 @@ def wheel_speed_checks(ctx, ws):
         return [_check('wheel speed error (noise off)', 'quantization', f'<= q/2 = {tol:.3g}',
                        f'{worst:.3e}', worst, tol, worst <= tol)]
     if q > 2.0 * ws.noise:
-        return [_check('wheel speed quantization fine enough for the sigma check', 'Sheppard',
-                       f'q <= 2 sigma = {2 * ws.noise:.3g}', f'{q:.3g}', 1.0, 0.0, False)]
+        return [_not_judged(
+            _check('wheel speed quantization fine enough for the sigma check', 'Sheppard',
+                   f'q <= 2 sigma = {2 * ws.noise:.3g}', f'{q:.3g}', 1.0, 0.0, False),
+            'the quantization is coarser than twice the noise: the Sheppard correction does '
+            'not hold, the residual sigma is not judged')]
     return [_sigma_check('wheel speed residual (all wheels)', 'noise^2 + q^2/12 (Sheppard)',
                          res.reshape(-1), ws.noise, q * q / 12.0)]
 
@@ -340,13 +377,12 @@ def scenario_checks(ctx):
     """``leo_sensors``: every enabled sensor published at its rate over the whole run."""
     sc = ctx.config.sensors
     out = []
-    span = ctx.s.t[-1] - ctx.s.t[0]
     for topic, cfg_ in ((GYRO_TOPIC, sc.gyro), (STAR_TOPIC, sc.star_tracker),
                         (SPEED_TOPIC, sc.wheel_speed)):
         if cfg_ is None:
             continue
         n = len(measured(ctx.rec, topic))
-        want = int(math.floor(span / cfg_.period + 1e-9)) + 1
+        want = expected_samples(ctx, cfg_.period)
         out.append(_check(f'{topic} messages at {1 / cfg_.period:g} Hz', 'SPEC 7', str(want),
                           str(n), abs(n - want), 0.0, n == want))
     return out
