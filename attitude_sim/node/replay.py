@@ -7,11 +7,15 @@ Three modes (README, "Recording, checking, replaying"):
 
 - ``attitude_sim_replay PATH [--rate R] [--loop] [--topics T ...]``: every message in log-time
   order with the original timing scaled by R (0 = as fast as possible). ``/clock`` is always
-  published, once per recorded time, right after that time's messages and only once every
-  matched subscriber has acknowledged them: it never runs ahead of the data, at any rate.
-- ``--lockstep [--record DIR]``: one recorded sample (every state message of one recorded time,
-  then ``/clock``) per ``wheel_torque_cmd`` received from the flight software under test; the
-  commands it sends are recorded in DIR at the time of the sample they answer.
+  published, once per recorded time, right after that time's messages: it is never published
+  ahead of the data, at any rate.
+- ``--lockstep [--record DIR] [--fsw callback|timer] [--fsw-period T] [--timeout S]``: the
+  recording drives the flight software (FSW) under test as the node's lockstep would: one
+  recorded sample (every state message of one recorded time, then ``/clock``) per
+  ``wheel_torque_cmd`` received (``callback``); or, for an FSW whose loop is a timer on
+  ``/clock`` (``timer``), ``/clock`` published only once the sample's messages are
+  acknowledged and one command awaited per tick t = k T (k >= 1). The commands are recorded in
+  DIR at the time of the sample they answer.
 - ``--compare BAG_A BAG_B [--tolerance X]``: the largest difference per topic, messages paired
   by log time (exit 0 if every common topic matches within X).
 
@@ -29,26 +33,49 @@ import time
 
 from attitude_sim.check import reader
 from attitude_sim.node import cli
-from attitude_sim.node.messages import clock_message, rclpy_decoder
+from attitude_sim.node.fastdds import use_lockstep_profile
+from attitude_sim.node.messages import clock_message, message_class
 import rclpy
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, qos_profile_sensor_data, QoSProfile,
                        ReliabilityPolicy)
 from rosgraph_msgs.msg import Clock
 
 
+RCLError = _rclpy.RCLError
 FINAL_ACK_TIMEOUT = Duration(seconds=10.0)  # waited at most for the readers at the end
 LOCKSTEP_HEARTBEAT = 1.0
 """Wall seconds without an answer after which --lockstep republishes the current sample."""
 FINAL_ANSWER_WAIT = 1.0
 """Wall seconds --lockstep waits for the answer to the last sample (recorded if it comes)."""
 COMMANDS = ('wheel_torque_cmd', 'body_torque_cmd')
+FSW_KINDS = ('callback', 'timer')
+"""--fsw: the FSW answers every sample (callback) or runs its loop on a timer on /clock."""
+LOCKSTEP_POLL = 0.05
+"""Wall seconds of one wait for a command (the deadline and signals are checked in between)."""
+ACK_POLL = Duration(seconds=0.05)
+"""One wait for the acknowledgements of a sample (--fsw timer)."""
+READY_POLL = 0.01
+"""Wall seconds between two looks at the graph while waiting for the FSW."""
+SAMPLE0_SETTLE = 0.1
+"""--fsw timer: wall seconds between sample 0 (acknowledged) and the next sample."""
+PROGRESS_PERIOD = 1.0
+"""Wall seconds between two progress lines of --lockstep."""
 
 
 class TopicError(ValueError):
     """A requested topic is not in the recording (or is ambiguous)."""
+
+
+class ReplayTimeout(RuntimeError):
+    """``--timeout`` passed: what the replay waited for, samples answered and to answer."""
+
+    def __init__(self, what, answered, to_answer):
+        super().__init__(what)
+        self.what, self.answered, self.to_answer = what, answered, to_answer
 
 
 def is_command(topic):
@@ -99,22 +126,48 @@ def _sibling(rec, name):
     return '/' + name
 
 
+def replayed_topics(rec, topics=None, lockstep=False):
+    """Return the recorded topics a replay publishes (lockstep: not the commands)."""
+    return [t for t in rec.messages if (topics is None or t in topics) and t != '/clock'
+            and rec.messages[t] and not (lockstep and is_command(t))]
+
+
+def by_time(rec, topics):
+    """Return [(t_ns, [(topic, message), ...])]: every recorded time, its messages in order."""
+    out = {t: [] for msgs in rec.messages.values() for t, _ in msgs}
+    for topic in topics:
+        for t, m in rec.messages[topic]:
+            out[t].append((topic, m))
+    return sorted(out.items(), key=lambda kv: kv[0])
+
+
+def lockstep_samples(ticks):
+    """Return the samples of :func:`by_time` that hold messages, each topic once per sample."""
+    samples = []
+    for t, msgs in ticks:
+        first, seen = [], set()
+        for topic, msg in msgs:  # a sample's repeats (old heartbeats) are sent once
+            if topic not in seen:
+                seen.add(topic)
+                first.append((topic, msg))
+        if first:
+            samples.append((t, first))
+    return samples
+
+
 class ReplayNode(Node):
-    """Publishers for every replayed topic, and the pacing loops."""
+    """
+    Publishers for every replayed topic, and the pacing loops.
+
+    ``rec``: a :class:`attitude_sim.check.reader.Recording` whose messages are CDR bytes
+    (``reader.RAW``, published as they are) or rclpy messages.
+    """
 
     def __init__(self, rec, topics=None, rate=1.0, lockstep=False, recorder=None, **kwargs):
         super().__init__('attitude_sim_replay', **kwargs)
         self.rate = rate
-        wanted = [t for t in rec.messages if (topics is None or t in topics)
-                  and t != '/clock' and rec.messages[t]]
-        if lockstep:
-            wanted = [t for t in wanted if not is_command(t)]
-        # every recorded time is one tick: that time's messages (recording order), then /clock
-        by_time = {t: [] for msgs in rec.messages.values() for t, _ in msgs}
-        for topic in wanted:
-            for t, m in rec.messages[topic]:
-                by_time[t].append((topic, m))
-        self.ticks = sorted(by_time.items(), key=lambda kv: kv[0])
+        wanted = replayed_topics(rec, topics, lockstep)
+        self.ticks = by_time(rec, wanted)
         # reliable, keep all: what a matched reader has not acknowledged is kept, never
         # overwritten (keep last 100 lost messages to a reader when replaying as fast as
         # possible); transient local where the recording says so (the latched descriptions)
@@ -126,7 +179,7 @@ class ReplayNode(Node):
             qos = QoSProfile(history=HistoryPolicy.KEEP_ALL,
                              reliability=ReliabilityPolicy.RELIABLE, durability=durability,
                              depth=0)
-            self.pubs[topic] = self.create_publisher(type(rec.messages[topic][0][1]), topic, qos)
+            self.pubs[topic] = self.create_publisher(message_class(rec.types[topic]), topic, qos)
         self.clock_pub = self.create_publisher(
             Clock, '/clock', QoSProfile(history=HistoryPolicy.KEEP_ALL,
                                         reliability=ReliabilityPolicy.RELIABLE, depth=0))
@@ -134,23 +187,39 @@ class ReplayNode(Node):
         self.clocks = 0
         self.heartbeats = 0
         self.answers = 0
+        self.answered = 0           # samples whose answer has been taken
+        self.started = time.monotonic()
+        self.wall = 0.0
+        self.to_answer = 0
+        self.total_s = self.ticks[-1][0] * 1e-9 if self.ticks else 0.0
+        self.deadline = math.inf
         self.recorder = recorder
         self._pending = 0
         self._now_ns = self.ticks[0][0] if self.ticks else 0
+        self._last_progress = time.monotonic()
+        self._waiting = (None, 0.0)
+        self._unacked = {}
         self.command_topics = {}
         if lockstep:
+            from attitude_sim.node.sim_node import CommandWait
             from geometry_msgs.msg import Vector3Stamped
             from std_msgs.msg import Float64MultiArray
             qos = QoSProfile(depth=10, reliability=qos_profile_sensor_data.reliability)
+            subs = []
             for name, t in (('wheel_torque_cmd', Float64MultiArray),
                             ('body_torque_cmd', Vector3Stamped)):
                 topic = _sibling(rec, name)
                 self.command_topics[name] = topic
-                self.create_subscription(t, topic, self._command_callback(topic, name), qos)
+                callback = self._command_callback(topic, name)
+                subs.append((self.create_subscription(t, topic, callback, qos), callback))
                 if recorder is not None:
                     from attitude_sim.recording import bag as bagmod, msgdefs
                     recorder.channel(topic, msgdefs.type_name(t),
                                      bagmod.qos_dict('best_effort', 10))
+            self._wheel_sub = subs[0][0]
+            # between samples only the command subscriptions are waited on, body torque first
+            # as in the node (a spin_once of the executor rebuilds its whole wait set)
+            self._command_wait = CommandWait(self.context, subs[::-1])
 
     def _command_callback(self, topic, name):
         def on_command(msg):
@@ -162,12 +231,11 @@ class ReplayNode(Node):
         return on_command
 
     def _publish_tick(self, t, msgs):
-        """Publish one recorded time: its messages, then (once acknowledged) /clock."""
+        """Publish one recorded time: its messages, then /clock."""
         for topic, msg in msgs:
             self.pubs[topic].publish(msg)
             self.published += 1
-        self.clock_pub.publish(clock_message(t * 1e-9))
-        self.clocks += 1
+        self._publish_clock(t)
 
     def play_once(self):
         """Publish every recorded time once with the scaled original timing."""
@@ -184,34 +252,165 @@ class ReplayNode(Node):
                     time.sleep(delay)
             self._publish_tick(t, msgs)
 
-    def play_lockstep(self, executor):
-        """One recorded sample per wheel_torque_cmd received (the lockstep contract)."""
-        samples = []
-        for t, msgs in self.ticks:
-            first, seen = [], set()
-            for topic, msg in msgs:  # a sample's repeats (old heartbeats) are sent once
-                if topic not in seen:
-                    seen.add(topic)
-                    first.append((topic, msg))
-            if first:
-                samples.append((t, first))
+    # --- lockstep ------------------------------------------------------------------------
+
+    def play_lockstep(self, fsw='callback', wanted=None, deadline=math.inf):
+        """
+        Drive the FSW under test through the recorded samples (the node's lockstep contract).
+
+        ``fsw='callback'``: each sample's messages and /clock, then one wheel_torque_cmd
+        awaited, t = 0 included. ``fsw='timer'`` (an FSW whose loop is a timer on /clock):
+        sample 0 once the FSW is ready (:meth:`wait_ready`); at a tick t = k T (k >= 1) the
+        sample's messages, /clock = t once every matched reliable reader has acknowledged
+        them, then one wheel_torque_cmd awaited; at t = 0 and between ticks the messages only
+        (no /clock), the next sample at once. ``wanted``: per sample, whether it is a tick
+        (:func:`answered_samples`; default: every sample). Raises :class:`ReplayTimeout` at
+        ``deadline`` (``time.monotonic()``).
+        """
+        timer = fsw == 'timer'
+        samples = lockstep_samples(self.ticks)
+        wanted = [True] * len(samples) if wanted is None else wanted
+        self.deadline = deadline
+        self.total_s = samples[-1][0] * 1e-9 if samples else 0.0
+        self.to_answer = sum(wanted)
+        self.started = time.monotonic()
         for k, (t, msgs) in enumerate(samples):
             if not rclpy.ok():
                 return
             self._now_ns = t
-            self._publish_tick(t, msgs)
-            last = k == len(samples) - 1
-            sent = time.monotonic()
-            while self._pending == 0 and rclpy.ok():
-                executor.spin_once(timeout_sec=0.05)
-                now = time.monotonic()
-                if last and now - sent > FINAL_ANSWER_WAIT:
-                    break
-                if not last and now - sent > LOCKSTEP_HEARTBEAT and self._pending == 0:
-                    self.heartbeats += 1
+            if not timer:
+                self._publish_tick(t, msgs)
+                self._await_answer(t, msgs, timer, last=k == len(samples) - 1)
+                continue
+            if k == 0:
+                # sample 0 only once the FSW is ready, and once: a copy it got earlier would
+                # wait in its queues, and an executor takes one message per subscription and
+                # wake-up, ready timers first: its first tick would read the copy of t = 0
+                self.wait_ready()
+            self._publish_messages(msgs)
+            if k == 0:
+                # and no answer comes to say it has been taken: time for the FSW's executor
+                # to take it, lest sample 0 still waits in its queues at the first tick
+                self._wait_acked(t)
+                self._settle(SAMPLE0_SETTLE)
+            if not wanted[k]:
+                # t = 0 and between ticks: no /clock. The FSW's /clock subscription keeps the
+                # newest message only (rclpy's TimeSource): a /clock arriving between its
+                # executor's wake-up on an older /clock and the take would set the time of a
+                # sample the executor has not seen ready yet, and the timer it makes ready
+                # would run before that sample's callbacks
+                self._command_wait.wait(0.0)  # take (and record) what has come, wait for none
+                self._progress()
+                continue
+            self._wait_acked(t)
+            self._publish_clock(t)
+            self._await_answer(t, msgs, timer, last=k == len(samples) - 1)
+        self.wall = time.monotonic() - self.started
+
+    def _await_answer(self, t, msgs, timer, last):
+        what = f'wheel_torque_cmd answering t = {t * 1e-9:g} s'
+        if t == 0 and not timer:
+            what += ' (an FSW whose loop is a timer on /clock never answers t = 0: --fsw timer)'
+        sent = time.monotonic()
+        while self._pending == 0 and rclpy.ok():
+            self._check(what)
+            self._command_wait.wait(LOCKSTEP_POLL)
+            now = time.monotonic()
+            self._progress(now, what)
+            if self._pending:
+                break
+            if last and now - sent > FINAL_ANSWER_WAIT:
+                return
+            if not last and now - sent > LOCKSTEP_HEARTBEAT:
+                # no answer: a callback FSW gets the sample again (same stamp; it may have
+                # missed it, and answers a repeat); a timer FSW has it (acknowledged): only
+                # /clock may have been lost (its readers are best effort), and a copy of the
+                # sample would wait in its queues and be read at its next tick
+                self.heartbeats += 1
+                if timer:
+                    self._publish_clock(t)
+                else:
                     self._publish_tick(t, msgs)
-                    sent = now
-            self._pending = max(0, self._pending - 1)
+                sent = now
+        if self._pending:
+            self._pending -= 1
+            self.answered += 1
+
+    def _publish_messages(self, msgs):
+        """Publish a sample's messages; their publishers await acknowledgement."""
+        for topic, msg in msgs:
+            pub = self.pubs[topic]
+            pub.publish(msg)
+            self._unacked[topic] = pub
+            self.published += 1
+
+    def _wait_acked(self, t):
+        """Wait until every matched reliable reader has acknowledged what was published."""
+        for topic, pub in self._unacked.items():
+            while not pub.wait_for_all_acked(ACK_POLL):
+                if not rclpy.ok():
+                    return
+                self._check(f'the acknowledgement of the sample t = {t * 1e-9:g} s on {topic} '
+                            f'({pub.get_subscription_count()} subscriptions matched)')
+                self._progress()
+        self._unacked.clear()
+
+    def _settle(self, seconds):
+        end = time.monotonic() + seconds
+        while rclpy.ok() and time.monotonic() < end:
+            self._command_wait.wait(end - time.monotonic())
+
+    def _publish_clock(self, t):
+        self.clock_pub.publish(clock_message(t * 1e-9))
+        self.clocks += 1
+
+    def wait_ready(self, until=math.inf):
+        """
+        Wait until the FSW is ready (or ``until``, ``time.monotonic()``); return whether it is.
+
+        Ready: a publisher of wheel_torque_cmd is discovered and matched, and every
+        subscription the graph shows on the replayed topics and /clock is matched
+        (``get_subscription_count() >= count_subscribers(topic)``).
+        """
+        cmd = self.command_topics['wheel_torque_cmd']
+        sub = self._wheel_sub
+        pubs = dict(self.pubs, **{'/clock': self.clock_pub})
+        while rclpy.ok():
+            if self.count_publishers(cmd) == 0 or sub.get_publisher_count() == 0:
+                what = f'the FSW: a publisher of {cmd}'
+            else:
+                late = [topic for topic, pub in pubs.items()
+                        if pub.get_subscription_count() < self.count_subscribers(topic)]
+                if not late:
+                    return True
+                what = (f'the subscriptions of the graph on {", ".join(sorted(late))} to '
+                        'match')
+            self._check(what)
+            if time.monotonic() > until:
+                return False
+            self._progress(what=what)
+            time.sleep(READY_POLL)
+        return False
+
+    def _check(self, what):
+        """Raise :class:`ReplayTimeout` if the deadline has passed, naming what was awaited."""
+        if time.monotonic() > self.deadline:
+            raise ReplayTimeout(what, self.answered, self.to_answer)
+
+    def _progress(self, now=None, what=None):
+        """Print the progress line once a wall second."""
+        now = time.monotonic() if now is None else now
+        if now - self._last_progress < PROGRESS_PERIOD:
+            return
+        self._last_progress = now
+        waiting = f', waiting for {what}' if what and now - self._wait_start(what) > 1.0 else ''
+        print(f'attitude_sim_replay: replayed {self._now_ns * 1e-9:.1f} of {self.total_s:.1f} s, '
+              f'{self.answers} commands{waiting}', file=sys.stderr, flush=True)
+
+    def _wait_start(self, what):
+        if what != self._waiting[0]:
+            self._waiting = (what, time.monotonic())
+        return self._waiting[1]
 
     def wait_all_acked(self):
         """Wait until every matched reader has acknowledged everything (up to 10 s each)."""
@@ -335,11 +534,22 @@ def _parser():
                          'published)')
     ap.add_argument('--wait-subscribers', type=float, default=0.0, metavar='S',
                     help='wait up to S wall seconds for a subscriber on every topic first '
-                         '(--lockstep: for a publisher of wheel_torque_cmd)')
+                         '(--lockstep: for the FSW, a publisher of wheel_torque_cmd, and for '
+                         'its subscriptions to match; --fsw timer waits for it in any case)')
     ap.add_argument('--lockstep', action='store_true',
                     help='publish one recorded sample per wheel_torque_cmd received')
     ap.add_argument('--record', metavar='DIR',
                     help='with --lockstep: record the commands received (a new bag)')
+    ap.add_argument('--fsw', choices=FSW_KINDS,
+                    help='with --lockstep: callback (default: the FSW answers every sample, '
+                         't = 0 included) or timer (its loop is a timer on /clock: /clock '
+                         'follows the acknowledged sample, one answer per --fsw-period)')
+    ap.add_argument('--fsw-period', type=float, metavar='T',
+                    help='with --fsw timer: the period of its loop, s, a multiple of the '
+                         'publish period (default 0: the publish period)')
+    ap.add_argument('--timeout', type=float, metavar='S',
+                    help='with --lockstep: end after S wall seconds with exit 1, naming what '
+                         'was awaited (default: no limit)')
     ap.add_argument('--compare', nargs=2, metavar=('BAG_A', 'BAG_B'),
                     help='print the largest difference per topic of two recordings')
     ap.add_argument('--tolerance', type=float, default=0.0,
@@ -376,8 +586,49 @@ def _run_compare(args):
     return 0 if ok else 1
 
 
+def publish_period_ns(rec, samples):
+    """Return the recording's publish period, ns: its ``publish_rate``, else the samples'."""
+    rate = rec.parameters.get('publish_rate')
+    if isinstance(rate, (int, float)) and rate > 0:
+        return 1.0 / rate * 1e9
+    gaps = [b - a for (a, _), (b, _) in zip(samples, samples[1:]) if b > a]
+    return float(min(gaps)) if gaps else 0.0
+
+
+def answered_samples(samples, fsw, period, publish_period_ns):
+    """
+    Return, per sample, whether the FSW answers it: every one (callback), or t = k T, k >= 1.
+
+    ``period`` (s, 0 = the publish period) must be a multiple m of the publish period P; the
+    ticks are the samples at t = k m P (k >= 1; the sample index of t is round(t / P)), as an
+    rcl timer of period T started at t = 0 fires on /clock. Raises ValueError if T is not a
+    multiple of P.
+    """
+    if fsw != 'timer':
+        return [True] * len(samples)
+    m = 1
+    if period > 0.0 and publish_period_ns > 0.0:
+        ratio = period * 1e9 / publish_period_ns
+        m = round(ratio)
+        if m < 1 or abs(ratio - m) > 1e-9 * max(1.0, ratio):
+            raise ValueError(f'--fsw-period {period:g} is not a multiple of the '
+                             f'recorded publish period {publish_period_ns * 1e-9:g} s')
+    if publish_period_ns <= 0.0:
+        return [t > samples[0][0] for t, _ in samples] if samples else []
+    out = []
+    for t, _ in samples:
+        k = round(t / publish_period_ns)
+        out.append(k >= 1 and k % m == 0)
+    return out
+
+
 def main(argv=None):
-    """Console script ``attitude_sim_replay`` (exit 0 done, 1 compare differs, 2 bad input)."""
+    """
+    Console script ``attitude_sim_replay``.
+
+    Exit 0 done (or SIGINT/SIGTERM), 1 compare differs or ``--timeout`` passed, 2 bad input.
+    """
+    started = time.monotonic()
     argv = sys.argv[1:] if argv is None else argv
     args_ros = cli.non_ros_args(['replay'] + list(argv), 'attitude_sim_replay')[1:]
     args = _parser().parse_args(args_ros)
@@ -391,8 +642,18 @@ def main(argv=None):
         return _fail('--record records the FSW commands of --lockstep')
     if args.loop and args.lockstep:
         return _fail('--loop and --lockstep exclude each other')
+    for name in ('fsw', 'fsw_period', 'timeout'):
+        if getattr(args, name) is not None and not args.lockstep:
+            return _fail(f'--{name.replace("_", "-")} needs --lockstep')
+    if args.fsw_period is not None and args.fsw != 'timer':
+        return _fail('--fsw-period is the period of an FSW timer: it needs --fsw timer')
+    if args.fsw_period is not None and not args.fsw_period >= 0.0:
+        return _fail('--fsw-period must be >= 0')
+    if args.timeout is not None and not args.timeout > 0.0:
+        return _fail('--timeout must be > 0')
     try:
-        rec = reader.read(args.path, decoder=rclpy_decoder)
+        # the recorded CDR bytes are published as they are (no decoding, no serializing)
+        rec = reader.read(args.path, decoder=reader.RAW)
     except OSError as e:
         return _fail(str(e))
     topics = None
@@ -401,6 +662,14 @@ def main(argv=None):
             topics = resolve_topics(args.topics, [t for t in rec.messages if rec.messages[t]]
                                     + ['/clock'])
         except TopicError as e:
+            return _fail(str(e))
+    wanted = None
+    if args.lockstep:
+        samples = lockstep_samples(by_time(rec, replayed_topics(rec, topics, True)))
+        try:
+            wanted = answered_samples(samples, args.fsw, args.fsw_period or 0.0,
+                                      publish_period_ns(rec, samples))
+        except ValueError as e:
             return _fail(str(e))
     recorder = None
     if args.record:
@@ -411,17 +680,27 @@ def main(argv=None):
                                               'source': args.path, 'mode': 'lockstep'}})
         except bagmod.BagError as e:
             return _fail(str(e))
+    if args.lockstep:
+        # acknowledgements within a fraction of a millisecond, not on Fast DDS's 3 s heartbeat
+        # (unless the user has a profile of their own): --fsw timer acknowledges each tick's
+        # sample before its /clock, and both modes wait at the end until the FSW has every
+        # message; before the process's first rclpy.init
+        use_lockstep_profile()
     rclpy.init(args=['replay'] + list(argv))
-    node = ReplayNode(rec, set(topics) if topics is not None else None, args.rate,
-                      lockstep=args.lockstep, recorder=recorder)
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
+    code, interrupted = 0, False
+    node = executor = None
     try:
+        node = ReplayNode(rec, set(topics) if topics is not None else None, args.rate,
+                          lockstep=args.lockstep, recorder=recorder)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
         deadline = time.monotonic() + args.wait_subscribers
-        if args.lockstep:  # wait for the FSW under test: a publisher of wheel_torque_cmd
-            cmd = node.command_topics['wheel_torque_cmd']
-            while time.monotonic() < deadline and node.count_publishers(cmd) == 0:
-                time.sleep(0.05)
+        if args.timeout is not None:
+            deadline = min(deadline, started + args.timeout)
+        if args.lockstep and args.fsw != 'timer':
+            # wait for the FSW under test (--fsw timer waits for it anyway, before t = 0)
+            node.deadline = math.inf if args.timeout is None else started + args.timeout
+            node.wait_ready(deadline)
         while (not args.lockstep and time.monotonic() < deadline and
                any(p.get_subscription_count() == 0 for p in node.pubs.values())):
             time.sleep(0.05)
@@ -439,24 +718,42 @@ def main(argv=None):
                   + ('' if listened else ' (none: use --wait-subscribers S to wait for them)'),
                   file=sys.stderr, flush=True)
         if args.lockstep:
-            node.play_lockstep(executor)
+            node.play_lockstep(args.fsw or 'callback', wanted, math.inf if args.timeout is None
+                               else started + args.timeout)
         else:
             node.play_once()
             while args.loop and rclpy.ok():
                 node.play_once()
         # the publishers are reliable, keep all: before they close, wait until every matched
         # reader has acknowledged everything (a burst lost in transport is only resent on the
-        # writer's next heartbeat, which can take seconds)
-        node.wait_all_acked()
+        # writer's next heartbeat)
+        interrupted = not rclpy.ok()
+        if not interrupted:
+            node.wait_all_acked()
+    except ReplayTimeout as e:
+        print(f'attitude_sim_replay: timed out after {args.timeout:g} s waiting for {e.what} '
+              f'({e.answered} of {e.to_answer} samples answered)', file=sys.stderr, flush=True)
+        code = 1
     except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        interrupted = True
+    except RCLError:
+        if rclpy.ok():
+            raise
+        interrupted = True  # a signal shut the context down in the middle of a call
     finally:
         if recorder is not None:
-            recorder.close()
-        executor.remove_node(node)
-        node.destroy_node()
+            recorder.close()  # a finished bag, whatever ended the replay
+        if node is not None:
+            executor.remove_node(node)
+            node.destroy_node()
         rclpy.try_shutdown()
-    return 0
+    if args.lockstep and code == 0:
+        what = (f'interrupted at t = {node._now_ns * 1e-9:g} s' if interrupted else
+                f'replayed {node.total_s:.1f} s, {node.answers} commands in {node.wall:.2f} s '
+                f'of wall time, {node.heartbeats} repeats')
+        print(f'attitude_sim_replay: {what} ({node.answered} of {node.to_answer} samples '
+              'answered)', file=sys.stderr, flush=True)
+    return code
 
 
 if __name__ == '__main__':
