@@ -2,15 +2,20 @@
 # SPDX-License-Identifier: Apache-2.0
 """attitude_sim_replay: /clock, topic names, --lockstep with --record, --compare (regressions)."""
 
+import json
 import math
 import pathlib
+import signal
 import subprocess
 import sys
+import threading
 import time
 
 from attitude_sim.check import reader
 from attitude_sim.node import replay, sim_node
 from attitude_sim.node.sim_node import AttitudeSimNode
+from attitude_sim.testing import load_params, stop_process
+import fsw_shapes
 from geometry_msgs.msg import QuaternionStamped
 import pytest
 import rclpy
@@ -72,12 +77,33 @@ def test_unknown_topic_is_an_error_naming_the_recorded_topics(bag_with_clock):
     (['--record', 'x'], '--record records'),
     (['--lockstep', '--loop'], 'exclude each other'),
     (['--rate', '-1'], '--rate must be >= 0'),
+    (['--fsw', 'timer'], '--fsw needs --lockstep'),
+    (['--timeout', '5'], '--timeout needs --lockstep'),
+    (['--lockstep', '--fsw-period', '0.2'], 'it needs --fsw timer'),
+    (['--lockstep', '--fsw', 'timer', '--fsw-period', '0.15'],
+     '--fsw-period 0.15 is not a multiple of the recorded publish period 0.1 s'),
 ])
 def test_bad_argument_combinations_exit_2(bag_with_clock, argv, rule):
     """Contradictory options are refused with a reason before anything starts."""
     p = _replay(bag_with_clock, *argv)
     _, err = p.communicate(timeout=60)
     assert p.returncode == 2 and rule in err
+
+
+def test_use_lockstep_profile_sets_the_variable_unless_the_user_has():
+    """The packaged profile: 0.2 ms writer heartbeat, readers answering at once."""
+    import xml.etree.ElementTree as ET
+    from attitude_sim.node import fastdds
+    env = {}
+    path = fastdds.use_lockstep_profile(env)
+    assert env == {'FASTRTPS_DEFAULT_PROFILES_FILE': path} and path == fastdds.PROFILE
+    ns = {'p': 'http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles'}
+    root = ET.parse(path).getroot()
+    assert root.find('p:publisher/p:times/p:heartbeatPeriod/p:nanosec', ns).text == '200000'
+    assert root.find('p:subscriber/p:times/p:heartbeatResponseDelay/p:nanosec', ns).text == '0'
+    for name in fastdds.ENV_VARS:
+        env = {name: 'mine.xml'}
+        assert fastdds.use_lockstep_profile(env) is None and env == {name: 'mine.xml'}
 
 
 # --- /clock and pacing -----------------------------------------------------------------------
@@ -295,3 +321,266 @@ def test_compare_pairs_by_log_time_and_counts_unmatched():
     (d,) = replay.compare(a, b, ['/names'])
     assert d.max_diff == math.inf and d.field.startswith('layout')
     assert '/wheel_state' in replay.format_comparison(list(diffs.values()))
+
+
+# --- FSW shapes: --fsw callback|timer ---------------------------------------------------------
+#
+# test/fsw_shapes.py: the five shapes a team writes, each flying one law on the measured
+# sensors. The golden session is recorded today by the node in lockstep (a process) driven by
+# the callback shape (a process): the replay then drives each shape from its samples, twice.
+
+SHAPES = ROOT / 'test' / 'fsw_shapes.py'
+SENSORS = ROOT / 'test' / 'fixtures' / 'lockstep_sensors.yaml'   # 30 s at 10 Hz, sensors at 10 Hz
+SAMPLES = 301
+SAME_LAW = ('timer', 'multithreaded', 'sensor_only')  # the callback shape's law, on a timer
+
+
+def _node_declares(name):
+    from attitude_sim import config as cfg
+    return any(p.name == name for p in cfg.PARAMETERS)
+
+
+needs_lockstep_fsw = pytest.mark.skipif(
+    not _node_declares('lockstep_fsw'),
+    reason='the node does not declare lockstep_fsw yet (its timer mode: TODO in the README)')
+
+
+def _shape(shape, summary, *ros_args, profile=True):
+    """Start an FSW shape as a process (stopped with _stop); stderr to a file beside it."""
+    argv = [sys.executable, str(SHAPES), shape, '--summary', str(summary)]
+    argv += ['--lockstep-profile'] if profile else []
+    argv += ['--ros-args', '--params-file', str(SENSORS), *map(str, ros_args)]
+    log = open(f'{summary}.log', 'w')
+    proc = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT)
+    proc.log = log
+    return proc
+
+
+def _stop(proc, summary):
+    """SIGINT the shape, return its JSON summary."""
+    stop_process(proc)
+    proc.log.close()
+    assert proc.returncode == 0, pathlib.Path(f'{summary}.log').read_text()
+    return json.loads(pathlib.Path(summary).read_text())
+
+
+def _commands(bag):
+    rec = reader.read(str(bag))
+    assert rec.complete, rec.error
+    return {t: tuple(m.data) for t, m in rec.messages['/wheel_torque_cmd']}
+
+
+@pytest.fixture(scope='module')
+def sensors_golden(tmp_path_factory):
+    """Record the node in lockstep driven by the callback shape, both processes: 301 samples."""
+    d = tmp_path_factory.mktemp('golden')
+    fsw = _shape('callback', d / 'fsw.json', profile=False)
+    t0 = time.monotonic()
+    p = subprocess.run([sys.executable, '-m', 'attitude_sim.node.sim_node', '--ros-args',
+                        '--params-file', str(SENSORS), '-p', f'record.path:={d / "bag"}'],
+                       capture_output=True, text=True, timeout=120)
+    wall = time.monotonic() - t0
+    summary = _stop(fsw, d / 'fsw.json')
+    assert p.returncode == 0, p.stderr
+    assert summary['commands'] >= SAMPLES - 1
+    print(f'golden: {wall:.2f} s of wall time for the node')
+    return d / 'bag'
+
+
+def _drive(bag, shape, out, fsw, *replay_args, fsw_args=(), in_process=None):
+    """Replay ``bag`` --lockstep to a shape (a process, or a node in process); return all."""
+    summary = out.parent / f'{out.name}.json'
+    proc = _shape(shape, summary, *fsw_args) if in_process is None else None
+    t0 = time.monotonic()
+    p = _replay(bag, '--lockstep', '--fsw', fsw, '--record', out, '--timeout', 60,
+                '--wait-subscribers', 20, *replay_args)
+    _, err = p.communicate(timeout=120)
+    wall = time.monotonic() - t0
+    if in_process is not None:
+        result = in_process.summary()
+    else:
+        result = _stop(proc, summary)
+    assert p.returncode == 0, err
+    last = err.strip().splitlines()[-1]
+    print(f'{shape} ({fsw}): {last} [{wall:.2f} s with start-up]')
+    return result, last
+
+
+def _compare_cli(a, b):
+    p = _replay('--compare', a, b, '--topics', 'wheel_torque_cmd')
+    out, err = p.communicate(timeout=60)
+    return p.returncode, out + err
+
+
+@pytest.mark.ros
+@pytest.mark.parametrize('shape', ['callback', 'timer', 'rate_groups', 'sensor_only'])
+def test_replay_drives_each_fsw_shape_reproducibly(sensors_golden, tmp_path, shape):
+    """
+    Twice the same commands, bit for bit, and no tick of a timer FSW reads an older sample.
+
+    The callback shape is replayed as today (--fsw callback); the timer shapes with --fsw
+    timer: /clock follows the sample's messages once its readers have acknowledged them, one
+    answer per tick t = k P (k >= 1). A timer shape with the callback shape's law commands
+    exactly what the callback shape commanded in the node's closed loop, sample by sample.
+    """
+    fsw = 'callback' if shape == 'callback' else 'timer'
+    runs = [_drive(sensors_golden, shape, tmp_path / f'run{i}', fsw) for i in (1, 2)]
+    ticks = SAMPLES if fsw == 'callback' else SAMPLES - 1
+    for summary, last in runs:
+        assert summary['ticks'] == summary['commands'] == ticks, summary
+        assert summary['stale_ticks'] == 0 and summary['older_inputs'] == [], summary
+        assert f'({ticks} of {ticks} samples answered)' in last
+        if shape == 'rate_groups':
+            assert summary['slow_ticks'] == 30 and summary['slow_stale_ticks'] == 0, summary
+    code, out = _compare_cli(tmp_path / 'run1', tmp_path / 'run2')
+    assert code == 0, out
+    golden, replayed = _commands(sensors_golden), _commands(tmp_path / 'run1')
+    assert len(replayed) == ticks and (fsw == 'callback') == (0 in replayed)
+    if shape == 'callback' or shape in SAME_LAW:
+        common = set(golden) & set(replayed)
+        assert len(common) == SAMPLES - 1 - (fsw == 'timer')   # the node records 0 .. 29.9 s
+        assert all(golden[t] == replayed[t] for t in common)
+
+
+@pytest.mark.ros
+def test_replay_drives_a_multithreaded_fsw(ros, sensors_golden, tmp_path):
+    """
+    The timer node on a MultiThreadedExecutor, in this process (its own thread) and alone.
+
+    The two runs, and the callback shape's golden commands, agree at every tick at which
+    neither run read an older sample. That such ticks are rare but possible is the executor's:
+    it takes /clock and a sample acknowledged before it in one wake-up, runs the callbacks in
+    its threads in no set order, and a sensor callback refused by the node's mutually
+    exclusive group is run again after the timer the new /clock made ready.
+    """
+    node = fsw_shapes.MultithreadedFsw(
+        parameter_overrides=fsw_shapes.overrides(load_params(SENSORS)))
+    executor, thread = fsw_shapes.spin_in_thread(node)
+    try:
+        first, _ = _drive(sensors_golden, 'multithreaded', tmp_path / 'run1', 'timer',
+                          in_process=node)
+    finally:
+        executor.shutdown()
+        thread.join(10)
+        node.destroy_node()
+    second, _ = _drive(sensors_golden, 'multithreaded', tmp_path / 'run2', 'timer')
+    stale = set()
+    for summary in (first, second):
+        assert summary['ticks'] == summary['commands'] == SAMPLES - 1, summary
+        stale |= {round(t * 1e9) for t, _ in summary['older_inputs']}
+    golden, a, b = (_commands(p) for p in (sensors_golden, tmp_path / 'run1',
+                                           tmp_path / 'run2'))
+    assert set(a) == set(b)
+    differ = {t for t in a if a[t] != b[t]}
+    assert differ <= stale, (first['older_inputs'], second['older_inputs'])
+    fresh = set(a) & set(golden) - stale
+    assert len(fresh) >= SAMPLES - 2 - len(stale)
+    assert all(a[t] == golden[t] == b[t] for t in fresh)
+    print(f'multithreaded: stale ticks {first["stale_ticks"]} in process, '
+          f'{second["stale_ticks"]} as a process; ticks with an older input: '
+          f'{first["older_inputs"]}, {second["older_inputs"]}; {len(differ)} commands differ')
+
+
+@pytest.mark.ros
+def test_a_timer_slower_than_the_samples_reads_fresh_data_keeping_only_the_newest(
+        sensors_golden, tmp_path):
+    """
+    --fsw-period 0.5 at 10 Hz: one answer per 5 samples; the others follow at once.
+
+    The shape's subscriptions keep the newest sample only (depth 1): at its tick the executor
+    has that sample to take, not a queue of the four before it (it takes one message per
+    subscription per wake-up, and runs ready timers first: with depth 10 a tick read an older
+    sample in about half of them, measured).
+    """
+    summary, last = _drive(sensors_golden, 'timer', tmp_path / 'slow', 'timer',
+                           '--fsw-period', 0.5,
+                           fsw_args=('-p', 'control_period:=0.5', '-p', 'depth:=1'))
+    assert summary['ticks'] == summary['commands'] == 60, summary
+    assert summary['older_inputs'] == [], summary
+    assert '(60 of 60 samples answered)' in last
+    golden, replayed = _commands(sensors_golden), _commands(tmp_path / 'slow')
+    assert sorted(replayed) == [k * 500_000_000 for k in range(1, 61)]
+    assert all(replayed[t] == golden[t] for t in replayed if t in golden)
+
+
+class _Mute:
+    """An FSW that reads the gyro and never answers (in this process, spun by the test)."""
+
+    def __init__(self):
+        from sensor_msgs.msg import Imu
+        self.node = rclpy.create_node('mute_fsw')
+        self.node.create_publisher(Float64MultiArray, 'wheel_torque_cmd', QoSProfile(depth=10))
+        self.node.create_subscription(Imu, 'sensors/imu', lambda m: None, QoSProfile(depth=10))
+
+
+@pytest.mark.ros
+@pytest.mark.parametrize('end', ['timeout', 'SIGINT', 'SIGTERM'])
+def test_a_replay_whose_fsw_never_answers_ends_with_a_finished_bag(
+        ros, sensors_golden, tmp_path, end):
+    """--timeout ends it with exit 1 and one line naming what it awaited; a signal, exit 0."""
+    mute = _Mute()
+    ex = SingleThreadedExecutor()
+    ex.add_node(mute.node)
+    args = ('--timeout', 6) if end == 'timeout' else ()  # discovery takes seconds when loaded
+    proc = _replay(sensors_golden, '--lockstep', '--fsw', 'timer', '--record', tmp_path / 'rec',
+                   *args)
+    lines = []
+    th = threading.Thread(target=lambda: lines.extend(proc.stderr), daemon=True)
+    th.start()
+    waiting = 'waiting for wheel_torque_cmd answering t = 0.1 s'
+    t0 = time.monotonic()
+    while proc.poll() is None and time.monotonic() - t0 < 60.0:
+        ex.spin_once(timeout_sec=0.05)
+        if end != 'timeout' and any(waiting in line for line in lines):
+            proc.send_signal(getattr(signal, end))
+            break
+    proc.wait(30)
+    th.join(10)
+    err = ''.join(lines)
+    if end == 'timeout':
+        assert proc.returncode == 1, err
+        assert err.strip().splitlines()[-1] == (
+            'attitude_sim_replay: timed out after 6 s waiting for wheel_torque_cmd answering '
+            't = 0.1 s (0 of 300 samples answered)')
+    else:
+        assert proc.returncode == 0, err
+        assert 'attitude_sim_replay: interrupted at t = 0.1 s (0 of 300 samples answered)' in err
+    assert 'attitude_sim_replay: replayed 0.1 of 30.0 s, 0 commands' in err  # progress
+    rec = reader.read(str(tmp_path / 'rec'))
+    assert rec.complete and rec.error == ''
+    assert rec.messages['/wheel_torque_cmd'] == []
+    ex.remove_node(mute.node)
+    mute.node.destroy_node()
+
+
+# --- the node's own timer mode (lockstep_fsw): enabled once the node declares it ---------------
+
+@needs_lockstep_fsw
+@pytest.mark.ros
+@pytest.mark.parametrize('shape', ['timer', 'rate_groups', 'sensor_only'])
+def test_the_node_and_the_replay_drive_a_timer_fsw_alike(sensors_golden, tmp_path, shape):
+    """
+    A golden session of the node with lockstep_fsw timer, replayed: the same commands.
+
+    The node's recording holds the commands answering t = 0.1 .. 29.9 s (it ends at 30 s);
+    the replay's those and the answer to 30 s. Neither run reads an older sample.
+    """
+    summary = tmp_path / 'golden.json'
+    fsw = _shape(shape, summary)
+    p = subprocess.run([sys.executable, '-m', 'attitude_sim.node.sim_node', '--ros-args',
+                        '--params-file', str(SENSORS), '-p', 'lockstep_fsw:=timer',
+                        '-p', f'record.path:={tmp_path / "golden"}'],
+                       capture_output=True, text=True, timeout=120)
+    first = _stop(fsw, summary)
+    assert p.returncode == 0, p.stderr
+    assert first['older_inputs'] == [] and first['ticks'] >= SAMPLES - 2, first
+    golden = _commands(tmp_path / 'golden')
+    assert min(golden) == 100_000_000 and len(golden) >= SAMPLES - 2
+    second, _ = _drive(tmp_path / 'golden', shape, tmp_path / 'replayed', 'timer')
+    assert second['older_inputs'] == [], second
+    replayed = _commands(tmp_path / 'replayed')
+    assert set(golden) <= set(replayed)
+    assert all(golden[t] == replayed[t] for t in golden)
+    if shape != 'rate_groups':  # the callback shape's law: the callback-driven golden's too
+        callback = _commands(sensors_golden)
+        assert all(golden[t] == callback[t] for t in golden if t in callback)
