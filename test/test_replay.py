@@ -342,7 +342,7 @@ def _node_declares(name):
 
 needs_lockstep_fsw = pytest.mark.skipif(
     not _node_declares('lockstep_fsw'),
-    reason='the node does not declare lockstep_fsw yet (its timer mode: TODO in the README)')
+    reason='the node does not declare lockstep_fsw yet (its timer mode, below)')
 
 
 def _shape(shape, summary, *ros_args, profile=True):
@@ -554,6 +554,17 @@ def test_a_replay_whose_fsw_never_answers_ends_with_a_finished_bag(
 
 
 # --- the node's own timer mode (lockstep_fsw): enabled once the node declares it ---------------
+#
+# The node's side of --fsw timer, when it lands (these tests then run by themselves):
+# - publish sample 0 once the FSW is ready, not before and again after: an FSW that matched
+#   early holds two copies of it and its first tick reads the second (measured: stale at
+#   t = 0.1 s in 2 of 3 runs of the timer shape); after it, leave the FSW time to take it;
+# - no /clock at t = 0 and between ticks, only at ticks and after the acknowledgements of
+#   everything published since the last tick (a newer /clock overwrites an older one in the
+#   FSW's keep-last-1 /clock queue between its wake-up and the take);
+# - after a lockstep heartbeat in timer mode, republish /clock only, not the sample;
+# - test/fixtures/lockstep_sensors.yaml sets lockstep and publish_clock; sensors_golden may
+#   then record its golden session with -p lockstep_fsw:=timer and a timer shape instead.
 
 @needs_lockstep_fsw
 @pytest.mark.ros
