@@ -22,8 +22,8 @@ tick's time (``now()``): it commands from an older sample than the one of its ti
 
 In process (``attitude_sim.testing``)::
 
-    sim.add_node(lambda context: TimerFsw(context=context,
-                                          parameter_overrides=overrides(sim.parameters)))
+    sim.add_node(lambda context: TimerFsw(
+        context=context, parameter_overrides=overrides(sim.parameters)))
 
 As a process, configured like the spacecraft from the scenario file itself (its ``/**``
 parameters reach every node; the FSW declares the simulator's names it needs)::
@@ -31,9 +31,11 @@ parameters reach every node; the FSW declares the simulator's names it needs)::
     python test/fsw_shapes.py timer --summary out.json --ros-args --params-file scenario.yaml
 
 It runs until SIGINT/SIGTERM and then writes the JSON summary: ``shape``, ``ticks``,
-``stale_ticks``, ``stale_at`` (the first stale tick times), ``commands``, ``first_tick``,
-``last_tick``, ``true_error_deg``. ``--lockstep-profile`` loads the lockstep's Fast DDS
-profile (:func:`attitude_sim.node.fastdds.use_lockstep_profile`) before ``rclpy.init``.
+``stale_ticks``, ``stale_at`` (the stale tick times), ``older_inputs`` (``[t, names]`` of each
+tick at which any input, gyro, star tracker or wheel speed, was older than t), ``commands``,
+``first_tick``, ``last_tick``, ``true_error_deg``. ``--lockstep-profile`` loads the lockstep's
+Fast DDS profile (:func:`attitude_sim.node.fastdds.use_lockstep_profile`) before
+``rclpy.init``: the FSW then acknowledges samples at once (0.3 ms instead of ~6 ms).
 """
 
 import argparse
@@ -172,6 +174,7 @@ class _Shape(Node):
         self.gyro = self.star = self.speeds = None   # newest (stamp ns, value)
         self.ticks = self.stale_ticks = self.commands = 0
         self.stale_at = []
+        self.older_inputs = []   # (t, names): ticks at which any input was older than t
         self.first_tick = self.last_tick = None
         self.true_error_deg = None
 
@@ -227,6 +230,11 @@ class _Shape(Node):
             self.stale_ticks += 1
             if len(self.stale_at) < STALE_KEPT:
                 self.stale_at.append(t_ns * 1e-9)
+        older = [name for name, got in (('gyro', self.gyro), ('star_tracker', self.star),
+                                        ('wheel_speed', self.speeds))
+                 if got is None or got[0] != t_ns]
+        if older and len(self.older_inputs) < STALE_KEPT:
+            self.older_inputs.append((t_ns * 1e-9, older))
         if self.gyro is None or self.star is None or self.speeds is None:
             self.publish([0.0] * self.law.G.shape[1])  # one answer per tick, always
             return
@@ -238,7 +246,8 @@ class _Shape(Node):
     def summary(self):
         """Return the counters as a dict (the JSON summary)."""
         return {'shape': self.shape, 'ticks': self.ticks, 'stale_ticks': self.stale_ticks,
-                'stale_at': self.stale_at, 'commands': self.commands,
+                'stale_at': self.stale_at, 'older_inputs': self.older_inputs,
+                'commands': self.commands,
                 'first_tick': self.first_tick, 'last_tick': self.last_tick,
                 'true_error_deg': self.true_error_deg}
 
