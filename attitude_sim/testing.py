@@ -509,10 +509,14 @@ class Simulation:
         ns = node.get_namespace().rstrip('/')
         if node.count_publishers(f'{ns}/wheel_torque_cmd') == 0:
             return f'no publisher of {ns}/wheel_torque_cmd'
-        unmatched = [p.topic_name for p in node._data_pubs + (
-            (node._pubs['/clock'],) if '/clock' in node._pubs else ())
-            if p.get_subscription_count() < node.count_subscribers(p.topic_name)]
-        return 'subscriptions not yet matched on ' + ', '.join(unmatched)
+        unmatched = [p.topic_name for p in node._data_pubs + node._clock_pubs()
+                     if p.get_subscription_count() < node.count_subscribers(p.topic_name)]
+        if unmatched:
+            return 'subscriptions not yet matched on ' + ', '.join(unmatched)
+        who = ', '.join(i.node_name for i in node.get_publishers_info_by_topic(
+            f'{ns}/wheel_torque_cmd'))
+        return (f'the publisher(s) of {ns}/wheel_torque_cmd ({who}) subscribe to none of the '
+                "simulator's topics")
 
     # --- observations --------------------------------------------------------------------
 

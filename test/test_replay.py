@@ -553,18 +553,11 @@ def test_a_replay_whose_fsw_never_answers_ends_with_a_finished_bag(
     mute.node.destroy_node()
 
 
-# --- the node's own timer mode (lockstep_fsw): enabled once the node declares it ---------------
+# --- the node's own timer mode (lockstep_fsw) and the replay's agree --------------------------
 #
-# The node's side of --fsw timer, when it lands (these tests then run by themselves):
-# - publish sample 0 once the FSW is ready, not before and again after: an FSW that matched
-#   early holds two copies of it and its first tick reads the second (measured: stale at
-#   t = 0.1 s in 2 of 3 runs of the timer shape); after it, leave the FSW time to take it;
-# - no /clock at t = 0 and between ticks, only at ticks and after the acknowledgements of
-#   everything published since the last tick (a newer /clock overwrites an older one in the
-#   FSW's keep-last-1 /clock queue between its wake-up and the take);
-# - after a lockstep heartbeat in timer mode, republish /clock only, not the sample;
-# - test/fixtures/lockstep_sensors.yaml sets lockstep and publish_clock; sensors_golden may
-#   then record its golden session with -p lockstep_fsw:=timer and a timer shape instead.
+# The node's side of the rule (README, lockstep contract): sample 0 recorded, not published;
+# /clock at the ticks only, after the acknowledgements of everything published since the last
+# tick; a heartbeat republishes the tick's /clock only.
 
 @needs_lockstep_fsw
 @pytest.mark.ros

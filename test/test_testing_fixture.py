@@ -1,11 +1,11 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-attitude_sim.testing's run_until cannot pass silently: it never goes past its time, readiness
-is the FSW's own subscriptions, and a silent FSW raises SimulationTimeout naming what waits.
+attitude_sim.testing's run_until cannot pass silently.
 
-The FSWs are the shapes of test/fsw_shapes.py, in process; the scenario is
-test/fixtures/lockstep_sensors.yaml (sensors at the 10 Hz publish rate).
+It never goes past its time, readiness is the FSW's own subscriptions, and a silent FSW raises
+SimulationTimeout naming what waits. The FSWs are the shapes of test/fsw_shapes.py, in
+process; the scenario is test/fixtures/lockstep_sensors.yaml (sensors at 10 Hz).
 """
 
 import pathlib
@@ -17,7 +17,7 @@ from rclpy.node import Node
 from std_msgs.msg import Float64MultiArray
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-import fsw_shapes  # noqa: E402 (the test directory's module)
+import fsw_shapes  # noqa: E402, I100 (the test directory's module, after its path)
 
 pytestmark = pytest.mark.ros
 
@@ -73,7 +73,7 @@ class _Silent(Node):
     ('timer', 'waits for the wheel_torque_cmd answering the sample at t = 0.1 s'),
 ])
 def test_an_fsw_that_never_answers_raises_naming_what_waits(attitude_sim, mode, waits):
-    """SimulationTimeout at the wall timeout, naming the awaited time and the command."""
+    """Raise SimulationTimeout at the wall timeout, naming the awaited time and the command."""
     sim = attitude_sim(SCENARIO, overrides={'stop_after': 0.0, 'lockstep_fsw': mode})
     sim.add_node(lambda context: _Silent(context))
     with pytest.raises(SimulationTimeout) as e:

@@ -5,7 +5,7 @@
 import os
 import pathlib
 
-PROFILE = pathlib.Path(__file__).with_name('fastdds_lockstep.xml')
+PROFILE = str(pathlib.Path(__file__).with_name('fastdds_lockstep.xml'))
 """The packaged profile: writer heartbeat 0.2 ms, reader heartbeat response delay 0."""
 ENV_NAMES = ('FASTRTPS_DEFAULT_PROFILES_FILE', 'FASTDDS_DEFAULT_PROFILES_FILE')
 

@@ -6,18 +6,21 @@
 Each spacecraft is an :class:`attitude_sim.node.sim_node.AttitudeSimNode` in its own namespace
 (``/sc1/attitude_sim``, topics ``/sc1/attitude`` ...), with its own parameters, recording and
 ``/diagnostics`` status (named after the node). The fleet publishes the one ``/clock``: the
-time every spacecraft has reached, once every reader has acknowledged their samples of that
-time. Each spacecraft waits for its own FSW as in the single-spacecraft lockstep, so every
-spacecraft's result is that of its FSW alone, whatever the others do and however fast.
+time every spacecraft has reached (with ``lockstep_fsw`` 'timer': at the FSWs' ticks only),
+once every reader has acknowledged their samples up to that time. Each spacecraft waits for
+its own FSW as in the single-spacecraft lockstep, so every spacecraft's result is that of its
+FSW alone, whatever the others do and however fast.
 """
 
 import math
 import sys
+import time
 
 from attitude_sim import config as cfg
 from attitude_sim.node import cli
 from attitude_sim.node import fastdds
 from attitude_sim.node import messages as msgs
+from attitude_sim.node.sim_node import LOCKSTEP_HEARTBEAT
 import rclpy
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
@@ -116,6 +119,7 @@ class Fleet:
         for node in self.nodes:
             node.shared_clock = self.clock
         self.clock_t = -math.inf
+        self._clock_wall = time.monotonic()
         self.executor = SingleThreadedExecutor(context=context)
         for node in self.nodes:
             self.executor.add_node(node)
@@ -130,7 +134,8 @@ class Fleet:
                 raise FleetError(f"spacecraft {ns}: parameter 'lockstep': must be true in a "
                                  'fleet (one lockstep on one /clock)')
             for name, attr in (('publish_rate', 'publish_rate'),
-                               ('lockstep_fsw', 'lockstep_fsw')):
+                               ('lockstep_fsw', 'lockstep_fsw'),
+                               ('lockstep_fsw_period', 'lockstep_tick')):
                 if getattr(c, attr) != getattr(ref.config, attr):
                     raise FleetError(f'spacecraft {ns}: parameter {name!r}: must equal the '
                                      f"first spacecraft's ({getattr(ref.config, attr)!r}; "
@@ -151,15 +156,28 @@ class Fleet:
         """Advance every spacecraft as its FSW allows; publish /clock; return the wait (s)."""
         waits = [n.update() for n in self.nodes if not n.finished]
         t = min(n.sim.t for n in self.nodes)
-        if t > self.clock_t:
+        now = time.monotonic()
+        if t > self.clock_t and self._announces(t):
             for node in self.nodes:
                 for pub in node._data_pubs:
                     if not pub.wait_for_all_acked(ACK_SLICE):
                         return 0.0
             self.clock.publish(msgs.clock_message(t))
-            self.clock_t = t
+            self.clock_t, self._clock_wall = t, now
             return 0.0
+        if self.clock_t > 0.0 and now - self._clock_wall > LOCKSTEP_HEARTBEAT:
+            # no spacecraft moved for a while: the same /clock again, for an FSW that missed it
+            self.clock.publish(msgs.clock_message(self.clock_t))
+            self._clock_wall = now
         return min(waits + [0.01])
+
+    def _announces(self, t):
+        """Whether /clock = t is published: every sample, or with 'timer' the ticks only."""
+        c = self.nodes[0].config
+        if c.lockstep_fsw != 'timer':
+            return True
+        n = round(t * c.publish_rate)
+        return n > 0 and n % c.lockstep_tick == 0
 
     def run(self):
         """Run until every spacecraft finished or the context is shut down."""

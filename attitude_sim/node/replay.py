@@ -558,7 +558,7 @@ def _parser():
     return ap
 
 
-DISCOVERY_GRACE = 1.0
+DISCOVERY_GRACE = 5.0
 """Wall seconds a timed replay waits for any subscriber when --wait-subscribers is not given."""
 
 

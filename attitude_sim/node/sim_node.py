@@ -70,6 +70,9 @@ GC_YOUNG = 700
 LOCKSTEP_HEARTBEAT = 1.0
 """Wall seconds without a command after which a lockstep node republishes its last sample."""
 FSW_READY_POLL = 0.01
+FSW_READY_SETTLE = 0.25
+"""Wall seconds an FSW must have looked ready before the node counts it as joined: a node that
+creates its command publisher before its subscriptions is seen half-built in between."""
 """Wall seconds between checks, in lockstep, whether an FSW has joined (graph queries)."""
 ACK_SLICE = 0.005
 """Wall seconds of one wait for acknowledgements (lockstep_fsw 'timer'), between event
@@ -186,9 +189,12 @@ class AttitudeSimNode(Node):
         self._inbox = collections.deque()   # lockstep: commands not yet taken (order kept)
         self._timer_fsw = self.config.lockstep and self.config.lockstep_fsw == 'timer'
         self._clock_pending = None          # timer FSW: /clock bytes waiting for the acks
+        self._clock_record = True
+        self._clock_out = None              # ... the last /clock published
         self._ack_pubs = ()                 # ... and the publishers that must be acknowledged
         self._ack_since = 0.0
         self._fsw_seen = False              # an FSW has been ready (lockstep)
+        self._ready_since = None
         self._kick_due = False              # it joined after the current sample: republish
         self._next_ready_poll = 0.0
         self.ack_waits = 0
@@ -258,7 +264,9 @@ class AttitudeSimNode(Node):
         self._rtf_window = (time.monotonic(), 0.0)
         self.real_time_factor = float('nan')
         self.publish_descriptions()
-        self._publish()
+        # lockstep_fsw 'timer': the first sample is recorded, not published; nobody answers it,
+        # and a copy still queued at the first tick would be read in place of that tick's
+        self._publish_state(to_topics=not self._timer_fsw)
         self._last_sample_wall = self._last_publish
 
     # --- callbacks -----------------------------------------------------------------------
@@ -468,9 +476,13 @@ class AttitudeSimNode(Node):
             now = time.monotonic()
             if not self._fsw_seen and now >= self._next_ready_poll:
                 self._next_ready_poll = now + FSW_READY_POLL
-                if self.fsw_ready():
+                if not self.fsw_ready():
+                    self._ready_since = None
+                elif self._ready_since is None:
+                    self._ready_since = now
+                elif now - self._ready_since >= FSW_READY_SETTLE:
                     self._fsw_seen = True
-                    if self._kick_due or self._timer_fsw:
+                    if self._kick_due and not self._timer_fsw:
                         # it joined after the current sample was published: publish it again
                         # (same stamp, not recorded) so that the loop starts
                         self._kick_due = False
@@ -495,9 +507,14 @@ class AttitudeSimNode(Node):
             if now - self._last_publish > LOCKSTEP_HEARTBEAT:
                 # nobody answered the last sample (a lost message): publish it again, same
                 # stamp, so that the loop can go on; not recorded again (the bag holds each
-                # sample once)
+                # sample once). A timer FSW gets the tick's /clock again, not a copy of the
+                # sample (which its next tick would read)
                 self.heartbeats += 1
-                self._publish(record=False)
+                if not self._timer_fsw:
+                    self._publish(record=False)
+                elif self._clock_out is not None and self._awaiting_tick():
+                    self._pubs['/clock'].handle.publish_raw(self._clock_out)
+                    self._last_publish = now
             if timeout > 0.0 and not self.paused:
                 return max(0.0, min(0.1, self._last_sample_wall + timeout - time.monotonic()))
             return 0.1 if self._fsw_seen else FSW_READY_POLL
@@ -519,17 +536,30 @@ class AttitudeSimNode(Node):
         """
         Tell whether a flight software has joined: it can answer and hears every sample.
 
-        True when a publisher of ``wheel_torque_cmd`` is in the graph and every subscription
-        the graph shows on the topics this node publishes is matched (whatever topics the FSW
-        reads: truth, sensors, /clock).
+        True when a node publishing ``wheel_torque_cmd`` is in the graph, subscribes to at
+        least one topic this node publishes (whatever it reads: truth, sensors, /clock), and
+        every subscription the graph shows on those topics is matched. The node counts an FSW
+        as joined once this has held for :data:`FSW_READY_SETTLE`.
         """
         ns = self.get_namespace().rstrip('/')
-        if self.count_publishers(f'{ns}/wheel_torque_cmd') == 0:
+        fsws = [(i.node_name, i.node_namespace)
+                for i in self.get_publishers_info_by_topic(f'{ns}/wheel_torque_cmd')]
+        if not fsws:
             return False
-        for pub in self._data_pubs + self._clock_pubs():
+        ours = {pub.topic_name: pub for pub in self._data_pubs + self._clock_pubs()}
+        reads = set()
+        for name, node_ns in fsws:
+            if name == self.get_name() and node_ns == self.get_namespace():
+                continue
+            try:
+                topics = self.get_subscriber_names_and_types_by_node(name, node_ns)
+            except Exception:  # noqa: B902 - a node that left the graph in between
+                continue
+            reads.update(t for t, _ in topics if t in ours)
+        for pub in ours.values():
             if pub.get_subscription_count() < self.count_subscribers(pub.topic_name):
                 return False
-        return True
+        return bool(reads)
 
     def _clock_pubs(self):
         if '/clock' in self._pubs:
@@ -547,7 +577,11 @@ class AttitudeSimNode(Node):
                         f'lockstep: waiting for every reader of {pub.topic_name} to acknowledge '
                         f'the sample at t = {self.sim.t:g} s before publishing /clock')
                 return False
-        self._pubs['/clock'].handle.publish_raw(self._clock_pending)
+        data = self._clock_pending
+        self._pubs['/clock'].handle.publish_raw(data)
+        if self._clock_record and self.recorder is not None:
+            self.recorder.write('/clock', data, msgs.stamp_ns(self.sim.t))
+        self._clock_out = data
         self._clock_pending = None
         self._ack_pubs = ()
         return True
@@ -578,13 +612,14 @@ class AttitudeSimNode(Node):
         self._publish_state(record)
         return self.sim.sample()
 
-    def _publish_state(self, record=True):
+    def _publish_state(self, record=True, to_topics=True):
         """
         Publish (and record, unless a repeat) the state topics, the sensors, then /clock.
 
-        /clock comes last, so that it never announces a time whose samples were not sent;
-        with ``lockstep_fsw`` 'timer' it is held back until every reader has acknowledged the
-        sample (:meth:`_publish_clock_when_acked`).
+        /clock comes last, so that it never announces a time whose samples were not sent.
+        With ``lockstep_fsw`` 'timer' it is published at the ticks only, and held back until
+        every reader has acknowledged what was published since the last tick
+        (:meth:`_publish_clock_when_acked`). ``to_topics`` False: recorded only.
         """
         sim = self.sim
         fast = self._fast
@@ -598,26 +633,30 @@ class AttitudeSimNode(Node):
         else:
             out = tuple(self._packer.pack(sim.sample(), clock=clock).values())
         publishers = self._state_publish
-        if clock:
-            for publish, data in zip(publishers[:-1], out):
-                publish(data)
-        else:
-            for publish, data in zip(publishers, out):
+        if to_topics:
+            for publish, data in zip(publishers[:-1] if clock else publishers, out):
                 publish(data)
         if record and self.recorder is not None:
-            self.recorder.write_sample(self._state_topics, out, msgs.stamp_ns(t))
+            if self._timer_fsw and clock:
+                # /clock is recorded when it is published (at the ticks only)
+                self.recorder.write_sample(self._state_topics[:-1], out[:-1], msgs.stamp_ns(t))
+            else:
+                self.recorder.write_sample(self._state_topics, out, msgs.stamp_ns(t))
         self.published += 1
         self._last_publish = time.monotonic()
         if self._sensor_msgs.topics:
-            self._publish_sensors(t, record)
+            self._publish_sensors(t, record, to_topics)
         if self.config.lockstep and not self._fsw_seen and not self._kick_due:
             self._kick_due = True   # published before any FSW was there (checked in update)
-        if clock:
+        if clock and to_topics:
             if self._timer_fsw:
-                self._clock_pending = out[-1]
-                self._ack_pubs = self._data_pubs
-                self._ack_since = time.monotonic()
-                self.ack_waits += 1
+                n = sim.steps // self.config.steps_per_publish
+                if n > 0 and n % self.config.lockstep_tick == 0:
+                    self._clock_pending = out[-1]
+                    self._clock_record = record
+                    self._ack_pubs = self._data_pubs
+                    self._ack_since = time.monotonic()
+                    self.ack_waits += 1
             else:
                 publishers[-1](out[-1])
         if record:
@@ -630,13 +669,13 @@ class AttitudeSimNode(Node):
         self._emit({'orbit': msgs.orbit_message(self.config.orbit, name, R_EARTH, MU_EARTH),
                     'wheel_set': msgs.wheel_set_message(self.config.wheels, name)}, 0.0)
 
-    def _publish_sensors(self, t, record=True):
+    def _publish_sensors(self, t, record=True, to_topics=True):
         """Publish the sensor readings due at t (or, at a repeated t, the last ones again)."""
         readings = self.sim.read_sensors()
         out = (self._sensor_msgs.build(readings, t) if readings
                else self._sensor_msgs.repeat(t))
         if out:
-            self._emit(out, t, record)
+            self._emit(out, t, record, to_topics)
 
     # --- diagnostics ---------------------------------------------------------------------
 
@@ -715,16 +754,18 @@ class AttitudeSimNode(Node):
         error = self.recorder.error
         return 'ok' if error is None else f'failed: {error}'
 
-    def _emit(self, out, t, record=True):
+    def _emit(self, out, t, record=True, to_topics=True):
         """Publish messages objects; when recording, serialize once, publish and record."""
         if self.recorder is None or not record:
-            for name, m in out.items():
-                self._pubs[name].publish(m)
+            if to_topics:
+                for name, m in out.items():
+                    self._pubs[name].publish(m)
             return
         ns = msgs.stamp_ns(t)
         for name, m in out.items():
             data = cdr.exact(serialize_message(m), m)
-            self._pubs[name].publish(data)
+            if to_topics:
+                self._pubs[name].publish(data)
             self.recorder.write(name, data, ns)
 
     # --- running -------------------------------------------------------------------------
