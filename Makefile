@@ -42,6 +42,7 @@ $(BENCH_STAMP): requirements.txt bench/requirements.txt setup.py
 bench: $(BENCH_STAMP)
 	$(BENCH_VENV)/bin/python bench/run.py
 	$(BENCH_VENV)/bin/python bench/campaign.py
+	$(BENCH_VENV)/bin/python bench/lockstep_shapes.py --markdown bench/RESULTS-lockstep.md
 
 clean:
 	rm -rf $(VENV) $(BENCH_VENV) build *.egg-info demo_output .cache

@@ -135,10 +135,16 @@ def _spin_until_exit(proc, ex, timeout=120.0):
     t0 = time.monotonic()
     while proc.poll() is None and time.monotonic() - t0 < timeout:
         ex.spin_once(timeout_sec=0.02)
-    for _ in range(50):
-        ex.spin_once(timeout_sec=0.02)
+    wall = time.monotonic() - t0
+    # the replay ends once every message is acknowledged, i.e. in the readers' caches, not yet
+    # taken: take what is left (one callback per spin_once) until 1 s passes with nothing
+    quiet, deadline = 0, time.monotonic() + 60.0
+    while quiet < 10 and time.monotonic() < deadline:
+        before = time.monotonic()
+        ex.spin_once(timeout_sec=0.1)
+        quiet = quiet + 1 if time.monotonic() - before >= 0.1 else 0
     out, err = proc.communicate(timeout=30)
-    return time.monotonic() - t0, out, err
+    return wall, out, err
 
 
 @pytest.mark.parametrize('rate', [0.0, 20.0])
@@ -585,6 +591,5 @@ def test_the_node_and_the_replay_drive_a_timer_fsw_alike(sensors_golden, tmp_pat
     replayed = _commands(tmp_path / 'replayed')
     assert set(golden) <= set(replayed)
     assert all(golden[t] == replayed[t] for t in golden)
-    if shape != 'rate_groups':  # the callback shape's law: the callback-driven golden's too
-        callback = _commands(sensors_golden)
-        assert all(golden[t] == callback[t] for t in golden if t in callback)
+    # (not compared with the callback-driven golden: its answer to t = 0, which a timer FSW
+    # does not give, acts from t = 0.2 s, so the two trajectories part there)

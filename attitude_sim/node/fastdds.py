@@ -8,6 +8,7 @@ import pathlib
 PROFILE = str(pathlib.Path(__file__).with_name('fastdds_lockstep.xml'))
 """The packaged profile: writer heartbeat 0.2 ms, reader heartbeat response delay 0."""
 ENV_NAMES = ('FASTRTPS_DEFAULT_PROFILES_FILE', 'FASTDDS_DEFAULT_PROFILES_FILE')
+ENV_VARS = ENV_NAMES
 
 
 def use_lockstep_profile(env=os.environ):
