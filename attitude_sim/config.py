@@ -1,7 +1,7 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-The parameter contract (SPEC section 3) and its validation into a typed, frozen configuration.
+The parameter contract and its validation into a typed, frozen configuration.
 
 ROS-free: the node declares the parameters from :data:`PARAMETERS` and hands the values to
 :func:`build_config`; the offline checker rebuilds the same configuration from the parameters
@@ -37,7 +37,7 @@ class ParamSpec:
     """
 
     name: str
-    type: str  # noqa: A003 (the SPEC word)
+    type: str  # noqa: A003 (the parameter table's word)
     default: object
     description: str
     low: float = None

@@ -1,7 +1,9 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Contract facts of the published and recorded messages, each defined once (SPEC 4, 5).
+Contract facts of the published and recorded messages, each defined once.
+
+Frame ids and time stamps: docs/conventions.md#frames, docs/conventions.md#time-and-stamps.
 
 ROS-free: used by the message builders and the CDR packer of the node, by the recorder and by
 the offline checker. The QoS profiles are rclpy objects and live with the node
@@ -11,7 +13,7 @@ derives its offered-QoS entries from them (:func:`attitude_sim.recording.bag.off
 
 NS_PER_S = 1_000_000_000
 
-# header frame_id of every stamped topic the node publishes (relative topic names, SPEC 4):
+# header frame_id of every stamped topic the node publishes (relative topic names):
 # lvlh = Wie's frame A, eci = the inertial frame N, body = B
 FRAMES = {
     'attitude': 'lvlh',

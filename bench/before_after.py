@@ -1,7 +1,7 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Issue 14's before/after figures, side by side in one run: ``python bench/before_after.py OLD``.
+The speed work's before/after, side by side in one run: ``python bench/before_after.py OLD``.
 
 ``OLD`` is a checkout of the commit before the change (``git archive <commit> | tar -x -C
 OLD``); its package is run from there (working directory and PYTHONPATH). Alternating A B A B,

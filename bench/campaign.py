@@ -1,7 +1,7 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Benchmark of the Monte Carlo campaigns (issue 13); writes its own section of bench/RESULTS.md.
+Benchmark of the Monte Carlo campaigns; writes its own section of bench/RESULTS.md.
 
 - one case alone, the way a user runs it by hand: ``attitude_sim_node`` with the case's params
   file and the example controller as two processes until the node stops, then the checker (a)

@@ -1,7 +1,7 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-``make bench``: every benchmark of issue 5, written to bench/RESULTS.md.
+``make bench``: every benchmark, written to bench/RESULTS.md.
 
 Figures are medians with min-max over repeats; each ratio is measured side by side in the same
 run, alternating A B A B. Whole-process figures are wall times of separate processes.

@@ -9,7 +9,7 @@ runs of 20000 steps each in CPU time of this process (``time.process_time``: on 
 the wall clock also counts other processes), and counts the bytecode instructions of the
 generated function (deterministic, load-independent). ``ROOT`` (default: this checkout) is put
 first on ``sys.path``, so the same script times another checkout side by side (before/after
-comparisons, issue 14).
+comparisons).
 """
 
 import dis

@@ -278,7 +278,8 @@ def test_python_entry_point_mode(tmp_path, capsys):
     s = resolved(fsw=entry)
     row = case_mod.run_case(s, 1, str(tmp_path / 'py'))
     if not spec.python_mode_available():
-        assert row['status'] == 'failed' and 'attitude_sim.testing (issue 9)' in row['error']
+        assert row['status'] == 'failed'
+        assert 'attitude_sim.testing (the launch-free FSW test API)' in row['error']
         rc = run.main([write_campaign(tmp_path / 'py.yaml', fsw=entry), '--out',
                        str(tmp_path / 'out')])
         assert rc == 2 and 'attitude_sim.testing' in capsys.readouterr().err

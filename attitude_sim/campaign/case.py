@@ -17,9 +17,10 @@ FSW modes:
   campaign gives FSW parameters, ``--ros-args --params-file DIR/cases/<i>/fsw_params.yaml``.
   Logs go to ``node.log`` and ``fsw.log`` beside them.
 - ``python``: a ``module:function`` entry point run in-process through
-  ``attitude_sim.testing`` (issue 9; :mod:`.fsw` has the example controller's), called as
-  ``function(sim, **fsw.parameters)``. Where ``attitude_sim.testing`` is not installed such a
-  case fails with a clear reason (and ``attitude_sim_campaign`` refuses the file at start).
+  ``attitude_sim.testing`` (the launch-free FSW test API; :mod:`.fsw` has the example
+  controller's), called as ``function(sim, **fsw.parameters)``. Where ``attitude_sim.testing``
+  is not installed such a case fails with a clear reason (and ``attitude_sim_campaign``
+  refuses the file at start).
 
 Afterwards the offline checker (:mod:`attitude_sim.check.checker`) judges the bag
 (``check.txt``) and :mod:`.metrics` measures it; ``result.json`` is written by the campaign.
@@ -198,8 +199,9 @@ def _run_python(spec, case_dir, node_params, fsw_params, domains, timeout, used)
     try:
         from attitude_sim import testing
     except ImportError:
-        raise CaseFailed("FSW mode 'python' needs attitude_sim.testing (issue 9), which this "
-                         'installation does not have; use fsw.executable') from None
+        raise CaseFailed("FSW mode 'python' needs attitude_sim.testing (the launch-free FSW "
+                         'test API), which this installation does not have; use '
+                         'fsw.executable') from None
     from attitude_sim import config as cfg
     entry = _entry_point(spec['fsw']['python'])
     params_file = case_dir / 'params.yaml'

@@ -298,8 +298,9 @@ def main(argv=None):
             spec['domains'] = args.domains
         if spec['fsw']['mode'] == 'python' and not spec_mod.python_mode_available():
             raise spec_mod.CampaignError(
-                'fsw.python', 'the in-process FSW mode needs attitude_sim.testing (issue 9), '
-                              'which this installation does not have; use fsw.executable')
+                'fsw.python', 'the in-process FSW mode needs attitude_sim.testing (the '
+                              'launch-free FSW test API), which this installation does not '
+                              'have; use fsw.executable')
         cols = run(spec, args.out, args.scheduler, args.workers, args.retry_failed)
     except spec_mod.CampaignError as e:
         print(f'attitude_sim_campaign: {e}', file=sys.stderr)

@@ -264,7 +264,7 @@ def _fsw(f, base_dir):
 
 
 def python_mode_available():
-    """Whether ``attitude_sim.testing`` (issue 9) is installed: the in-process FSW mode."""
+    """Whether ``attitude_sim.testing`` is installed: the in-process FSW mode."""
     return importlib.util.find_spec('attitude_sim.testing') is not None
 
 

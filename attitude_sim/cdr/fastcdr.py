@@ -115,7 +115,7 @@ def _stamped(frame, n_doubles):
 
 def layouts(wheel_names):
     """
-    Return ``{topic: layout}`` of every state topic and ``/clock`` (SPEC section 4).
+    Return ``{topic: layout}`` of every state topic and ``/clock``.
 
     The variable values of each layout, in order: header stamp (sec, nanosec) where the
     message has a header, then attitude, attitude_inertial: (x, y, z, w); attitude_rpy,
@@ -183,7 +183,7 @@ class StatePacker:
                          'angular_momentum': self.angular_momentum, 'imu': self.imu}
 
     def pack(self, s, clock=False):
-        """Return ``{topic: bytes}`` for the Sample ``s`` (SPEC section 4 contents)."""
+        """Return ``{topic: bytes}`` for the Sample ``s`` (the state topics' contents)."""
         stamp = stamp_of(s.t)
         values = topic_values(lambda name: getattr(s, name), tuple(s.u_applied), stamp)
         out = {topic: self._packers[topic](v) for topic, v in values.items()}

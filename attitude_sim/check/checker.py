@@ -5,7 +5,7 @@
 
 Universal checks (every recording): unit quaternions with w >= 0, monotonic stamps equal to the
 log times, ``attitude`` consistent with ``attitude_inertial`` and the orbit, the active model's
-invariant. Book checks: selected by the recorded ``scenario`` (SPEC section 6). Every expected
+invariant. Book checks: selected by the recorded ``scenario`` (:data:`SCENARIOS`). Every expected
 value is computed here from the recorded parameters and the book's closed forms; every
 measured value from the recorded messages. A check whose precondition the session does not
 meet (too short for its statistics, wheels driven where it needs them idle) is reported as not
@@ -30,6 +30,10 @@ from attitude_sim.engine import Simulator
 from attitude_sim.kinematics import euler
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
+
+QUATERNIONS = 'docs/conventions.md#quaternions'
+STAMPS = 'docs/conventions.md#time-and-stamps'
+"""The contract pages the universal checks cite in the equation column."""
 
 
 @dataclass
@@ -143,8 +147,8 @@ def universal(ctx, invariant_tol):
         if len(qs):
             worst_norm = max(worst_norm, float(np.max(np.abs(np.linalg.norm(qs, axis=1) - 1))))
             min_w = min(min_w, float(np.min(qs[:, 3])))
-    out.append(at_most('unit quaternions', 'SPEC 1', worst_norm, 1e-12, 'universal'))
-    out.append(holds('w >= 0', 'SPEC 1', '>= 0', f'{min_w:.3g}', min_w >= 0.0, 'universal'))
+    out.append(at_most('unit quaternions', QUATERNIONS, worst_norm, 1e-12, 'universal'))
+    out.append(holds('w >= 0', QUATERNIONS, '>= 0', f'{min_w:.3g}', min_w >= 0.0, 'universal'))
     bad_order, bad_stamp = 0, 0.0
     for topic, msgs in ctx.rec.messages.items():
         times = [t for t, _ in msgs]
@@ -154,15 +158,14 @@ def universal(ctx, invariant_tol):
         for t, m in msgs:
             if hasattr(m, 'header'):
                 bad_stamp = max(bad_stamp, abs(t * 1e-9 - reader.stamp_s(m.header)))
-    out.append(holds('monotonic log times', 'SPEC 5', 0, bad_order, bad_order == 0,
-                     'universal'))
-    out.append(at_most('header stamp = log time (s)', 'SPEC 5', bad_stamp, 1e-9, 'universal'))
+    out.append(holds('monotonic log times', STAMPS, 0, bad_order, bad_order == 0, 'universal'))
+    out.append(at_most('header stamp = log time (s)', STAMPS, bad_stamp, 1e-9, 'universal'))
     worst = 0.0
     for t, qa, qi in zip(s.t, s.q_AB, s.q_NB):
         worst = max(worst, quat.angle_between(quat.multiply(ctx.orbit.q_NA(t), tuple(qa)),
                                               tuple(qi)))
-    out.append(at_most('attitude = q_NA^-1 attitude_inertial (rad)', 'SPEC 1, 6.138', worst,
-                       1e-9, 'universal'))
+    out.append(at_most('attitude = q_NA^-1 attitude_inertial (rad)', f'(6.138), {QUATERNIONS}',
+                       worst, 1e-9, 'universal'))
     out.extend(invariant_checks(ctx, invariant_tol))
     return out
 
@@ -173,15 +176,15 @@ def invariant_checks(ctx, tol):
     if ctx.externally_driven or sensor_checks.friction_breaks_invariant(ctx):
         why = ('torques acted (a body torque or the wheels)' if ctx.externally_driven else
                'wheel friction dissipates energy under gravity gradient')
-        return [not_judged(holds('invariant', 'SPEC 6', 'none (torques acted): see the law '
-                                 'checks', 'n/a', True, 'universal'),
+        return [not_judged(holds('invariant', 'H_N (6.7) or Jacobi', 'none (torques acted): see '
+                                 'the law checks', 'n/a', True, 'universal'),
                            f'{why}: no quantity is conserved; the law checks judge the session')]
     if ctx.sim.kind == 'gyrostat' and ctx.model.gravity_gradient:
         e = np.array([invariants.jacobi_energy(ctx.model, ctx.orbit, t, ctx.state(i))
                       for i, t in enumerate(s.t)])
         scale = invariants.jacobi_energy_scale(ctx.model, ctx.orbit, s.t[0], ctx.state(0))
         drift = float(np.max(np.abs(e - e[0])) / scale)
-        return [at_most('Jacobi energy E = T + V + n a2.H drift', 'SPEC 6 (6.138, 6.146)',
+        return [at_most('Jacobi energy E = T + V + n a2.H drift', '(6.138), (6.146)',
                         drift, tol, 'universal')]
     h = s.H_N
     drift = float(np.max(np.linalg.norm(h - h[0], axis=1)) / np.linalg.norm(h[0]))
@@ -458,7 +461,7 @@ def check_dual_spinner(ctx):
 def check_leo_gyrostat(ctx):
     """6.10-6.11 demo: wheels idle, so the universal Jacobi check is the book check here."""
     idle = bool(ctx.s.effort.size == 0 or np.all(ctx.s.effort == 0.0))
-    row = holds('wheels idle (Jacobi energy applies)', 'SPEC 6', 'idle',
+    row = holds('wheels idle (Jacobi energy applies)', '(6.138), (6.146)', 'idle',
                 'idle' if idle else 'driven', idle)
     if not idle:
         row = not_judged(row, 'the wheels were driven: the Jacobi energy is not conserved; the '
@@ -540,7 +543,7 @@ def count_checks(path, rec):
               for x in info['topics_with_message_count']}
     actual = {k: len(v) for k, v in rec.messages.items()}
     ok = counts == actual and info['message_count'] == rec.count()
-    return [holds('metadata.yaml counts = MCAP messages', 'SPEC 5', sum(counts.values()),
+    return [holds('metadata.yaml counts = MCAP messages', 'rosbag2 metadata', sum(counts.values()),
                   rec.count(), ok, 'universal')]
 
 

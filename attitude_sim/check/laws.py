@@ -13,7 +13,7 @@ From the recorded samples, the recorded commands and the recorded parameters onl
   and ``f_i Omega_i`` the wheel friction's dissipation (friction is internal: the momentum
   balance has no term for it);
 - applied torque = the last valid command received (acting from receipt + command_latency),
-  through the limits of SPEC section 1 and ``wheels.max_speed``; with torque noise a
+  through the limits of docs/conventions.md#limits and ``wheels.max_speed``; with torque noise a
   statistical check (:func:`applied_torque`); ``dh_i/dt = u_i - f_i``; no limit exceeded.
 
 The integrals are trapezoid sums over the publish intervals, each interval with the inputs
@@ -48,6 +48,8 @@ ROUNDOFF_ULPS = 100.0
 """Round-off floor: ulps of the momentum / energy scale per integrator step (random walk)."""
 QUADRATURE_SAFETY = 2.0
 """Tolerance / stated quadrature error (second differences estimate f'' to a factor 2)."""
+LIMITS = 'docs/conventions.md#limits'
+"""The wheel limits' contract, cited in the equation column of the applied-torque rows."""
 
 
 class Inputs:
@@ -689,8 +691,8 @@ def applied_torque(ctx, inputs):
         err = np.abs(resid[:, exact]) - tol_late[:, exact]
         worst = float(np.max(np.abs(resid[:, exact])))
         ok = bool(np.all(err <= tol_u))
-        out.append(Check('applied u = last valid command through the limits (N m)', 'SPEC 1',
-                         '0', f'{worst:.3e}', worst, tol_u, ok, 'law'))
+        out.append(Check('applied u = last valid command through the limits (N m)', LIMITS, '0',
+                         f'{worst:.3e}', worst, tol_u, ok, 'law'))
     if np.any(noisy):
         sig = inputs.sigma[noisy]
         r = resid[:, noisy]
@@ -707,7 +709,7 @@ def applied_torque(ctx, inputs):
         worst_near = float(np.max(np.where(lim, near, 0.0))) * z_run if np.any(lim) else 0.0
         score = max(worst_z, worst_near)
         out.append(Check('applied u = last valid command through the limits (|z|, torque '
-                         'noise)', 'SPEC 1, SPEC 7',
+                         'noise)', f'{LIMITS}, z ~ N(0, 1)',
                          f'N(0, 1): max |z| over {nfree} periods x wheels <= isf(ALPHA/2N); '
                          f'{int(np.sum(lim))} near a limit: |du| <= {z_step:.2f} sigma',
                          f'{score:.3f} (max |du| {float(np.max(np.abs(r))):.2e} N m)', score,
@@ -718,7 +720,7 @@ def applied_torque(ctx, inputs):
             chi = float(np.sum(zf * zf))
             ratio = chi / nfree
             out.append(Check('applied u - command: torque noise sum z^2 / N (chi-square)',
-                             'SPEC 7 (wheels.torque_noise)',
+                             'chi2(N), wheels.torque_noise',
                              f'[{lo / nfree:.4f}, {hi / nfree:.4f}] ({nfree} dof, '
                              f'{1 - sensor_checks.ALPHA:.4f})', f'{ratio:.4f}',
                              abs(ratio - 1.0), max(hi / nfree - 1.0, 1.0 - lo / nfree),
@@ -750,7 +752,7 @@ def applied_torque(ctx, inputs):
     # reaching the momentum limit "exactly" leaves the rounding of h + (room / dt) dt; the
     # speed limit neglects the body's reaction on Omega (torques.limit_wheel_speed): 1e-3
     out.append(holds('no limit exceeded (largest u - max_torque, h / max_momentum - 1, '
-                     'Omega / max_speed - 1)', 'SPEC 1', '<= 0, <= 1e-12, <= 1e-3',
+                     'Omega / max_speed - 1)', LIMITS, '<= 0, <= 1e-12, <= 1e-3',
                      f'{over_u:.3g}, {over_h:.3g}, {over_w:.3g}',
                      over_u <= 0.0 and over_h <= 1e-12 and over_w <= 1e-3, 'law'))
     return out

@@ -34,6 +34,8 @@ MIN_SAMPLES = 20
 GYRO_TOPIC = 'sensors/imu'
 STAR_TOPIC = 'sensors/star_tracker'
 SPEED_TOPIC = 'sensors/wheel_speed'
+SAMPLED = 't = 0, T, 2T, ... (T = 1 / rate)'
+"""The sampling rule of every sensor, the equation column of its sample rows."""
 
 
 def _check(name, eq, expected, measured, error, tol, ok):
@@ -227,7 +229,7 @@ def gyro_checks(ctx, g):
     """Allan variance of the gyro error per axis; the published covariance."""
     t, e, model = gyro_errors(ctx, g)
     eq = 'IEEE 952 (ARW tau^-1/2, RRW tau^+1/2)'
-    out = [_check('gyro samples on truth stamps', 'SPEC 7', f'>= 20 at {g.period:g} s',
+    out = [_check('gyro samples on truth stamps', SAMPLED, f'>= 20 at {g.period:g} s',
                   str(len(t)), 0.0 if len(t) >= 20 else 1.0, 0.0, len(t) >= 20)]
     if len(t) < MIN_SAMPLES:
         return [_samples_row(ctx, out[0], len(t), g.period)]
@@ -296,7 +298,7 @@ def star_tracker_checks(ctx, st):
         res.append(d)
     res = np.array(res).reshape(-1, 3)
     if len(res) < MIN_SAMPLES:
-        return [_samples_row(ctx, _check('star tracker samples on truth stamps', 'SPEC 7',
+        return [_samples_row(ctx, _check('star tracker samples on truth stamps', SAMPLED,
                                          '>= 20', str(len(res)), 1.0, 0.0, False),
                              len(res), st.period)]
     eq = 'exp(dtheta/2) error, chi2 N dof'
@@ -317,7 +319,7 @@ def wheel_speed_checks(ctx, ws):
             res.append(np.array(m.velocity) - ctx.s.wheel_speed[i])
     res = np.array(res)
     if len(res) < MIN_SAMPLES:
-        return [_samples_row(ctx, _check('wheel speed samples on truth stamps', 'SPEC 7',
+        return [_samples_row(ctx, _check('wheel speed samples on truth stamps', SAMPLED,
                                          '>= 20', str(len(res)), 1.0, 0.0, False),
                              len(res), ws.period)]
     q = ws.quantization
@@ -367,8 +369,8 @@ def friction_checks(ctx):
         tol = (bound[:, i] / dt
                + 64 * np.finfo(float).eps * (np.abs(s.h[1:, i]) + np.abs(s.h[:-1, i])) / dt)
         ratio = float(np.max(err / tol))
-        out.append(_check(f'friction dh/dt = u - f, wheel {w.name}', 'SPEC 7 (Coulomb + '
-                          'viscous)', f'<= trapezoid bound ({len(err)} periods)',
+        out.append(_check(f'friction dh/dt = u - f, wheel {w.name}', 'f = b Omega + c tanh('
+                          'Omega / Omega_s)', f'<= trapezoid bound ({len(err)} periods)',
                           f'{float(np.max(err)):.3e} N m', ratio, 1.0, ratio <= 1.0))
     return out
 
@@ -383,6 +385,6 @@ def scenario_checks(ctx):
             continue
         n = len(measured(ctx.rec, topic))
         want = expected_samples(ctx, cfg_.period)
-        out.append(_check(f'{topic} messages at {1 / cfg_.period:g} Hz', 'SPEC 7', str(want),
+        out.append(_check(f'{topic} messages at {1 / cfg_.period:g} Hz', SAMPLED, str(want),
                           str(n), abs(n - want), 0.0, n == want))
     return out

@@ -357,8 +357,8 @@ def gyrostat_roll_yaw_roots(J_principal, n, H0, J_rate=None):
     """
     Roots of the roll/yaw equations (6.174), (6.176) with bias momentum H0 (N m s).
 
-    ``J_rate`` are the moments of the rate dynamics (J - Js g g^T, SPEC section 1) used in the
-    inertial and gyroscopic terms; the gravity-gradient terms use the whole J. With
+    ``J_rate`` are the moments of the rate dynamics (J - Js g g^T, docs/conventions.md#inertia)
+    used in the inertial and gyroscopic terms; the gravity-gradient terms use the whole J. With
     ``J_rate = J`` this is the book's form: with ``a = 4n^2(J2-J3) + nH0``,
     ``c = n^2(J2-J1) + nH0``, ``b = -n(J1-J2+J3) + H0``:
     ``J1 J3 s^4 + (J1 c + J3 a + b^2) s^2 + a c = 0``.

@@ -26,12 +26,13 @@ def gravity_gradient(n, a3_B, J_B):
 
 def limit_wheel_torque(u_cmd, h, max_torque, max_momentum, dt):
     """
-    Return the applied wheel motor torque for a command, under the limits of SPEC section 1.
+    Return the applied wheel motor torque for a command, under the wheel limits.
 
     ``|u| <= max_torque``; a wheel at ``|h| >= max_momentum`` accepts no torque that would
     increase ``|h|``, and a torque that would carry ``|h|`` past the limit within the step
     ``dt`` (s) is reduced to reach it exactly. Returns ``(u_applied, saturated)`` where
-    ``saturated`` is True if the momentum limit cut the command. A limit <= 0 means none.
+    ``saturated`` is True if the momentum limit cut the command. A limit <= 0 means none
+    (docs/conventions.md#limits).
     """
     u = u_cmd
     if max_torque > 0.0:

@@ -3,9 +3,9 @@
 """
 The one quaternion module of attitude_sim: every convention conversion happens here.
 
-Convention (SPEC section 1): quaternions are tuples ``(x, y, z, w)`` in ROS order, multiplied
-with the Hamilton product. A unit quaternion ``q_XY`` is the orientation of frame Y in frame X:
-``v_X = R(q_XY) v_Y``. Composition is ``q_XZ = q_XY * q_YZ``.
+Convention (docs/conventions.md#quaternions): quaternions are tuples ``(x, y, z, w)`` in ROS
+order, multiplied with the Hamilton product. A unit quaternion ``q_XY`` is the orientation of
+frame Y in frame X: ``v_X = R(q_XY) v_Y``. Composition is ``q_XZ = q_XY * q_YZ``.
 
 Wie's direction-cosine matrix of frame B relative to frame A is ``C^{B/A} = R(q_AB)^T``, and
 Wie's (q1, q2, q3, q4) of Problem 6.11 are numerically ``(x, y, z, w)`` of ``q_AB``.
@@ -58,7 +58,7 @@ def normalize(q):
 
 
 def canonical(q):
-    """Normalise and choose the sign with ``w >= 0`` (the published form, SPEC section 1)."""
+    """Normalise and choose the sign with ``w >= 0`` (the published form)."""
     q = normalize(q)
     return scalar.negate_if(q[3] < 0.0, q)
 

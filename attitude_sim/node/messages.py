@@ -21,7 +21,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 
-# topic name -> message type of everything the node publishes (relative names, SPEC 4)
+# topic name -> message type of everything the node publishes (relative names)
 STATE_TOPICS = {
     'attitude': QuaternionStamped,
     'attitude_inertial': QuaternionStamped,
@@ -64,7 +64,7 @@ def _vec(msg_v, v):
 
 class StateMessages:
     """
-    The messages of SPEC section 4, allocated once and refilled for every sample.
+    The state topics' messages, allocated once and refilled for every sample.
 
     Publishing serializes synchronously, so one instance per topic can be reused; this halves
     the per-sample cost of building messages in Python.

@@ -158,7 +158,7 @@ _ACK_SLICE = Duration(nanoseconds=int(ACK_SLICE * 1e9))
 
 
 class AttitudeSimNode(Node):
-    """Simulated spacecraft attitude on ROS 2 (SPEC sections 2-4)."""
+    """Simulated spacecraft attitude on ROS 2: parameters, topics, services (README)."""
 
     def __init__(self, argv=None, **kwargs):
         """``argv``: the command line, whose ``-p`` rules are checked against what rcl kept."""
@@ -1020,7 +1020,7 @@ example:
   attitude_sim_node --ros-args --params-file config/scenarios/leo_gyrostat.yaml \\
       -p stop_after:=600.0 -p record.path:=out/leo
 
-parameters (SPEC section 3; * = writable at run time):
+parameters (* = writable at run time):
 """
 
 

@@ -16,9 +16,9 @@ import math
 from attitude_sim.kinematics import quaternion as quat, scalar
 
 R_EARTH = 6378137.0
-"""Equatorial radius of the Earth, m (SPEC section 1)."""
+"""Equatorial radius of the Earth, m (docs/conventions.md#orbit)."""
 MU_EARTH = 3.986004418e14
-"""Gravitational parameter of the Earth, m^3/s^2 (SPEC section 1)."""
+"""Gravitational parameter of the Earth, m^3/s^2 (docs/conventions.md#orbit)."""
 
 
 @dataclass(frozen=True)

@@ -1,5 +1,5 @@
 # Monte Carlo campaign: the example controller's 30 deg slew back to LVLH, over dispersed
-# inertia, initial attitude, initial rate and initial wheel momenta (issue 13), on the
+# inertia, initial attitude, initial rate and initial wheel momenta, on the
 # closed-loop scenario leo_slew.yaml (4-wheel pyramid, gravity gradient).
 # Run: attitude_sim_campaign config/campaigns/slew_dispersions.yaml --out campaign_out
 name: slew_dispersions
