@@ -90,7 +90,7 @@ class Simulator:
         else:
             wheels = [models.Wheel(w.axis, w.spin_inertia, w.max_torque, w.max_momentum, w.name,
                                    w.coulomb_friction, w.viscous_friction,
-                                   sensors.coulomb_speed(w.coulomb_friction, w.spin_inertia,
+                                   torques.coulomb_speed(w.coulomb_friction, w.spin_inertia,
                                                          config.dt))
                       for w in config.wheels]
             self.model = models.Gyrostat(_matrix(config.inertia), wheels, orbit=config.orbit,

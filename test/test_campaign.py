@@ -19,7 +19,7 @@ import time
 
 from attitude_sim import domains
 from attitude_sim.campaign import case as case_mod
-from attitude_sim.campaign import draws, metrics, report, run, spec
+from attitude_sim.campaign import draws, metrics, report, results, run, spec
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
 import pyarrow.parquet as pq
@@ -84,7 +84,7 @@ def deterministic(cols):
     """Keep the columns that must not depend on scheduling (NaN as 'nan': equal compares)."""
     def same(x):
         return 'nan' if isinstance(x, float) and math.isnan(x) else x
-    return {k: [same(x) for x in v] for k, v in cols.items() if k not in run.NONDETERMINISTIC}
+    return {k: [same(x) for x in v] for k, v in cols.items() if k not in results.NONDETERMINISTIC}
 
 
 # --- draws -----------------------------------------------------------------------------------

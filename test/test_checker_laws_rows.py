@@ -12,7 +12,7 @@ path of ``Gyrostat``; here they are compared entry by entry. ROS-free: no record
 import math
 
 from attitude_sim.check import laws
-from attitude_sim.dynamics import batch, equations, integrators, invariants, models, sensors
+from attitude_sim.dynamics import batch, dispatch, equations, integrators, invariants, models
 from attitude_sim.dynamics import torques
 from attitude_sim.kinematics import quaternion as quat
 from attitude_sim.orbit.circular import CircularOrbit
@@ -107,7 +107,7 @@ def test_rows_equal_the_float_gyrostat_bit_for_bit_with_one_tanh(monkeypatch):
     the same functions, the same IEEE operations in the same order. np.cos / np.sin give
     libm's results here (checked by the M_gg row, no tolerance).
     """
-    monkeypatch.setattr(equations, 'tanh', np.tanh)
+    monkeypatch.setattr(dispatch, 'tanh', np.tanh)
     m = _model()
     _compare(m, *_samples(m))
 
@@ -189,7 +189,7 @@ def test_kinetic_energy_law_is_the_models():
 
 @pytest.mark.parametrize('module,name', [
     (quat, 'derivative'), (quat, 'rotate'), (quat, 'rotate_inverse'),
-    (torques, 'gravity_gradient'), (sensors, 'friction_torque'),
+    (torques, 'gravity_gradient'), (torques, 'friction_torque'),
     (equations, 'gyrostat'), (equations, 'gyrostat_momentum_B'),
     (equations, 'gyrostat_kinetic_energy'), (equations, 'wheel_speed'),
 ])

@@ -374,7 +374,7 @@ def test_dual_spinner_power_balance_and_momentum():
 
 def friction_wheels(dt=0.1):
     """three_wheels with Coulomb and viscous friction (tanh sign, as the engine sets it)."""
-    from attitude_sim.dynamics.sensors import coulomb_speed
+    from attitude_sim.dynamics.torques import coulomb_speed
     return [models.Wheel(w.axis, w.spin_inertia, name=w.name, coulomb_friction=c,
                          viscous_friction=b, coulomb_speed=coulomb_speed(c, w.spin_inertia, dt))
             for w, c, b in zip(three_wheels(), (5e-4, 0.0, 2e-4), (2e-6, 1e-5, 0.0))]

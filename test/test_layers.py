@@ -1,6 +1,6 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
-"""The package layout is the architecture: no upward imports (README, Layout)."""
+"""The package layout is the architecture: no upward imports, no circles (README, Layout)."""
 
 import ast
 import pathlib
@@ -60,3 +60,65 @@ def test_no_upward_imports(part):
             if ros_free and _ros(mod):
                 bad.append(f'{f.relative_to(PKG)}: {mod} (ROS)')
     assert not bad, bad
+
+
+# floor modules: file -> attitude_sim modules (prefixes) it must not import
+FLOORS = {
+    'check/verdict.py': ('attitude_sim.check',),
+    'dynamics/dispatch.py': ('attitude_sim',),
+    'campaign/results.py': ('attitude_sim.campaign.run', 'attitude_sim.campaign.report',
+                            'attitude_sim.campaign.case'),
+}
+
+
+@pytest.mark.parametrize('path', sorted(FLOORS))
+def test_floor_modules_import_nothing_above(path):
+    """The verdict record, the numeric dispatch and the results schema stand below their users."""
+    bad = [mod for mod in _imports(PKG / path)
+           if any(mod == p or mod.startswith(p + '.') for p in FLOORS[path])]
+    assert not bad, bad
+
+
+def _module_graph():
+    """Return ``{module: modules of attitude_sim it imports}``, imports in functions included."""
+    files = {'.'.join(f.relative_to(PKG.parent).with_suffix('').parts): f
+             for f in sorted(PKG.rglob('*.py')) if f.name != '__init__.py'}
+    return {mod: {m for m in _imports(f) if m in files and m != mod}
+            for mod, f in files.items()}
+
+
+def _circles(graph):
+    """Return the strongly connected components of more than one module (Tarjan)."""
+    index, low, stack, on, out = {}, {}, [], set(), []
+
+    def visit(v):
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in sorted(graph[v]):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = set()
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.add(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(sorted(comp))
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def test_no_import_circles():
+    """No modules import each other in a loop, also not through imports inside functions."""
+    graph = _module_graph()
+    assert 'attitude_sim.check.laws' in graph['attitude_sim.check.checker']
+    assert not _circles(graph), _circles(graph)

@@ -6,7 +6,7 @@ import math
 import pathlib
 
 from attitude_sim import config as cfg
-from attitude_sim.dynamics import codegen, integrators, models, sensors
+from attitude_sim.dynamics import codegen, integrators, models, sensors, torques
 from attitude_sim.engine import Simulator
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
@@ -213,7 +213,7 @@ def test_coulomb_friction_linear_ramp_down_then_rest():
     js, j3 = 0.05, 79.95
     rate = c * (1.0 / js + 1.0 / j3)
     om0 = sim.sample().wheel_speed[0]
-    omega_s = sensors.coulomb_speed(c, js, 0.1)
+    omega_s = torques.coulomb_speed(c, js, 0.1)
     assert om0 == pytest.approx(200.0, rel=1e-12) and omega_s == pytest.approx(0.02)
     while True:
         sim.step()

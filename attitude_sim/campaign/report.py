@@ -14,6 +14,7 @@ the units do not). The pass rate carries its exact (Clopper-Pearson) 95 % interv
 import math
 import pathlib
 
+from attitude_sim.campaign import results
 from attitude_sim.campaign import spec as spec_mod
 import numpy as np
 
@@ -94,8 +95,7 @@ def write(spec, cols, out):
     lo, hi = clopper_pearson(passed, n)
     metric_names = list(spec['metrics'])
     known = set(metric_names) | {f'{m}_ok' for m in metric_names}
-    from attitude_sim.campaign.run import FIRST_COLUMNS, LAST_COLUMNS
-    known |= set(FIRST_COLUMNS) | set(LAST_COLUMNS)
+    known |= set(results.FIRST_COLUMNS) | set(results.LAST_COLUMNS)
     drawn = [k for k in cols if k not in known]
     lines = [f'# Campaign `{spec["name"]}`', '']
     if spec.get('description'):

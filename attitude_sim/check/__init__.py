@@ -3,6 +3,6 @@
 """
 The offline checker: read a recording and hold it to the book (no rclpy, no ROS messages).
 
-:mod:`.reader` (MCAP to messages), :mod:`.checker` (``attitude_sim_check``), :mod:`.laws`,
-:mod:`.sensor_checks`, :mod:`.report`.
+:mod:`.reader` (MCAP to messages), :mod:`.verdict` (a row of the table), :mod:`.checker`
+(``attitude_sim_check``), :mod:`.laws`, :mod:`.sensor_checks`, :mod:`.report`.
 """

@@ -13,7 +13,7 @@ judged, with the reason. Exit 0 only if no judged check fails.
 """
 
 import argparse
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict
 import json
 import math
 import os
@@ -22,6 +22,7 @@ import sys
 from attitude_sim import analysis
 from attitude_sim import config as cfg
 from attitude_sim.check import laws, reader, sensor_checks
+from attitude_sim.check.verdict import at_most, close, holds, not_judged, verdict
 from attitude_sim.dynamics import closed_forms as cf
 from attitude_sim.dynamics import equations
 from attitude_sim.dynamics import inertia as inertia_mod
@@ -34,69 +35,6 @@ import numpy as np
 QUATERNIONS = 'docs/conventions.md#quaternions'
 STAMPS = 'docs/conventions.md#time-and-stamps'
 """The contract pages the universal checks cite in the equation column."""
-
-
-@dataclass
-class Check:
-    """
-    One line of the checker's table: PASS, FAIL or NOT JUDGED.
-
-    ``judged`` False: the session does not meet a precondition of the check (too short for
-    its statistics, wheels driven where the check needs them idle, ...), ``reason`` says which;
-    such a row has ``passed`` False but is no failure (:attr:`failed`, :func:`verdict`).
-    """
-
-    name: str
-    equation: str
-    expected: str
-    measured: str
-    error: float
-    tolerance: float
-    passed: bool
-    family: str = 'book'
-    judged: bool = True
-    reason: str = ''
-
-    @property
-    def failed(self):
-        """Tell whether the check was judged and did not pass."""
-        return self.judged and not self.passed
-
-    @property
-    def result(self):
-        """Return 'PASS', 'FAIL' or 'NOT JUDGED'."""
-        return 'PASS' if self.passed else 'FAIL' if self.judged else 'NOT JUDGED'
-
-
-def not_judged(check, reason):
-    """Return ``check`` as not judged: its precondition is not met, ``reason`` says why."""
-    return replace(check, passed=False, judged=False, error=0.0, reason=reason)
-
-
-def verdict(checks):
-    """Tell whether no check failed (rows not judged do not count)."""
-    return not any(c.failed for c in checks)
-
-
-def close(name, eq, expected, measured, tol, relative=True, family='book'):
-    """Check ``|measured - expected|`` (relative to |expected| if ``relative``) <= tol."""
-    err = abs(measured - expected)
-    if relative:
-        err = err / abs(expected) if expected != 0 else err
-    return Check(name, eq, f'{expected:.9g}', f'{measured:.9g}', float(err), tol,
-                 bool(err <= tol), family)
-
-
-def at_most(name, eq, measured, tol, family='book', expected='0'):
-    """Check that a non-negative deviation is at most tol."""
-    return Check(name, eq, expected, f'{measured:.3e}', float(measured), tol,
-                 bool(measured <= tol), family)
-
-
-def holds(name, eq, expected, measured, ok, family='book'):
-    """Return a yes/no check (error 0 or 1)."""
-    return Check(name, eq, str(expected), str(measured), 0.0 if ok else 1.0, 0.0, bool(ok),
-                 family)
 
 
 class Context:

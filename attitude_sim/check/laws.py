@@ -38,7 +38,8 @@ import math
 
 from attitude_sim import contract
 from attitude_sim.check import sensor_checks
-from attitude_sim.dynamics import batch, equations, sensors, torques
+from attitude_sim.check.verdict import at_most, Check, holds, not_judged
+from attitude_sim.dynamics import batch, equations, torques
 from attitude_sim.dynamics.state import OMEGA_BN_B as W, Q_NB as Q, StateLayout
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
@@ -251,7 +252,7 @@ class RowLaws:
     :func:`equations.gyrostat_momentum_B`, :func:`equations.gyrostat_kinetic_energy`,
     :func:`equations.wheel_speed`, :func:`equations.nadir_B`,
     :func:`attitude_sim.dynamics.torques.gravity_gradient`,
-    :func:`attitude_sim.dynamics.sensors.friction_torque`) with numpy columns, one 1-D array
+    :func:`attitude_sim.dynamics.torques.friction_torque`) with numpy columns, one 1-D array
     per state component and one entry per sample; that arithmetic is elementwise, so each row
     is what the float path (``Gyrostat.rhs``) gives for that sample. States and results are
     rows ``(N, n_state)`` in the order of :class:`StateLayout`. ``parameters``: the model's
@@ -296,7 +297,7 @@ class RowLaws:
         if not self.has_friction:
             return np.zeros((len(y), self.nw))
         om = _columns(self.speeds(y))
-        return _stack([sensors.friction_torque(om[i], *self.p.friction[i])
+        return _stack([torques.friction_torque(om[i], *self.p.friction[i])
                        for i in range(self.nw)], len(y))
 
     def kinetic_energy(self, y):
@@ -506,7 +507,6 @@ def momentum_state_N(ctx):
 
 def momentum_balance(ctx, inputs):
     """Angular momentum balance and (gyrostat) published H_N = H from the recorded state."""
-    from attitude_sim.check.checker import at_most, Check
     s = ctx.s
     b = ctx.laws
     H, from_state = momentum_state_N(ctx)
@@ -549,7 +549,6 @@ def momentum_balance(ctx, inputs):
 
 def work_energy(ctx, inputs):
     """Check work-energy with motor power (gyrostats: slug and rotor states are not recorded)."""
-    from attitude_sim.check.checker import Check, holds, not_judged
     s = ctx.s
     if ctx.sim.kind != 'gyrostat':
         return [not_judged(holds('work-energy', 'T = int P dt', 'gyrostat only',
@@ -666,7 +665,6 @@ def applied_torque(ctx, inputs):
     ``sum z^2`` inside the chi-square(N) bounds at ALPHA (false alarm ALPHA each). Where a limit
     can act the limits are 1-Lipschitz clamps, so ``|effort - expected| <= Z sigma``.
     """
-    from attitude_sim.check.checker import Check, holds
     from scipy import stats
     s, c = ctx.s, ctx.config
     if not inputs.nw or len(s.t) < 2:

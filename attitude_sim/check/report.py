@@ -304,7 +304,7 @@ def write(out_dir, ctx, checks):
     sc = ctx.config.sensors
     if sc is not None and sc.gyro is not None and (sc.gyro.arw or sc.gyro.rrw):
         plots += [p for p in [plot_allan(ctx, out_dir)] if p]
-    from attitude_sim.check.checker import verdict
+    from attitude_sim.check.verdict import verdict
     passed = verdict(checks)
     lines = [f'# attitude_sim check: {scen}', '',
              f'Recording: `{ctx.rec.path}` ({ctx.rec.count()} messages, '

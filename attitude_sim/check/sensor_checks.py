@@ -22,7 +22,8 @@ Every bound is two-sided with false-alarm probability :data:`ALPHA` per check ro
 import math
 
 from attitude_sim import contract
-from attitude_sim.dynamics import sensors
+from attitude_sim.check.verdict import Check, not_judged
+from attitude_sim.dynamics import sensors, torques
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
 
@@ -39,13 +40,7 @@ SAMPLED = 't = 0, T, 2T, ... (T = 1 / rate)'
 
 
 def _check(name, eq, expected, measured, error, tol, ok):
-    from attitude_sim.check.checker import Check
     return Check(name, eq, expected, measured, float(error), float(tol), bool(ok), 'sensors')
-
-
-def _not_judged(row, reason):
-    from attitude_sim.check.checker import not_judged
-    return not_judged(row, reason)
 
 
 def expected_samples(ctx, period):
@@ -65,9 +60,9 @@ def _samples_row(ctx, row, n, period):
     if want >= MIN_SAMPLES or n < want:
         return row
     span = float(ctx.s.t[-1] - ctx.s.t[0])
-    return _not_judged(row, f'session too short: {span:g} s holds {want} samples at '
-                            f'{1.0 / period:g} Hz, the statistics need {MIN_SAMPLES} (a session '
-                            f'of {(MIN_SAMPLES - 1) * period:g} s or more)')
+    return not_judged(row, f'session too short: {span:g} s holds {want} samples at '
+                           f'{1.0 / period:g} Hz, the statistics need {MIN_SAMPLES} (a session '
+                           f'of {(MIN_SAMPLES - 1) * period:g} s or more)')
 
 
 def _chi2(df):
@@ -116,7 +111,7 @@ def friction_torques(ctx):
     f = np.zeros_like(s.wheel_speed)
     for i, w in enumerate(ctx.model.wheels):
         for k in range(len(s.t)):
-            f[k, i] = sensors.friction_torque(s.wheel_speed[k, i], w.coulomb_friction,
+            f[k, i] = torques.friction_torque(s.wheel_speed[k, i], w.coulomb_friction,
                                               w.viscous_friction, w.coulomb_speed)
     return f
 
@@ -240,7 +235,7 @@ def gyro_checks(ctx, g):
                           f'{worst:.3e}', worst, tol, worst <= tol))
         return out
     if g.quantization > 0.5 * model.sigma_white:
-        out.append(_not_judged(
+        out.append(not_judged(
             _check('gyro quantization fine enough for the Allan check', eq,
                    f'q <= sigma/2 = {0.5 * model.sigma_white:.3g}', f'{g.quantization:.3g}',
                    1.0, 0.0, False),
@@ -329,7 +324,7 @@ def wheel_speed_checks(ctx, ws):
         return [_check('wheel speed error (noise off)', 'quantization', f'<= q/2 = {tol:.3g}',
                        f'{worst:.3e}', worst, tol, worst <= tol)]
     if q > 2.0 * ws.noise:
-        return [_not_judged(
+        return [not_judged(
             _check('wheel speed quantization fine enough for the sigma check', 'Sheppard',
                    f'q <= 2 sigma = {2 * ws.noise:.3g}', f'{q:.3g}', 1.0, 0.0, False),
             'the quantization is coarser than twice the noise: the Sheppard correction does '

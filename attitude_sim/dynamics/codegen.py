@@ -36,7 +36,7 @@ import math
 import re
 import threading
 
-from attitude_sim.dynamics import equations
+from attitude_sim.dynamics import dispatch, equations
 import numpy as np
 
 
@@ -513,5 +513,5 @@ def make_rk4_step(model):
     src += ['    ' + ln for ln in body]
     from attitude_sim.dynamics.integrators import IntegrationError
     namespace = {'cos': math.cos, 'sin': math.sin, 'sqrt': math.sqrt, 'tanh': math.tanh,
-                 'sign': equations.sign, 'IntegrationError': IntegrationError}
+                 'sign': dispatch.sign, 'IntegrationError': IntegrationError}
     return _compile(src, f'rk4 step of {type(model).__name__}', namespace)

@@ -3,8 +3,8 @@
 """
 The equations of motion of the gyrostat and the fuel slug, each written once.
 
-Every function here is plain arithmetic (``+ - * /`` and :func:`cos`, :func:`sin`,
-:func:`tanh`, :func:`sign`) on whatever numbers it is given:
+Every function here is plain arithmetic (``+ - * /`` and the cos, sin, tanh, sign of
+:mod:`dispatch`) on whatever numbers it is given:
 
 - Python floats: ``Gyrostat.rhs`` and ``FuelSlug.rhs`` of :mod:`models` (the generic RK4 path,
   DOP853, the checker's reference);
@@ -19,47 +19,14 @@ The laws used from elsewhere are called, not copied: quaternion kinematics
 :func:`attitude_sim.kinematics.quaternion.derivative`, the nadir vector in body axes
 :func:`attitude_sim.kinematics.quaternion.rotate_inverse`, gravity-gradient torque (6.146)
 :func:`attitude_sim.dynamics.torques.gravity_gradient`, wheel friction
-:func:`attitude_sim.dynamics.sensors.friction_torque`. SI units: rad, s, kg m^2, N m, N m s.
+:func:`attitude_sim.dynamics.torques.friction_torque`. SI units: rad, s, kg m^2, N m, N m s.
 """
 
 from dataclasses import dataclass
-import math
 
-from attitude_sim.dynamics import sensors, torques
+from attitude_sim.dynamics import torques
+from attitude_sim.dynamics.dispatch import cos, sin
 from attitude_sim.kinematics import quaternion as quat
-import numpy as np
-
-
-def _math(name, x):
-    """``name(x)`` for a float (math), a symbol (its own method) or an array (numpy)."""
-    if isinstance(x, float):
-        return getattr(math, name)(x)
-    f = getattr(x, 'call', None)
-    if f is not None:
-        return f(name)
-    return getattr(np, name)(x)
-
-
-def cos(x):
-    """Cosine of a float, array or symbol."""
-    return _math('cos', x)
-
-
-def sin(x):
-    """Sine of a float, array or symbol."""
-    return _math('sin', x)
-
-
-def tanh(x):
-    """Hyperbolic tangent of a float, array or symbol."""
-    return _math('tanh', x)
-
-
-def sign(x):
-    """-1.0, 0.0 or 1.0 with the sign of x (float, array or symbol)."""
-    if isinstance(x, float):
-        return 1.0 if x > 0.0 else -1.0 if x < 0.0 else 0.0
-    return _math('sign', x)
 
 
 def dot(a, b):
@@ -190,7 +157,7 @@ def gyrostat(p, t, q, w, h, u, tau_B):
     mx, my, mz = tau_B
     speeds = [wheel_speed(p, i, h[i], w) for i in range(nw)]
     if p.has_friction:
-        u = [(u[i] if u else 0.0) - sensors.friction_torque(speeds[i], *p.friction[i])
+        u = [(u[i] if u else 0.0) - torques.friction_torque(speeds[i], *p.friction[i])
              for i in range(nw)]
     if u:
         for i in range(nw):

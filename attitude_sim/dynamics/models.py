@@ -19,7 +19,6 @@ import math
 
 from attitude_sim.dynamics import equations, torques
 from attitude_sim.dynamics import inertia as inertia_mod
-from attitude_sim.dynamics.sensors import friction_torque
 from attitude_sim.dynamics.state import DUAL_SPIN, FUEL_SLUG, OMEGA_BN_B, Q_NB, StateLayout
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
@@ -65,7 +64,7 @@ class Gyrostat:
 
     and ``M_gg = 3 n^2 a3 x J a3`` (6.146) with the whole J, when ``gravity_gradient``.
 
-    Wheel friction (:func:`attitude_sim.dynamics.sensors.friction_torque` of the relative speed
+    Wheel friction (:func:`attitude_sim.dynamics.torques.friction_torque` of the relative speed
     ``Omega_i = h_i / Js_i - g_i . w``), when a wheel has any, replaces ``u_i`` by the net
     ``u_i - f_i`` in both places: it acts on the wheel and, reversed, on the body, so the total
     angular momentum is unchanged by it.
@@ -102,7 +101,7 @@ class Gyrostat:
 
     def friction_torques(self, y):
         """Friction torque f_i of each wheel (N m; ``dh_i/dt = u_i - f_i``) at state y."""
-        return [friction_torque(om, c, b, s)
+        return [torques.friction_torque(om, c, b, s)
                 for om, (c, b, s) in zip(self.wheel_speeds(y), self.friction)]
 
     def initial_state(self, q_NB, omega_BN_B, h=None, phi=None):

@@ -1,7 +1,7 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Sensor and actuator error models: rate gyro, star tracker, wheel speed sensor, wheel friction.
+Sensor error models: rate gyro, star tracker, wheel speed sensor (friction: :mod:`torques`).
 
 ROS-free; SI units (rad, s, N m). Every random stream is a numpy ``Generator`` made by
 :func:`stream` from one seed and the stream's name, so that streams are independent and
@@ -35,18 +35,11 @@ omega``; quantization rounds the output to multiples of ``q`` (a rounding error 
 
 Star tracker: ``q_meas = q_NB (x) exp(dtheta / 2)`` with ``dtheta`` (body axes) of 1-sigma
 ``noise_cross`` along the two axes perpendicular to the boresight and ``noise_about`` about it.
-
-Wheel friction on wheel i (N m, opposing its speed ``Omega_i`` relative to the body): viscous
-``b Omega`` plus Coulomb ``c sign(Omega)``, the sign smoothed as ``tanh(Omega / Omega_s)`` so
-that a fixed-step integrator brings a wheel to rest without chattering about zero speed and
-without a kink that would cost RK4 its order (the same role as the "limit cycle" speed of
-Basilisk's reactionWheelStateEffector).
 """
 
 import math
 import zlib
 
-from attitude_sim.dynamics import equations
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
 
@@ -66,34 +59,6 @@ def quantize(x, q):
     if q <= 0.0:
         return float(x)
     return float(q * round(x / q))
-
-
-def friction_torque(omega, coulomb, viscous, coulomb_speed):
-    """
-    Friction torque magnitude with the sign of ``omega`` (N m); it acts as ``-f`` on the wheel.
-
-    ``f = viscous omega + coulomb tanh(omega / coulomb_speed)`` (``sign`` if coulomb_speed <=
-    0). ``omega`` is the wheel speed relative to the body, rad/s: a float, a numpy array or a
-    :mod:`codegen` symbol (the law of :mod:`equations`, written once).
-    """
-    f = viscous * omega
-    if coulomb > 0.0:
-        if coulomb_speed > 0.0:
-            f += coulomb * equations.tanh(omega / coulomb_speed)
-        else:
-            f += equations.sign(omega) * coulomb
-    return f
-
-
-def coulomb_speed(coulomb, spin_inertia, dt):
-    """
-    Speed ``Omega_s = 10 c dt / Js`` (rad/s) of the smoothed Coulomb friction's sign.
-
-    Its slope at rest, ``c / Omega_s``, gives the wheel's relative speed a decay rate of about
-    ``1 / (10 dt)``: RK4's error per step on it is ~1e-7 relative, and a wheel at rest stays
-    at rest. Above ``10 Omega_s`` the friction is ``c`` to 4e-9 relative.
-    """
-    return 10.0 * coulomb * dt / spin_inertia if coulomb > 0.0 else 0.0
 
 
 def allan_variance_model(arw, rrw, tau):

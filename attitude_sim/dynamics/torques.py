@@ -1,12 +1,20 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-External and internal torques: gravity gradient (6.146) and the wheel motor limits.
+External and internal torques: gravity gradient (6.146), wheel motor limits, wheel friction.
 
 Torques in N m, body axes; momenta in N m s.
+
+Wheel friction on wheel i (N m, opposing its speed ``Omega_i`` relative to the body): viscous
+``b Omega`` plus Coulomb ``c sign(Omega)``, the sign smoothed as ``tanh(Omega / Omega_s)`` so
+that a fixed-step integrator brings a wheel to rest without chattering about zero speed and
+without a kink that would cost RK4 its order (the same role as the "limit cycle" speed of
+Basilisk's reactionWheelStateEffector).
 """
 
 import math
+
+from attitude_sim.dynamics import dispatch
 
 
 def gravity_gradient(n, a3_B, J_B):
@@ -74,3 +82,31 @@ def limit_wheel_speed(u, omega, max_speed, spin_inertia, dt):
         if u < room:
             return min(0.0, room), True
     return u, False
+
+
+def friction_torque(omega, coulomb, viscous, coulomb_speed):
+    """
+    Friction torque magnitude with the sign of ``omega`` (N m); it acts as ``-f`` on the wheel.
+
+    ``f = viscous omega + coulomb tanh(omega / coulomb_speed)`` (``sign`` if coulomb_speed <=
+    0). ``omega`` is the wheel speed relative to the body, rad/s: a float, a numpy array or a
+    :mod:`codegen` symbol (written once: :mod:`equations` and the checker call it).
+    """
+    f = viscous * omega
+    if coulomb > 0.0:
+        if coulomb_speed > 0.0:
+            f += coulomb * dispatch.tanh(omega / coulomb_speed)
+        else:
+            f += dispatch.sign(omega) * coulomb
+    return f
+
+
+def coulomb_speed(coulomb, spin_inertia, dt):
+    """
+    Speed ``Omega_s = 10 c dt / Js`` (rad/s) of the smoothed Coulomb friction's sign.
+
+    Its slope at rest, ``c / Omega_s``, gives the wheel's relative speed a decay rate of about
+    ``1 / (10 dt)``: RK4's error per step on it is ~1e-7 relative, and a wheel at rest stays
+    at rest. Above ``10 Omega_s`` the friction is ``c`` to 4e-9 relative.
+    """
+    return 10.0 * coulomb * dt / spin_inertia if coulomb > 0.0 else 0.0
