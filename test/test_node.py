@@ -488,7 +488,8 @@ def test_fast_cdr_packing_equals_rclpy_messages(names):
     """Directly packed CDR decodes (rclpy) to exactly the messages of SPEC 4, exact length."""
     from attitude_sim.engine import Sample
     from attitude_sim.cdr.fastcdr import StatePacker
-    from attitude_sim.node.messages import clock_message, StateMessages
+    from attitude_sim.node.messages import clock_message
+    from state_messages import StateMessages
     from attitude_sim.cdr.exact import payload_length
     from rclpy.serialization import deserialize_message
     n = len(names)

@@ -272,7 +272,7 @@ def test_recorded_payloads_have_zero_padding():
     """
     from attitude_sim.engine import Sample
     from attitude_sim.cdr.fastcdr import StatePacker
-    from attitude_sim.node.messages import StateMessages
+    from state_messages import StateMessages
     from attitude_sim.cdr import exact as cdr
     from rclpy.serialization import serialize_message
     names = ['wx', 'wheel_yy', 'z']

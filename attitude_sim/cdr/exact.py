@@ -123,18 +123,13 @@ def _top_level_wide(cls):
     return v
 
 
-def zero_padding(data, msg):
+def _zeroed(data, msg):
     """
-    Return ``data`` with every alignment gap zeroed.
+    Return (``data`` with its alignment gaps zeroed, the exact payload length).
 
     rclpy's serializer leaves the padding bytes uninitialised (they differ between two runs
     with the same messages); zeroed, a payload is a function of the message alone.
     """
-    return _zeroed(data, msg)[0]
-
-
-def _zeroed(data, msg):
-    """Return (``data`` with its alignment gaps zeroed, the exact payload length)."""
     gaps = []
     n = 4 + _message(0, msg, gaps)
     if not gaps:

@@ -339,11 +339,6 @@ def roll_yaw_stable(k1, k3):
     return k1 * k3 > 0.0 and b > 0.0 and b * b - 16.0 * k1 * k3 > 0.0
 
 
-def pitch_stable(J_principal):
-    """(6.163): J1 > J3."""
-    return J_principal[0] > J_principal[2]
-
-
 def gg_region(k1, k3):
     """Fig. 6.9 region: 'lagrange', 'debra_delp', or 'unstable'."""
     if not (k1 > k3 and roll_yaw_stable(k1, k3)):

@@ -41,11 +41,6 @@ def matvec(m, v):
             m[2][0] * v[0] + m[2][1] * v[1] + m[2][2] * v[2])
 
 
-def cross(a, b):
-    """Return ``a x b`` of two 3-vectors."""
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
 @dataclass(frozen=True)
 class OrbitPlane:
     """A circular orbit as the laws need it: ``u = u0 + n t`` and the plane vectors P, Q (ECI)."""

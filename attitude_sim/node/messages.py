@@ -3,9 +3,9 @@
 """
 Conversions between engine samples and rclpy ROS messages.
 
-The state messages as rclpy objects (:class:`StateMessages`; the node itself publishes the
-bytes of :mod:`attitude_sim.cdr.fastcdr`, tests compare the two), ``/clock``, ``diagnostics``
-and the latched ``orbit`` and ``wheel_set``. The sensor topics are built in
+The state topics and their types (:data:`STATE_TOPICS`; the node publishes the bytes of
+:mod:`attitude_sim.cdr.fastcdr`), ``/clock``, ``diagnostics`` and the latched ``orbit`` and
+``wheel_set``. The sensor topics are built in
 :mod:`.sensor_messages`. Frame ids and time conversion come from :mod:`attitude_sim.contract`.
 """
 
@@ -19,7 +19,7 @@ from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
-from std_msgs.msg import Float64MultiArray, MultiArrayDimension
+from std_msgs.msg import Float64MultiArray
 
 # topic name -> message type of everything the node publishes (relative names)
 STATE_TOPICS = {
@@ -52,59 +52,6 @@ def stamp(t):
     """builtin_interfaces/Time of simulated time t (s, >= 0)."""
     sec, nanosec = stamp_of(t)
     return Time(sec=sec, nanosec=nanosec)
-
-
-def _quat(msg_q, q):
-    msg_q.x, msg_q.y, msg_q.z, msg_q.w = (float(a) for a in q)
-
-
-def _vec(msg_v, v):
-    msg_v.x, msg_v.y, msg_v.z = (float(a) for a in v)
-
-
-class StateMessages:
-    """
-    The state topics' messages, allocated once and refilled for every sample.
-
-    Publishing serializes synchronously, so one instance per topic can be reused; this halves
-    the per-sample cost of building messages in Python.
-    """
-
-    # the stamped state topics (all but wheel_momentum) and their frame ids
-    FRAMES = {name: FRAMES[name] for name in STATE_TOPICS if name in FRAMES}
-
-    def __init__(self, wheel_names):
-        self.msgs = {name: cls() for name, cls in STATE_TOPICS.items()}
-        for name, frame in self.FRAMES.items():
-            self.msgs[name].header.frame_id = frame
-        n = len(wheel_names)
-        self.msgs['wheel_state'].name = list(wheel_names)
-        self.msgs['wheel_momentum'].layout.dim = [
-            MultiArrayDimension(label='wheels', size=n, stride=n)]
-
-    def fill(self, sample):
-        """Return ``{topic: message}`` for one engine Sample (same objects every call)."""
-        m = self.msgs
-        st = stamp(sample.t)
-        for name in self.FRAMES:
-            m[name].header.stamp = st
-        _quat(m['attitude'].quaternion, sample.q_AB)
-        _quat(m['attitude_inertial'].quaternion, sample.q_NB)
-        _vec(m['attitude_rpy'].vector, sample.rpy)
-        _vec(m['body_rate'].vector, sample.omega_BN_B)
-        _vec(m['body_rate_lvlh'].vector, sample.omega_BA_B)
-        m['wheel_momentum'].data = sample.h
-        js = m['wheel_state']
-        js.position = sample.wheel_angle
-        js.velocity = sample.wheel_speed
-        js.effort = sample.u_applied
-        _vec(m['angular_momentum'].vector, sample.H_N)
-        imu = m['imu']
-        _quat(imu.orientation, sample.q_NB)
-        _vec(imu.angular_velocity, sample.omega_BN_B)
-        # ideal sensor: exact orientation and rate; an accelerometer at the centre of mass in a
-        # free-falling orbit reads zero (covariances zero = known exactly)
-        return m
 
 
 def clock_message(t):
