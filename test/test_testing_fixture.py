@@ -1,23 +1,22 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-attitude_sim.testing's run_until cannot pass silently: it never goes past its time, readiness
-is the FSW's own subscriptions, and a silent FSW raises SimulationTimeout naming what waits.
+The run_until of attitude_sim.testing cannot pass silently.
+
+It never goes past its time, readiness is the FSW's own subscriptions, and a silent FSW raises
+SimulationTimeout naming what waits.
 
 The FSWs are the shapes of test/fsw_shapes.py, in process; the scenario is
 test/fixtures/lockstep_sensors.yaml (sensors at the 10 Hz publish rate).
 """
 
 import pathlib
-import sys
 
 from attitude_sim.testing import SimulationTimeout
+import fsw_shapes
 import pytest
 from rclpy.node import Node
 from std_msgs.msg import Float64MultiArray
-
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-import fsw_shapes  # noqa: E402 (the test directory's module)
 
 pytestmark = pytest.mark.ros
 
@@ -73,7 +72,7 @@ class _Silent(Node):
     ('timer', 'waits for the wheel_torque_cmd answering the sample at t = 0.1 s'),
 ])
 def test_an_fsw_that_never_answers_raises_naming_what_waits(attitude_sim, mode, waits):
-    """SimulationTimeout at the wall timeout, naming the awaited time and the command."""
+    """The wall timeout raises SimulationTimeout naming the awaited time and the command."""
     sim = attitude_sim(SCENARIO, overrides={'stop_after': 0.0, 'lockstep_fsw': mode})
     sim.add_node(lambda context: _Silent(context))
     with pytest.raises(SimulationTimeout) as e:
