@@ -1,7 +1,7 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-The parameter contract (SPEC section 3) and its validation into a typed, frozen configuration.
+The parameter contract and its validation into a typed, frozen configuration.
 
 ROS-free: the node declares the parameters from :data:`PARAMETERS` and hands the values to
 :func:`build_config`; the offline checker rebuilds the same configuration from the parameters
@@ -37,7 +37,7 @@ class ParamSpec:
     """
 
     name: str
-    type: str  # noqa: A003 (the SPEC word)
+    type: str  # noqa: A003 (the parameter table's word)
     default: object
     description: str
     low: float = None
@@ -361,6 +361,27 @@ def as_double(name, x):
                                     f'= {EXACT_INTEGER}): write it as a double')
         return float(int(x))
     return float(x)
+
+
+def parameter_value(name, v):
+    """
+    Return ``v`` as rclpy wants it for parameter ``name``: integers given for doubles exact.
+
+    Tuples and numpy arrays become lists; an integer for a double (or in a double array) goes
+    through :func:`as_double` (ConfigError beyond 2**53). Other values are returned as given.
+    """
+    spec = SPECS.get(name)
+    if isinstance(v, tuple):
+        v = list(v)
+    if hasattr(v, 'tolist'):
+        v = v.tolist()
+    if spec is not None and spec.type == 'double' and isinstance(v, numbers.Integral) \
+            and not isinstance(v, bool):
+        return as_double(name, v)
+    if spec is not None and spec.type == 'double[]' and isinstance(v, list):
+        return [as_double(name, x) if isinstance(x, numbers.Integral)
+                and not isinstance(x, bool) else x for x in v]
+    return v
 
 
 def _is_sequence(v):

@@ -685,16 +685,6 @@ def stop_process(proc, grace=5.0):
 
 
 def _param_value(name, v):
-    """Return ``v`` as rclpy wants it: ints given for double parameters become floats."""
+    """Return ``v`` as rclpy wants it (:func:`attitude_sim.config.parameter_value`)."""
     from attitude_sim import config as cfg
-    spec = cfg.SPECS.get(name)
-    if isinstance(v, tuple):
-        v = list(v)
-    if spec is not None and spec.type == 'double' and isinstance(v, int) \
-            and not isinstance(v, bool):
-        return float(v)
-    if spec is not None and spec.type == 'double[]' and isinstance(v, list):
-        return [float(x) if isinstance(x, int) and not isinstance(x, bool) else x for x in v]
-    if hasattr(v, 'tolist'):
-        return v.tolist()
-    return v
+    return cfg.parameter_value(name, v)

@@ -19,7 +19,7 @@ import time
 
 from attitude_sim import domains
 from attitude_sim.campaign import case as case_mod
-from attitude_sim.campaign import draws, metrics, report, run, spec
+from attitude_sim.campaign import draws, metrics, report, results, run, spec
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
 import pyarrow.parquet as pq
@@ -84,7 +84,7 @@ def deterministic(cols):
     """Keep the columns that must not depend on scheduling (NaN as 'nan': equal compares)."""
     def same(x):
         return 'nan' if isinstance(x, float) and math.isnan(x) else x
-    return {k: [same(x) for x in v] for k, v in cols.items() if k not in run.NONDETERMINISTIC}
+    return {k: [same(x) for x in v] for k, v in cols.items() if k not in results.NONDETERMINISTIC}
 
 
 # --- draws -----------------------------------------------------------------------------------
@@ -278,7 +278,8 @@ def test_python_entry_point_mode(tmp_path, capsys):
     s = resolved(fsw=entry)
     row = case_mod.run_case(s, 1, str(tmp_path / 'py'))
     if not spec.python_mode_available():
-        assert row['status'] == 'failed' and 'attitude_sim.testing (issue 9)' in row['error']
+        assert row['status'] == 'failed'
+        assert 'attitude_sim.testing (the launch-free FSW test API)' in row['error']
         rc = run.main([write_campaign(tmp_path / 'py.yaml', fsw=entry), '--out',
                        str(tmp_path / 'out')])
         assert rc == 2 and 'attitude_sim.testing' in capsys.readouterr().err

@@ -13,7 +13,7 @@ From the recorded samples, the recorded commands and the recorded parameters onl
   and ``f_i Omega_i`` the wheel friction's dissipation (friction is internal: the momentum
   balance has no term for it);
 - applied torque = the last valid command received (acting from receipt + command_latency),
-  through the limits of SPEC section 1 and ``wheels.max_speed``; with torque noise a
+  through the limits of docs/conventions.md#limits and ``wheels.max_speed``; with torque noise a
   statistical check (:func:`applied_torque`); ``dh_i/dt = u_i - f_i``; no limit exceeded.
 
 The integrals are trapezoid sums over the publish intervals, each interval with the inputs
@@ -38,7 +38,8 @@ import math
 
 from attitude_sim import contract
 from attitude_sim.check import sensor_checks
-from attitude_sim.dynamics import batch, equations, sensors, torques
+from attitude_sim.check.verdict import at_most, Check, holds, not_judged
+from attitude_sim.dynamics import batch, equations, torques
 from attitude_sim.dynamics.state import OMEGA_BN_B as W, Q_NB as Q, StateLayout
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
@@ -48,6 +49,8 @@ ROUNDOFF_ULPS = 100.0
 """Round-off floor: ulps of the momentum / energy scale per integrator step (random walk)."""
 QUADRATURE_SAFETY = 2.0
 """Tolerance / stated quadrature error (second differences estimate f'' to a factor 2)."""
+LIMITS = 'docs/conventions.md#limits'
+"""The wheel limits' contract, cited in the equation column of the applied-torque rows."""
 
 
 class Inputs:
@@ -249,7 +252,7 @@ class RowLaws:
     :func:`equations.gyrostat_momentum_B`, :func:`equations.gyrostat_kinetic_energy`,
     :func:`equations.wheel_speed`, :func:`equations.nadir_B`,
     :func:`attitude_sim.dynamics.torques.gravity_gradient`,
-    :func:`attitude_sim.dynamics.sensors.friction_torque`) with numpy columns, one 1-D array
+    :func:`attitude_sim.dynamics.torques.friction_torque`) with numpy columns, one 1-D array
     per state component and one entry per sample; that arithmetic is elementwise, so each row
     is what the float path (``Gyrostat.rhs``) gives for that sample. States and results are
     rows ``(N, n_state)`` in the order of :class:`StateLayout`. ``parameters``: the model's
@@ -294,7 +297,7 @@ class RowLaws:
         if not self.has_friction:
             return np.zeros((len(y), self.nw))
         om = _columns(self.speeds(y))
-        return _stack([sensors.friction_torque(om[i], *self.p.friction[i])
+        return _stack([torques.friction_torque(om[i], *self.p.friction[i])
                        for i in range(self.nw)], len(y))
 
     def kinetic_energy(self, y):
@@ -504,7 +507,6 @@ def momentum_state_N(ctx):
 
 def momentum_balance(ctx, inputs):
     """Angular momentum balance and (gyrostat) published H_N = H from the recorded state."""
-    from attitude_sim.check.checker import at_most, Check
     s = ctx.s
     b = ctx.laws
     H, from_state = momentum_state_N(ctx)
@@ -547,7 +549,6 @@ def momentum_balance(ctx, inputs):
 
 def work_energy(ctx, inputs):
     """Check work-energy with motor power (gyrostats: slug and rotor states are not recorded)."""
-    from attitude_sim.check.checker import Check, holds, not_judged
     s = ctx.s
     if ctx.sim.kind != 'gyrostat':
         return [not_judged(holds('work-energy', 'T = int P dt', 'gyrostat only',
@@ -664,7 +665,6 @@ def applied_torque(ctx, inputs):
     ``sum z^2`` inside the chi-square(N) bounds at ALPHA (false alarm ALPHA each). Where a limit
     can act the limits are 1-Lipschitz clamps, so ``|effort - expected| <= Z sigma``.
     """
-    from attitude_sim.check.checker import Check, holds
     from scipy import stats
     s, c = ctx.s, ctx.config
     if not inputs.nw or len(s.t) < 2:
@@ -689,8 +689,8 @@ def applied_torque(ctx, inputs):
         err = np.abs(resid[:, exact]) - tol_late[:, exact]
         worst = float(np.max(np.abs(resid[:, exact])))
         ok = bool(np.all(err <= tol_u))
-        out.append(Check('applied u = last valid command through the limits (N m)', 'SPEC 1',
-                         '0', f'{worst:.3e}', worst, tol_u, ok, 'law'))
+        out.append(Check('applied u = last valid command through the limits (N m)', LIMITS, '0',
+                         f'{worst:.3e}', worst, tol_u, ok, 'law'))
     if np.any(noisy):
         sig = inputs.sigma[noisy]
         r = resid[:, noisy]
@@ -707,7 +707,7 @@ def applied_torque(ctx, inputs):
         worst_near = float(np.max(np.where(lim, near, 0.0))) * z_run if np.any(lim) else 0.0
         score = max(worst_z, worst_near)
         out.append(Check('applied u = last valid command through the limits (|z|, torque '
-                         'noise)', 'SPEC 1, SPEC 7',
+                         'noise)', f'{LIMITS}, z ~ N(0, 1)',
                          f'N(0, 1): max |z| over {nfree} periods x wheels <= isf(ALPHA/2N); '
                          f'{int(np.sum(lim))} near a limit: |du| <= {z_step:.2f} sigma',
                          f'{score:.3f} (max |du| {float(np.max(np.abs(r))):.2e} N m)', score,
@@ -718,7 +718,7 @@ def applied_torque(ctx, inputs):
             chi = float(np.sum(zf * zf))
             ratio = chi / nfree
             out.append(Check('applied u - command: torque noise sum z^2 / N (chi-square)',
-                             'SPEC 7 (wheels.torque_noise)',
+                             'chi2(N), wheels.torque_noise',
                              f'[{lo / nfree:.4f}, {hi / nfree:.4f}] ({nfree} dof, '
                              f'{1 - sensor_checks.ALPHA:.4f})', f'{ratio:.4f}',
                              abs(ratio - 1.0), max(hi / nfree - 1.0, 1.0 - lo / nfree),
@@ -750,7 +750,7 @@ def applied_torque(ctx, inputs):
     # reaching the momentum limit "exactly" leaves the rounding of h + (room / dt) dt; the
     # speed limit neglects the body's reaction on Omega (torques.limit_wheel_speed): 1e-3
     out.append(holds('no limit exceeded (largest u - max_torque, h / max_momentum - 1, '
-                     'Omega / max_speed - 1)', 'SPEC 1', '<= 0, <= 1e-12, <= 1e-3',
+                     'Omega / max_speed - 1)', LIMITS, '<= 0, <= 1e-12, <= 1e-3',
                      f'{over_u:.3g}, {over_h:.3g}, {over_w:.3g}',
                      over_u <= 0.0 and over_h <= 1e-12 and over_w <= 1e-3, 'law'))
     return out

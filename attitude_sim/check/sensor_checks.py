@@ -22,7 +22,8 @@ Every bound is two-sided with false-alarm probability :data:`ALPHA` per check ro
 import math
 
 from attitude_sim import contract
-from attitude_sim.dynamics import sensors
+from attitude_sim.check.verdict import Check, not_judged
+from attitude_sim.dynamics import sensors, torques
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
 
@@ -34,16 +35,12 @@ MIN_SAMPLES = 20
 GYRO_TOPIC = 'sensors/imu'
 STAR_TOPIC = 'sensors/star_tracker'
 SPEED_TOPIC = 'sensors/wheel_speed'
+SAMPLED = 't = 0, T, 2T, ... (T = 1 / rate)'
+"""The sampling rule of every sensor, the equation column of its sample rows."""
 
 
 def _check(name, eq, expected, measured, error, tol, ok):
-    from attitude_sim.check.checker import Check
     return Check(name, eq, expected, measured, float(error), float(tol), bool(ok), 'sensors')
-
-
-def _not_judged(row, reason):
-    from attitude_sim.check.checker import not_judged
-    return not_judged(row, reason)
 
 
 def expected_samples(ctx, period):
@@ -63,9 +60,9 @@ def _samples_row(ctx, row, n, period):
     if want >= MIN_SAMPLES or n < want:
         return row
     span = float(ctx.s.t[-1] - ctx.s.t[0])
-    return _not_judged(row, f'session too short: {span:g} s holds {want} samples at '
-                            f'{1.0 / period:g} Hz, the statistics need {MIN_SAMPLES} (a session '
-                            f'of {(MIN_SAMPLES - 1) * period:g} s or more)')
+    return not_judged(row, f'session too short: {span:g} s holds {want} samples at '
+                           f'{1.0 / period:g} Hz, the statistics need {MIN_SAMPLES} (a session '
+                           f'of {(MIN_SAMPLES - 1) * period:g} s or more)')
 
 
 def _chi2(df):
@@ -114,7 +111,7 @@ def friction_torques(ctx):
     f = np.zeros_like(s.wheel_speed)
     for i, w in enumerate(ctx.model.wheels):
         for k in range(len(s.t)):
-            f[k, i] = sensors.friction_torque(s.wheel_speed[k, i], w.coulomb_friction,
+            f[k, i] = torques.friction_torque(s.wheel_speed[k, i], w.coulomb_friction,
                                               w.viscous_friction, w.coulomb_speed)
     return f
 
@@ -227,7 +224,7 @@ def gyro_checks(ctx, g):
     """Allan variance of the gyro error per axis; the published covariance."""
     t, e, model = gyro_errors(ctx, g)
     eq = 'IEEE 952 (ARW tau^-1/2, RRW tau^+1/2)'
-    out = [_check('gyro samples on truth stamps', 'SPEC 7', f'>= 20 at {g.period:g} s',
+    out = [_check('gyro samples on truth stamps', SAMPLED, f'>= 20 at {g.period:g} s',
                   str(len(t)), 0.0 if len(t) >= 20 else 1.0, 0.0, len(t) >= 20)]
     if len(t) < MIN_SAMPLES:
         return [_samples_row(ctx, out[0], len(t), g.period)]
@@ -238,7 +235,7 @@ def gyro_checks(ctx, g):
                           f'{worst:.3e}', worst, tol, worst <= tol))
         return out
     if g.quantization > 0.5 * model.sigma_white:
-        out.append(_not_judged(
+        out.append(not_judged(
             _check('gyro quantization fine enough for the Allan check', eq,
                    f'q <= sigma/2 = {0.5 * model.sigma_white:.3g}', f'{g.quantization:.3g}',
                    1.0, 0.0, False),
@@ -296,7 +293,7 @@ def star_tracker_checks(ctx, st):
         res.append(d)
     res = np.array(res).reshape(-1, 3)
     if len(res) < MIN_SAMPLES:
-        return [_samples_row(ctx, _check('star tracker samples on truth stamps', 'SPEC 7',
+        return [_samples_row(ctx, _check('star tracker samples on truth stamps', SAMPLED,
                                          '>= 20', str(len(res)), 1.0, 0.0, False),
                              len(res), st.period)]
     eq = 'exp(dtheta/2) error, chi2 N dof'
@@ -317,7 +314,7 @@ def wheel_speed_checks(ctx, ws):
             res.append(np.array(m.velocity) - ctx.s.wheel_speed[i])
     res = np.array(res)
     if len(res) < MIN_SAMPLES:
-        return [_samples_row(ctx, _check('wheel speed samples on truth stamps', 'SPEC 7',
+        return [_samples_row(ctx, _check('wheel speed samples on truth stamps', SAMPLED,
                                          '>= 20', str(len(res)), 1.0, 0.0, False),
                              len(res), ws.period)]
     q = ws.quantization
@@ -327,7 +324,7 @@ def wheel_speed_checks(ctx, ws):
         return [_check('wheel speed error (noise off)', 'quantization', f'<= q/2 = {tol:.3g}',
                        f'{worst:.3e}', worst, tol, worst <= tol)]
     if q > 2.0 * ws.noise:
-        return [_not_judged(
+        return [not_judged(
             _check('wheel speed quantization fine enough for the sigma check', 'Sheppard',
                    f'q <= 2 sigma = {2 * ws.noise:.3g}', f'{q:.3g}', 1.0, 0.0, False),
             'the quantization is coarser than twice the noise: the Sheppard correction does '
@@ -367,8 +364,8 @@ def friction_checks(ctx):
         tol = (bound[:, i] / dt
                + 64 * np.finfo(float).eps * (np.abs(s.h[1:, i]) + np.abs(s.h[:-1, i])) / dt)
         ratio = float(np.max(err / tol))
-        out.append(_check(f'friction dh/dt = u - f, wheel {w.name}', 'SPEC 7 (Coulomb + '
-                          'viscous)', f'<= trapezoid bound ({len(err)} periods)',
+        out.append(_check(f'friction dh/dt = u - f, wheel {w.name}', 'f = b Omega + c tanh('
+                          'Omega / Omega_s)', f'<= trapezoid bound ({len(err)} periods)',
                           f'{float(np.max(err)):.3e} N m', ratio, 1.0, ratio <= 1.0))
     return out
 
@@ -383,6 +380,6 @@ def scenario_checks(ctx):
             continue
         n = len(measured(ctx.rec, topic))
         want = expected_samples(ctx, cfg_.period)
-        out.append(_check(f'{topic} messages at {1 / cfg_.period:g} Hz', 'SPEC 7', str(want),
+        out.append(_check(f'{topic} messages at {1 / cfg_.period:g} Hz', SAMPLED, str(want),
                           str(n), abs(n - want), 0.0, n == want))
     return out

@@ -97,7 +97,6 @@ class Fleet:
 
     def __init__(self, members, record_dir=None, rules=(), context=None):
         from attitude_sim.node.sim_node import AttitudeSimNode
-        from attitude_sim.testing import _param_value
         self.nodes = []
         try:
             for ns, path in members:
@@ -105,7 +104,7 @@ class Fleet:
                 try:
                     node = AttitudeSimNode(
                         namespace=ns, context=context, use_global_arguments=False,
-                        parameter_overrides=[Parameter(k, value=_param_value(k, v))
+                        parameter_overrides=[Parameter(k, value=cfg.parameter_value(k, v))
                                              for k, v in values.items()])
                 except cfg.ConfigError as e:
                     raise FleetError(f'spacecraft {ns}: invalid parameters: {e}') from None
