@@ -29,6 +29,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSProfile
 from std_msgs.msg import Float64MultiArray
+from writer import writer_pid
 
 pytestmark = pytest.mark.ros
 
@@ -149,9 +150,14 @@ def recordings(tmp_path_factory):
         proc = subprocess.Popen(node_cmd('leo_gyrostat.yaml', killed, 'rate_factor:=10.0'),
                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                                 start_new_session=True)
+        writer = writer_pid(proc)
         drive(proc, COMMANDS,
               lambda seen: seen and reader.stamp_s(seen[-1].header) > 35.0)
+        # the writing process runs in a session of its own (a signal to the node's group
+        # leaves it to finish the bag): killed too, for a file cut short
         os.killpg(proc.pid, signal.SIGKILL)
+        if writer is not None:
+            os.kill(writer, signal.SIGKILL)
         proc.wait(timeout=10)
     finally:
         rclpy.shutdown()

@@ -31,6 +31,7 @@ from rclpy.qos import HistoryPolicy, LivelinessPolicy, QoSProfile
 from rosbags.highlevel import AnyReader
 from std_msgs.msg import Float64MultiArray
 import tamper
+from writer import writer_pid
 import yaml
 
 pytestmark = pytest.mark.ros
@@ -49,26 +50,6 @@ def run_node(params_file, out, *params, timeout=300):
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
     assert p.returncode == 0, p.stderr
     return p
-
-
-def writer_pid(proc, timeout=30.0):
-    """Return the pid of the node's writing process (its child interpreter), or None."""
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < timeout and proc.poll() is None:
-        children = pathlib.Path(f'/proc/{proc.pid}/task/{proc.pid}/children')
-        try:
-            pids = children.read_text().split()
-        except OSError:
-            pids = []
-        for pid in pids:
-            try:
-                cmdline = pathlib.Path(f'/proc/{pid}/cmdline').read_bytes()
-            except OSError:
-                continue
-            if b'attitude_sim.recording.writer_process' in cmdline:
-                return int(pid)
-        time.sleep(0.01)
-    return None
 
 
 def run_check(path, *extra):

@@ -27,7 +27,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rosbags.highlevel import AnyReader
 from test_node_processes import node_cmd
-from test_recording import writer_pid
+from writer import writer_pid
 import yaml
 
 pytestmark = pytest.mark.ros
