@@ -293,6 +293,10 @@ class SimConfig:
         """Integrator steps in one publish period (computed once: read every period)."""
         return int(round(1.0 / (self.publish_rate * self.dt)))
 
+    def is_fsw_tick(self, n):
+        """Tell whether sample ``n`` (t = n / publish_rate) is a tick of a 'timer' FSW."""
+        return n > 0 and n % self.lockstep_tick == 0
+
     @property
     def model_kind(self):
         """'gyrostat', 'fuel_slug' or 'dual_spin'."""

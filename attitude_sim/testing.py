@@ -492,7 +492,7 @@ class Simulation:
         if not self.config.lockstep:
             waits = 'the simulator runs free (lockstep false)'
         elif not node._fsw_seen:
-            waits = ('the simulator waits for the FSW to join: ' + self._readiness())
+            waits = f'the simulator waits for the FSW to join: {node.fsw_missing() or "ready"}'
         elif node._clock_pending is not None:
             waits = ('the simulator waits for every reader to acknowledge the sample at '
                      f't = {self.t:g} s before publishing /clock')
@@ -502,21 +502,6 @@ class Simulation:
         return (f'timed out after {timeout:g} s (wall) waiting for {what}: {waits}; '
                 f'{last} ({node.received_commands} received, {node.rejected_commands} '
                 f'rejected; {who})')
-
-    def _readiness(self):
-        """Return what the FSW's joining still lacks (for the timeout message)."""
-        node = self.node
-        ns = node.get_namespace().rstrip('/')
-        if node.count_publishers(f'{ns}/wheel_torque_cmd') == 0:
-            return f'no publisher of {ns}/wheel_torque_cmd'
-        unmatched = [p.topic_name for p in node._data_pubs + node._clock_pubs()
-                     if p.get_subscription_count() < node.count_subscribers(p.topic_name)]
-        if unmatched:
-            return 'subscriptions not yet matched on ' + ', '.join(unmatched)
-        who = ', '.join(i.node_name for i in node.get_publishers_info_by_topic(
-            f'{ns}/wheel_torque_cmd'))
-        return (f'the publisher(s) of {ns}/wheel_torque_cmd ({who}) subscribe to none of the '
-                "simulator's topics")
 
     # --- observations --------------------------------------------------------------------
 

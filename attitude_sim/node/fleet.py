@@ -173,10 +173,7 @@ class Fleet:
     def _announces(self, t):
         """Whether /clock = t is published: every sample, or with 'timer' the ticks only."""
         c = self.nodes[0].config
-        if c.lockstep_fsw != 'timer':
-            return True
-        n = round(t * c.publish_rate)
-        return n > 0 and n % c.lockstep_tick == 0
+        return c.lockstep_fsw != 'timer' or c.is_fsw_tick(round(t * c.publish_rate))
 
     def run(self):
         """Run until every spacecraft finished or the context is shut down."""

@@ -70,10 +70,10 @@ GC_YOUNG = 700
 LOCKSTEP_HEARTBEAT = 1.0
 """Wall seconds without a command after which a lockstep node republishes its last sample."""
 FSW_READY_POLL = 0.01
+"""Wall seconds between checks, in lockstep, whether an FSW has joined (graph queries)."""
 FSW_READY_SETTLE = 0.25
 """Wall seconds an FSW must have looked ready before the node counts it as joined: a node that
 creates its command publisher before its subscriptions is seen half-built in between."""
-"""Wall seconds between checks, in lockstep, whether an FSW has joined (graph queries)."""
 ACK_SLICE = 0.005
 """Wall seconds of one wait for acknowledgements (lockstep_fsw 'timer'), between event
 processing."""
@@ -197,7 +197,6 @@ class AttitudeSimNode(Node):
         self._ready_since = None
         self._kick_due = False              # it joined after the current sample: republish
         self._next_ready_poll = 0.0
-        self.ack_waits = 0
         self.shared_clock = None
         """The /clock publisher of a fleet (attitude_sim.node.fleet), which this node's FSW
         must hear too; None for a node on its own."""
@@ -355,8 +354,8 @@ class AttitudeSimNode(Node):
 
     def _awaiting_tick(self):
         """lockstep_fsw 'timer': the current sample is a tick whose /clock is published."""
-        n = self.sim.steps // self.config.steps_per_publish
-        return self._clock_pending is None and n > 0 and n % self.config.lockstep_tick == 0
+        return self._clock_pending is None and self.config.is_fsw_tick(
+            self.sim.steps // self.config.steps_per_publish)
 
     def add_sample_observer(self, observer):
         """
@@ -541,13 +540,20 @@ class AttitudeSimNode(Node):
         every subscription the graph shows on those topics is matched. The node counts an FSW
         as joined once this has held for :data:`FSW_READY_SETTLE`.
         """
+        return self.fsw_missing() is None
+
+    def fsw_missing(self):
+        """Return what the FSW's joining still lacks (a sentence), or None (:meth:`fsw_ready`)."""
         ns = self.get_namespace().rstrip('/')
-        fsws = [(i.node_name, i.node_namespace)
-                for i in self.get_publishers_info_by_topic(f'{ns}/wheel_torque_cmd')]
+        cmd = f'{ns}/wheel_torque_cmd'
+        fsws = [(i.node_name, i.node_namespace) for i in self.get_publishers_info_by_topic(cmd)]
         if not fsws:
-            return False
+            return f'no publisher of {cmd}'
         ours = {pub.topic_name: pub for pub in self._data_pubs + self._clock_pubs()}
-        reads = set()
+        unmatched = [t for t, pub in ours.items()
+                     if pub.get_subscription_count() < self.count_subscribers(t)]
+        if unmatched:
+            return 'subscriptions not yet matched on ' + ', '.join(unmatched)
         for name, node_ns in fsws:
             if name == self.get_name() and node_ns == self.get_namespace():
                 continue
@@ -555,11 +561,10 @@ class AttitudeSimNode(Node):
                 topics = self.get_subscriber_names_and_types_by_node(name, node_ns)
             except Exception:  # noqa: B902 - a node that left the graph in between
                 continue
-            reads.update(t for t, _ in topics if t in ours)
-        for pub in ours.values():
-            if pub.get_subscription_count() < self.count_subscribers(pub.topic_name):
-                return False
-        return bool(reads)
+            if any(t in ours for t, _ in topics):
+                return None
+        who = ', '.join(name for name, _ in fsws)
+        return f"the publisher(s) of {cmd} ({who}) subscribe to none of the simulator's topics"
 
     def _clock_pubs(self):
         if '/clock' in self._pubs:
@@ -650,13 +655,11 @@ class AttitudeSimNode(Node):
             self._kick_due = True   # published before any FSW was there (checked in update)
         if clock and to_topics:
             if self._timer_fsw:
-                n = sim.steps // self.config.steps_per_publish
-                if n > 0 and n % self.config.lockstep_tick == 0:
+                if self.config.is_fsw_tick(sim.steps // self.config.steps_per_publish):
                     self._clock_pending = out[-1]
                     self._clock_record = record
                     self._ack_pubs = self._data_pubs
                     self._ack_since = time.monotonic()
-                    self.ack_waits += 1
             else:
                 publishers[-1](out[-1])
         if record:
