@@ -393,14 +393,19 @@ def sensors_golden(tmp_path_factory):
     return d / 'bag'
 
 
+DRIVE_TIMEOUT = 240  # s of wall time for one replay of 300 samples
+
+
 def _drive(bag, shape, out, fsw, *replay_args, fsw_args=(), in_process=None):
     """Replay ``bag`` --lockstep to a shape (a process, or a node in process); return all."""
     summary = out.parent / f'{out.name}.json'
     proc = _shape(shape, summary, *fsw_args) if in_process is None else None
     t0 = time.monotonic()
-    p = _replay(bag, '--lockstep', '--fsw', fsw, '--record', out, '--timeout', 60,
+    # --timeout guards against a hang, not a speed: on a loaded 2-core machine the slowest
+    # shape (MultiThreadedExecutor) took 60 s of wall time for 28 of the 30 simulated seconds
+    p = _replay(bag, '--lockstep', '--fsw', fsw, '--record', out, '--timeout', DRIVE_TIMEOUT,
                 '--wait-subscribers', 20, *replay_args)
-    _, err = p.communicate(timeout=120)
+    _, err = p.communicate(timeout=DRIVE_TIMEOUT + 60)
     wall = time.monotonic() - t0
     if in_process is not None:
         result = in_process.summary()
