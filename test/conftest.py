@@ -30,3 +30,46 @@ def ros():
         yield
     finally:
         rclpy.shutdown()
+
+
+
+# `make test-fast` (ATTITUDE_SIM_TEST_FAST=1) runs the tests marked neither ros, tools nor slow,
+# each with an RMW name that does not exist: a node started by such a test in a child process
+# fails (rcl exits at load, naming the RMW), and so does rclpy.init in this process (the fixture
+# below), so the markers cannot drift from what a test does. rclpy is loaded here, before the
+# name is set: rcl checks it when its library loads
+FAST = os.environ.get('ATTITUDE_SIM_TEST_FAST') == '1'
+NO_ROS_RMW = 'rmw_none_in_make_test_fast'
+if FAST:
+    import rclpy.context  # noqa: F401
+
+
+@pytest.fixture(autouse=True)
+def _no_ros_unless_marked(request, monkeypatch):
+    """Under ``make test-fast``: a test that initialises rclpy fails, naming the marker."""
+    if not FAST:
+        yield
+        return
+    import rclpy.context
+
+    def refuse(*args, **kwargs):
+        pytest.fail(f'{request.node.nodeid} initialises rclpy: mark it ros', pytrace=False)
+
+    monkeypatch.setenv('RMW_IMPLEMENTATION', NO_ROS_RMW)
+    monkeypatch.setattr(rclpy, 'init', refuse)
+    monkeypatch.setattr(rclpy.context.Context, 'init', refuse)
+    yield
+
+
+@pytest.fixture
+def help_env():
+    """
+    The environment for a child that loads rclpy but refuses rclpy.init (``--help`` tests).
+
+    Under ``make test-fast`` the RMW name is restored for it: such a child guards rclpy.init
+    itself, and rcl's check at load would stop it before it could.
+    """
+    env = dict(os.environ)
+    if env.get('RMW_IMPLEMENTATION') == NO_ROS_RMW:
+        del env['RMW_IMPLEMENTATION']
+    return env

@@ -31,9 +31,9 @@ from rclpy.qos import QoSProfile
 from std_msgs.msg import Float64MultiArray
 from writer import writer_pid
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.tools]
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 JS = ROOT / 'test' / 'js'
 CACHE = ROOT / '.cache' / 'foxglove-readers'
 SCENARIOS = ROOT / 'config' / 'scenarios'

@@ -26,8 +26,8 @@ import pyarrow.parquet as pq
 import pytest
 import yaml
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-FSW = pathlib.Path(__file__).resolve().parent / 'campaign_fsw.py'
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+FSW = pathlib.Path(__file__).resolve().parents[1] / 'campaign_fsw.py'
 DOMAINS = [62, 89]
 N = 8
 
@@ -115,6 +115,7 @@ def test_draws_depend_only_on_seed_and_case():
     assert draws.draw_case(other_seed, 0)[2] != forward[0][2]
 
 
+@pytest.mark.slow
 def test_normal_uniform_list_statistics():
     """Sample mean and std of 4000 cases within 4 standard errors of what the file asks."""
     s = resolved(dispersions={
@@ -141,6 +142,7 @@ def test_normal_uniform_list_statistics():
     assert counts.sum() == m and np.all(np.abs(counts - m / 4) < 4 * math.sqrt(m * 3 / 16))
 
 
+@pytest.mark.slow
 def test_rotation_dispersion_rms_angle_and_axes():
     """One sigma: RMS angle sigma, isotropic axis; three sigmas: per-axis rotation vector."""
     m = 4000

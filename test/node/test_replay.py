@@ -25,7 +25,10 @@ from rclpy.qos import HistoryPolicy, QoSProfile
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+# every test here runs attitude_sim_replay, which loads rclpy
+pytestmark = pytest.mark.ros
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / 'config' / 'scenarios'
 PERIOD = 0.1  # s, publish period of principal_axes.yaml (10 Hz)
 
@@ -423,7 +426,6 @@ def _compare_cli(a, b):
     return p.returncode, out + err
 
 
-@pytest.mark.ros
 @pytest.mark.parametrize('shape', ['callback', 'timer', 'rate_groups', 'sensor_only'])
 def test_replay_drives_each_fsw_shape_reproducibly(sensors_golden, tmp_path, shape):
     """
@@ -453,7 +455,6 @@ def test_replay_drives_each_fsw_shape_reproducibly(sensors_golden, tmp_path, sha
         assert all(golden[t] == replayed[t] for t in common)
 
 
-@pytest.mark.ros
 def test_replay_drives_a_multithreaded_fsw(ros, sensors_golden, tmp_path):
     """
     The timer node on a MultiThreadedExecutor, in this process (its own thread) and alone.
@@ -492,7 +493,6 @@ def test_replay_drives_a_multithreaded_fsw(ros, sensors_golden, tmp_path):
           f'{first["older_inputs"]}, {second["older_inputs"]}; {len(differ)} commands differ')
 
 
-@pytest.mark.ros
 def test_a_timer_slower_than_the_samples_reads_fresh_data_keeping_only_the_newest(
         sensors_golden, tmp_path):
     """
@@ -524,7 +524,6 @@ class _Mute:
         self.node.create_subscription(Imu, 'sensors/imu', lambda m: None, QoSProfile(depth=10))
 
 
-@pytest.mark.ros
 @pytest.mark.parametrize('end', ['timeout', 'SIGINT', 'SIGTERM'])
 def test_a_replay_whose_fsw_never_answers_ends_with_a_finished_bag(
         ros, sensors_golden, tmp_path, end):
@@ -571,7 +570,6 @@ def test_a_replay_whose_fsw_never_answers_ends_with_a_finished_bag(
 # tick; a heartbeat republishes the tick's /clock only.
 
 @needs_lockstep_fsw
-@pytest.mark.ros
 @pytest.mark.parametrize('shape', ['timer', 'rate_groups', 'sensor_only'])
 def test_the_node_and_the_replay_drive_a_timer_fsw_alike(sensors_golden, tmp_path, shape):
     """

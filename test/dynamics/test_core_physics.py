@@ -196,6 +196,7 @@ def test_rk4_observed_order_is_four():
         assert abs(p - 4.0) <= 0.25, orders
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('n_wheels', [0, 3])
 def test_torque_free_momentum_and_energy_5400s(n_wheels):
     """Torque-free rigid body and gyrostat, 5400 s, generated step dt 0.1 s: drift <= 1e-10."""
@@ -249,6 +250,7 @@ def test_jacobi_energy_constant_over_an_orbit():
     assert np.linalg.norm(h1 - h0) / np.linalg.norm(h0) > 1e-6
 
 
+@pytest.mark.slow
 def test_rk4_and_dop853_agree_gyrostat_with_gravity_gradient():
     """
     The generated step against scipy's DOP853 over one orbit: rates agree to 1e-9 rad/s.
@@ -348,6 +350,7 @@ def test_dual_spinner_damper_equation_6_192():
     assert abs(residual) < 1e-12
 
 
+@pytest.mark.slow
 def test_dual_spinner_power_balance_and_momentum():
     """
     E(t) - E(0) = -integral c zdot^2 dt (energy consistent with the rhs); H_N constant.

@@ -16,7 +16,7 @@ import pathlib
 
 import pytest
 
-FIXTURES = pathlib.Path(__file__).resolve().parent / 'fixtures'
+FIXTURES = pathlib.Path(__file__).resolve().parents[1] / 'fixtures'
 # loaded from its file: a script of the fixtures directory, not an installed module
 _spec = importlib.util.spec_from_file_location('state_hashes', FIXTURES / 'state_hashes.py')
 state_hashes = importlib.util.module_from_spec(_spec)
@@ -30,6 +30,7 @@ def test_reference_covers_every_scenario():
     assert sorted(REFERENCE) == sorted(state_hashes.cases())
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('case', sorted(state_hashes.cases()))
 def test_state_trajectory_bit_identical(case):
     """SHA-256 of the state after every period equals the pre-refactor one."""

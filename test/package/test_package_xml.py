@@ -17,7 +17,9 @@ import xml.etree.ElementTree as ET
 import pytest
 import yaml
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+pytestmark = pytest.mark.tools
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 FIXTURE = ROOT / 'test' / 'fixtures' / 'rosdistro_jazzy_keys.yaml'
 
 # the rosdep key that installs each third-party (non-ROS) Python module the code imports

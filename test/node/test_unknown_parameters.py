@@ -15,7 +15,7 @@ import yaml
 
 pytestmark = pytest.mark.ros
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 SCENARIO = ROOT / 'config' / 'scenarios' / 'principal_axes.yaml'
 INERTIA = Parameter('inertia', value=[120.0, 0.0, 0.0, 0.0, 100.0, 0.0, 0.0, 0.0, 80.0])
 

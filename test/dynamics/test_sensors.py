@@ -52,6 +52,7 @@ def _gyro_errors(arw, rrw, period, n, seed=3, bias=(0.0, 0.0, 0.0), q=0.0):
     return np.array([g.measure(w) for _ in range(n)]) - np.array(w)
 
 
+@pytest.mark.slow
 def test_gyro_allan_deviation_follows_arw_and_rrw():
     """
     Sampled gyro errors: Allan variance at octaves of tau inside the chi^2 bounds.
@@ -199,6 +200,7 @@ def test_viscous_friction_exponential_ramp_down():
     assert s.u_applied == (0.0,)  # the motor did nothing: friction is not motor torque
 
 
+@pytest.mark.slow
 def test_coulomb_friction_linear_ramp_down_then_rest():
     """
     Coulomb c: Omega(t) = Omega0 - c (1/Js + 1/J3') t while Omega > 10 Omega_s, then at rest.
@@ -402,10 +404,11 @@ def _flat(d, prefix=''):
     return out
 
 
-SCENARIO_FILES = sorted((pathlib.Path(__file__).resolve().parents[1] / 'config' / 'scenarios')
+SCENARIO_FILES = sorted((pathlib.Path(__file__).resolve().parents[2] / 'config' / 'scenarios')
                         .glob('*.yaml'))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('path', SCENARIO_FILES, ids=lambda p: p.stem)
 def test_book_scenarios_unchanged_by_zero_model_parameters(path):
     """

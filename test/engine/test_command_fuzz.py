@@ -27,7 +27,7 @@ from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
 from std_msgs.msg import Float64MultiArray
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / 'config' / 'scenarios'
 RK4_STABILITY = 2.8
 """rad per step: RK4 on a rotation is stable below about 2.83 (|1 + z + ... + z^4/24| <= 1)."""
@@ -75,6 +75,7 @@ def random_command(rng, n, limit):
     return [random_value(rng, limit) for _ in range(length)]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('model', sorted(MODELS))
 def test_engine_survives_random_commands(model):
     """Every period advances, the state stays finite and resolvable, the limits hold."""

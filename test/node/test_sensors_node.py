@@ -24,7 +24,7 @@ from std_msgs.msg import Float64MultiArray
 
 pytestmark = pytest.mark.ros
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / 'config' / 'scenarios'
 
 PARAMS = {

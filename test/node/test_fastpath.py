@@ -14,7 +14,7 @@ from attitude_sim.node.fastpath import make_state_packer
 import pytest
 import yaml
 
-SCENARIOS = pathlib.Path(__file__).resolve().parents[1] / 'config' / 'scenarios'
+SCENARIOS = pathlib.Path(__file__).resolve().parents[2] / 'config' / 'scenarios'
 
 
 def _params(name, **extra):

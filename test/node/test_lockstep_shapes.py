@@ -22,7 +22,7 @@ from attitude_sim.check import reader
 from attitude_sim.node import replay
 import pytest
 
-HERE = pathlib.Path(__file__).resolve().parent
+HERE = pathlib.Path(__file__).resolve().parents[1]
 SCENARIO = HERE / 'fixtures' / 'lockstep_sensors.yaml'
 SHAPES = HERE / 'fsw_shapes.py'
 STOP = 10.0

@@ -36,7 +36,7 @@ import yaml
 
 pytestmark = pytest.mark.ros
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / 'config' / 'scenarios'
 INFINITE = {'sec': 9223372036, 'nsec': 854775807}  # rosbag2's infinite duration
 

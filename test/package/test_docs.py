@@ -5,7 +5,7 @@
 import pathlib
 import re
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 CONVENTIONS = ROOT / 'docs' / 'conventions.md'
 PRODUCT = ('attitude_sim', 'config', 'bench', 'examples')
 

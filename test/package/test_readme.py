@@ -6,7 +6,9 @@ import pathlib
 import subprocess
 import sys
 
-README = pathlib.Path(__file__).resolve().parents[1] / 'README.md'
+import pytest
+
+README = pathlib.Path(__file__).resolve().parents[2] / 'README.md'
 
 
 def _python_block(section):
@@ -15,6 +17,7 @@ def _python_block(section):
     return text[start:].split('```python\n', 1)[1].split('```', 1)[0]
 
 
+@pytest.mark.ros
 def test_the_fsw_test_of_testing_your_flight_software_passes_as_copied(tmp_path):
     """The snippet of "Testing your flight software", saved as a file, passes under pytest."""
     f = tmp_path / 'test_copied_from_readme.py'

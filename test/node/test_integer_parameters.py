@@ -28,7 +28,7 @@ from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 import yaml
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 PRINCIPAL = ROOT / 'config' / 'scenarios' / 'principal_axes.yaml'
 BEYOND = 2 ** 53 + 1
 # the principal_axes scenario, its numbers written as integers where they are whole
@@ -236,7 +236,7 @@ seed: 3
 dispersions: {dispersions}
 fsw:
   executable: {sys.executable}
-  args: [{pathlib.Path(__file__).resolve().parent / 'campaign_fsw.py'}]
+  args: [{pathlib.Path(__file__).resolve().parents[1] / 'campaign_fsw.py'}]
   parameters: {{kp: 0.25, kd: 9.0, max_torque: 0.2}}
 stop: {{after: 10, timeout: 120}}
 metrics: {{peak_wheel_torque: {{max: 1}}}}

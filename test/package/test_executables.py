@@ -10,7 +10,10 @@ import sys
 from attitude_sim import config as cfg
 import pytest
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+# each test runs a console script, which loads rclpy (and refuses rclpy.init)
+pytestmark = pytest.mark.ros
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 # every console script of setup.py (new ones are covered as soon as they are declared)
 SCRIPTS = re.findall(r"'(\w+) = ([\w.]+):(\w+)'", (ROOT / 'setup.py').read_text())
 
@@ -41,19 +44,21 @@ def test_setup_declares_the_spec_executables():
 
 @pytest.mark.parametrize('flag', ['--help', '-h'])
 @pytest.mark.parametrize('name,module,func', SCRIPTS, ids=[s[0] for s in SCRIPTS])
-def test_help_exits_zero_with_usage_without_ros(name, module, func, flag):
+def test_help_exits_zero_with_usage_without_ros(name, module, func, flag, help_env):
     """``NAME --help``: usage on stdout, exit 0, rclpy never initialised, within 60 s."""
     p = subprocess.run([sys.executable, '-c', _RUN.format(module=module, func=func,
                                                           name=name, flag=flag)],
-                       capture_output=True, text=True, timeout=60)
+                       capture_output=True, text=True, timeout=60, env=help_env)
     assert p.returncode == 0, p.stderr
     assert 'usage:' in p.stdout and name in p.stdout, p.stdout
 
 
-def test_node_help_lists_every_parameter():
+def test_node_help_lists_every_parameter(help_env):
     """attitude_sim_node --help carries the parameter table of config.PARAMETERS."""
-    p = subprocess.run([sys.executable, '-m', 'attitude_sim.node.sim_node', '--help'],
-                       capture_output=True, text=True, timeout=60)
+    code = _RUN.format(module='attitude_sim.node.sim_node', func='main',
+                       name='attitude_sim_node', flag='--help')
+    p = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                       timeout=60, env=help_env)
     assert p.returncode == 0, p.stderr
     for spec in cfg.PARAMETERS:
         assert f'\n  {spec.name} ' in p.stdout, spec.name

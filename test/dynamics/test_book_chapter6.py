@@ -103,6 +103,7 @@ def test_6_6_polhode_projection_shapes():
 
 # --- 6.7 stability of spin about principal axes ---
 
+@pytest.mark.slow
 @pytest.mark.parametrize('axis', [0, 2], ids=['major', 'minor'])
 def test_6_7_stable_spin_oscillation_frequency(axis):
     """(6.89) frequency for a major/minor-axis spin, perturbation 1e-4 n: within 1e-5."""
@@ -141,6 +142,7 @@ def test_6_7_intermediate_axis_growth_rate():
 
 # --- Problem 6.8 fuel slug ---
 
+@pytest.mark.slow
 @pytest.mark.parametrize('w10,sign', [(0.1224, -1.0), (0.125, 1.0)], ids=['6.8e', '6.8f'])
 def test_problem_6_8_fuel_slug_final_spin(w10, sign):
     """
@@ -164,6 +166,7 @@ def test_problem_6_8_fuel_slug_final_spin(w10, sign):
 
 # --- 6.8 / Problem 6.9 spinning rocket ---
 
+@pytest.mark.slow
 @pytest.mark.parametrize('w20', [0.0, 0.025], ids=['6.9a', '6.9b'])
 def test_problem_6_9_rocket_ap_an_wp_wn(w20):
     """Nonlinear run vs (6.104): Ap, An, wp, wn within 1% (the book: they 'agree very well')."""
@@ -207,6 +210,7 @@ def test_6_9_nondimensional_equations_6_110():
     np.testing.assert_allclose(dx, [1.0 + x[1] * x[2], -x[2] * x[0], x[0] * x[1]], rtol=1e-12)
 
 
+@pytest.mark.slow
 def test_6_9_major_axis_torque_bounded_case_integrals():
     """x(0) = (0, 0, 3) of Fig. 6.6: bounded; (6.115) and (6.123) constant to 1e-9."""
     x0 = (0.0, 0.0, 3.0)
@@ -218,6 +222,7 @@ def test_6_9_major_axis_torque_bounded_case_integrals():
     assert np.max(np.abs(x[:, 0])) < 5.0
 
 
+@pytest.mark.slow
 def test_6_9_major_axis_torque_unbounded_inside_circle():
     """
     A < sqrt(2) (inside the circle of Fig. 6.5): x1 grows without bound, (6.115) holds.
@@ -231,6 +236,7 @@ def test_6_9_major_axis_torque_unbounded_inside_circle():
     assert analysis.relative_drift(cf.integral_6_115(x)) < 1e-9
 
 
+@pytest.mark.slow
 def test_6_9_major_axis_outside_separatrix_unbounded():
     """A > sqrt(2) but E above the barrier E* of (6.125): unbounded."""
     x0 = (3.0, 0.0, 3.0)
@@ -310,6 +316,7 @@ def _lvlh_eigs(J_diag, wheels=(), extra=(), tau=None):
     return analysis.lvlh_linearization(m, ORBIT, state_extra=extra, tau=tau)
 
 
+@pytest.mark.slow
 def test_6_10_pitch_libration_frequency_from_simulation():
     """Pitch libration of the nonlinear model vs (6.162), amplitude 0.01 rad: within 1e-4."""
     J = (100.0, 120.0, 80.0)

@@ -4,6 +4,9 @@
 
 from attitude_sim import sweep
 import numpy as np
+import pytest
+
+pytestmark = pytest.mark.slow  # Dask clusters and batches of thousands of runs
 
 
 def test_chunked_gg_stability_equals_one_process_exactly():

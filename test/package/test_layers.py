@@ -7,7 +7,7 @@ import pathlib
 
 import pytest
 
-PKG = pathlib.Path(__file__).resolve().parents[1] / 'attitude_sim'
+PKG = pathlib.Path(__file__).resolve().parents[2] / 'attitude_sim'
 
 
 def _ros(name):

@@ -15,7 +15,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 SOURCES = [ROOT / d for d in ('attitude_sim', 'test', 'bench', 'examples')] + [ROOT / 'setup.py']
 
 
@@ -26,7 +26,7 @@ def run_linter(code):
     return p.returncode, p.stdout + p.stderr
 
 
-@pytest.mark.linter
+@pytest.mark.tools
 def test_flake8():
     """Ament's flake8 settings: 99 columns, single quotes, Google import order."""
     rc, out = run_linter('import sys\n'
@@ -37,7 +37,7 @@ def test_flake8():
     assert rc == 0, 'code style errors / warnings:\n' + out
 
 
-@pytest.mark.linter
+@pytest.mark.tools
 def test_pep257():
     """Docstring conventions as ament_pep257 checks them."""
     rc, out = run_linter('import sys\n'
@@ -46,7 +46,7 @@ def test_pep257():
     assert rc == 0, 'docstring errors:\n' + out
 
 
-@pytest.mark.linter
+@pytest.mark.tools
 def test_copyright():
     """Every Python file starts with the copyright and SPDX licence header."""
     missing = []
@@ -59,7 +59,7 @@ def test_copyright():
     assert not missing, f'files without the copyright header: {missing}'
 
 
-@pytest.mark.linter
+@pytest.mark.tools
 def test_package_xml():
     """package.xml is well formed, format 3, and declares what the code imports."""
     root = ET.parse(ROOT / 'package.xml').getroot()

@@ -9,11 +9,13 @@ from attitude_sim.dynamics.state import StateLayout
 from attitude_sim.kinematics import quaternion as quat
 from attitude_sim.orbit.circular import CircularOrbit
 import numpy as np
+import pytest
 
 ORBIT = CircularOrbit.from_altitude(500e3, inclination=0.5, raan=0.2)
 LAYOUT = StateLayout()
 
 
+@pytest.mark.slow
 def test_batch_rigid_gravity_gradient_equals_the_engines_step_bit_for_bit():
     """
     Each column of the batch is the engine's generated RK4 step of the same spacecraft, exactly.
@@ -41,6 +43,7 @@ def test_batch_rigid_gravity_gradient_equals_the_engines_step_bit_for_bit():
         np.testing.assert_allclose(yb[:, i], yg, rtol=0, atol=1e-15)
 
 
+@pytest.mark.slow
 def test_batch_axisymmetric_rates_rotate_at_lambda():
     """(6.58): w1, w2 of each batch column at t = 100 s are rotated by lambda t, to 1e-10 rad/s."""
     J3 = np.array([150.0, 50.0, 120.0])
@@ -57,6 +60,7 @@ def test_batch_axisymmetric_rates_rotate_at_lambda():
     np.testing.assert_allclose(yb[LAYOUT.omega_BN_B][1], w2, rtol=0, atol=1e-10)
 
 
+@pytest.mark.slow
 def test_batch_fuel_slug_equals_scalar_model_bit_for_bit():
     """The batch fuel slug is FuelSlug's RK4 (Problem 6.8) exactly: one law, same arithmetic."""
     w1 = np.array([0.1224, 0.125, 0.2])
@@ -72,6 +76,7 @@ def test_batch_fuel_slug_equals_scalar_model_bit_for_bit():
         np.testing.assert_array_equal(yb[:, i], ys)
 
 
+@pytest.mark.slow
 def test_gg_sweep_agrees_with_fig_6_9_on_sampled_points():
     """Simulated divergence matches (6.163)/(6.168) at points away from the boundaries."""
     k1 = np.array([0.5, 0.3, 0.5, -0.05, -0.5, 0.6, 0.2])
