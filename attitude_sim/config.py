@@ -8,20 +8,28 @@ ROS-free: the node declares the parameters from :data:`PARAMETERS` and hands the
 stored in a recording. Every rule violated raises :class:`ConfigError` naming the parameter.
 """
 
+from __future__ import annotations
+
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 import difflib
 import functools
 import math
 import numbers
+import os
+from typing import Any, Protocol, TYPE_CHECKING
 
 from attitude_sim.dynamics import inertia as inertia_mod
 from attitude_sim.orbit.circular import CircularOrbit
+
+if TYPE_CHECKING:
+    from typing_extensions import TypeIs
 
 
 class ConfigError(ValueError):
     """An invalid parameter: ``str()`` is one line naming the parameter and the rule."""
 
-    def __init__(self, name, rule):
+    def __init__(self, name: str, rule: str) -> None:
         super().__init__(f"parameter '{name}': {rule}")
         self.name = name
         self.rule = rule
@@ -40,8 +48,8 @@ class ParamSpec:
     type: str  # noqa: A003 (the parameter table's word)
     default: object
     description: str
-    low: float = None
-    high: float = None
+    low: float | None = None
+    high: float | None = None
     read_only: bool = True
 
 
@@ -177,7 +185,7 @@ class WheelConfig:
     """One wheel: unit axis (body), spin inertia kg m^2, initial momentum, limits (0 = none)."""
 
     name: str
-    axis: tuple
+    axis: tuple[float, ...]
     spin_inertia: float
     initial_momentum: float
     max_torque: float
@@ -194,7 +202,7 @@ class FuelSlugConfig:
 
     inertia: float
     damping: float
-    initial_rate: tuple
+    initial_rate: tuple[float, ...]
 
 
 @dataclass(frozen=True)
@@ -220,9 +228,9 @@ class GyroConfig:
     period: float
     arw: float
     rrw: float
-    bias: tuple
-    scale_factor: tuple
-    misalignment: tuple
+    bias: tuple[float, ...]
+    scale_factor: tuple[float, ...]
+    misalignment: tuple[float, ...]
     quantization: float
 
 
@@ -231,7 +239,7 @@ class StarTrackerConfig:
     """Star tracker: output period (s), boresight (body, unit), 1-sigma errors (rad)."""
 
     period: float
-    boresight: tuple
+    boresight: tuple[float, ...]
     noise_cross: float
     noise_about: float
 
@@ -250,9 +258,9 @@ class SensorsConfig:
     """The seed and the enabled sensors (None = off)."""
 
     seed: int
-    gyro: object = None
-    star_tracker: object = None
-    wheel_speed: object = None
+    gyro: GyroConfig | None = None
+    star_tracker: StarTrackerConfig | None = None
+    wheel_speed: WheelSpeedConfig | None = None
 
 
 @dataclass(frozen=True)
@@ -260,17 +268,17 @@ class SimConfig:
     """The validated configuration handed to the simulation engine."""
 
     scenario: str
-    inertia: tuple
+    inertia: tuple[float, ...]
     orbit: CircularOrbit
     gravity_gradient: bool
     initial_frame: str
-    initial_quaternion: tuple
+    initial_quaternion: tuple[float, ...]
     initial_rate_frame: str
-    initial_body_rate: tuple
-    wheels: tuple
-    body_torque: tuple
-    fuel_slug: object
-    dual_spin: object
+    initial_body_rate: tuple[float, ...]
+    wheels: tuple[WheelConfig, ...]
+    body_torque: tuple[float, ...]
+    fuel_slug: FuelSlugConfig | None
+    dual_spin: DualSpinConfig | None
     method: str
     dt: float
     publish_rate: float
@@ -282,23 +290,23 @@ class SimConfig:
     publish_clock: bool
     command_timeout: float
     record_path: str
-    sensors: object = None
+    sensors: SensorsConfig | None = None
     command_latency: float = 0.0
     lockstep_fsw: str = 'callback'
     lockstep_tick: int = 1
     """lockstep_fsw 'timer': publish periods per FSW tick."""
 
     @functools.cached_property
-    def steps_per_publish(self):
+    def steps_per_publish(self) -> int:
         """Integrator steps in one publish period (computed once: read every period)."""
         return int(round(1.0 / (self.publish_rate * self.dt)))
 
-    def is_fsw_tick(self, n):
+    def is_fsw_tick(self, n: int) -> bool:
         """Tell whether sample ``n`` (t = n / publish_rate) is a tick of a 'timer' FSW."""
         return n > 0 and n % self.lockstep_tick == 0
 
     @property
-    def model_kind(self):
+    def model_kind(self) -> str:
         """'gyrostat', 'fuel_slug' or 'dual_spin'."""
         if self.fuel_slug is not None:
             return 'fuel_slug'
@@ -307,12 +315,12 @@ class SimConfig:
         return 'gyrostat'
 
 
-def defaults():
+def defaults() -> dict[str, object]:
     """Return every parameter's default (None for required ones)."""
     return {p.name: p.default for p in PARAMETERS}
 
 
-def check_known(given, declared):
+def check_known(given: Iterable[str], declared: Iterable[str]) -> None:
     """
     Refuse a parameter that is given (override, params-file entry) but never declared.
 
@@ -321,13 +329,13 @@ def check_known(given, declared):
     rclpy's QoS-override mechanism and are left to it. Raises :class:`ConfigError` for the first
     unknown name (sorted), naming the closest declared name (difflib) and any other unknown.
     """
-    declared = sorted(declared)
-    unknown = sorted(n for n in given if n not in declared and not n.startswith('qos_overrides.'))
+    names = sorted(declared)
+    unknown = sorted(n for n in given if n not in names and not n.startswith('qos_overrides.'))
     if not unknown:
         return
 
-    def closest(name):
-        return difflib.get_close_matches(name, declared, n=1, cutoff=0.0)[0]
+    def closest(name: str) -> str:
+        return difflib.get_close_matches(name, names, n=1, cutoff=0.0)[0]
     rule = f"no such parameter; closest declared name: '{closest(unknown[0])}'"
     if len(unknown) > 1:
         rule += '; also unknown: ' + ', '.join(f"'{n}' (closest '{closest(n)}')"
@@ -339,7 +347,7 @@ EXACT_INTEGER = 2 ** 53
 """Largest magnitude up to which a double holds every integer: an int beyond it is refused."""
 
 
-def _given(x):
+def _given(x: object) -> str:
     """Describe a value in an error message: its kind and its text."""
     if isinstance(x, bool):
         return f'the bool {x}'
@@ -350,7 +358,7 @@ def _given(x):
     return repr(x)
 
 
-def as_double(name, x):
+def as_double(name: str, x: object) -> float:
     """
     Return ``x``, given for the double parameter ``name``, as a float; ConfigError if it is none.
 
@@ -367,7 +375,7 @@ def as_double(name, x):
     return float(x)
 
 
-def parameter_value(name, v):
+def parameter_value(name: str, v: object) -> object:
     """
     Return ``v`` as rclpy wants it for parameter ``name``: integers given for doubles exact.
 
@@ -388,11 +396,19 @@ def parameter_value(name, v):
     return v
 
 
-def _is_sequence(v):
+class _Sequence(Protocol):
+    """What :func:`_is_sequence` accepts: a sized iterable (not a string)."""
+
+    def __len__(self) -> int: ...
+
+    def __iter__(self) -> Iterator[object]: ...
+
+
+def _is_sequence(v: object) -> TypeIs[_Sequence]:
     return hasattr(v, '__len__') and hasattr(v, '__iter__') and not isinstance(v, (str, bytes))
 
 
-def declared_value(name, value):
+def declared_value(name: str, value: object) -> object:
     """
     Return ``value`` as the type ``name`` is declared with, integers for doubles converted.
 
@@ -417,13 +433,13 @@ def declared_value(name, value):
     return list(value)
 
 
-def _finite(name, values):
+def _finite(name: str, values: Iterable[float]) -> None:
     for v in values:
         if not math.isfinite(v):
             raise ConfigError(name, f'must be finite (got {v})')
 
 
-def _array(v, name, length=None):
+def _array(v: object, name: str, length: int | None = None) -> tuple[float, ...]:
     if v is not None and not _is_sequence(v):
         raise ConfigError(name, f'must be of type double[] (got {_given(v)})')
     vals = [as_double(name, x) for x in (v or [])]
@@ -433,7 +449,7 @@ def _array(v, name, length=None):
     return tuple(vals)
 
 
-def _per_wheel(v, name, n, default):
+def _per_wheel(v: object, name: str, n: int, default: float) -> tuple[float, ...]:
     vals = _array(v, name)
     if not vals:
         return (default,) * n
@@ -443,13 +459,13 @@ def _per_wheel(v, name, n, default):
     return vals
 
 
-def build_config(values):
+def build_config(values: Mapping[str, object]) -> SimConfig:
     """
     Validate parameter values (a dict name -> value) into a :class:`SimConfig`.
 
     Missing names take their defaults; a required parameter missing raises ConfigError.
     """
-    v = defaults()
+    v: dict[str, Any] = defaults()
     unknown = set(values) - set(v)
     if unknown:
         name = sorted(unknown)[0]
@@ -462,7 +478,7 @@ def build_config(values):
         if p.type == 'double':
             x = as_double(p.name, x)
             _finite(p.name, [x])
-            if p.low is not None and not p.low <= x <= p.high:
+            if p.low is not None and p.high is not None and not p.low <= x <= p.high:
                 raise ConfigError(p.name, f'must be in [{p.low:g}, {p.high:g}] (got {x:g})')
             v[p.name] = x
         elif p.type == 'int' and (isinstance(x, bool) or not isinstance(x, int)):
@@ -601,7 +617,7 @@ def build_config(values):
         lockstep_fsw=fsw, lockstep_tick=tick)
 
 
-def _wheel_errors(v, names):
+def _wheel_errors(v: Mapping[str, Any], names: Sequence[str]) -> list[tuple[float, ...]]:
     """Per wheel (coulomb, viscous, max_speed, torque_noise), validated (>= 0)."""
     nw = len(names)
     cols = []
@@ -615,7 +631,7 @@ def _wheel_errors(v, names):
     return list(zip(*cols)) if nw else []
 
 
-def _sensor_period(v, name, publish_period):
+def _sensor_period(v: Mapping[str, Any], name: str, publish_period: float) -> float | None:
     """Output period (s) of a sensor rate (Hz), a multiple of the publish period; None = off."""
     rate = v[name]
     if not rate > 0.0:
@@ -628,7 +644,7 @@ def _sensor_period(v, name, publish_period):
     return k * publish_period
 
 
-def _sensors(v, nw, publish_period):
+def _sensors(v: Mapping[str, Any], nw: int, publish_period: float) -> SensorsConfig:
     """Build the sensors block of the configuration (seed; None for each sensor off)."""
     seed = v['sensors.seed']
     if seed < 0:
@@ -661,9 +677,9 @@ def _sensors(v, nw, publish_period):
     return SensorsConfig(seed, gyro, star, speed)
 
 
-def flatten(tree, prefix=''):
+def flatten(tree: Mapping[str, object], prefix: str = '') -> dict[str, object]:
     """Flatten nested parameter dictionaries into dotted names (``orbit.altitude``)."""
-    out = {}
+    out: dict[str, object] = {}
     for k, v in tree.items():
         name = f'{prefix}{k}'
         if isinstance(v, dict):
@@ -673,9 +689,9 @@ def flatten(tree, prefix=''):
     return out
 
 
-def unflatten(flat):
+def unflatten(flat: Mapping[str, object]) -> dict[str, Any]:
     """Nest dotted names again (what a ROS params file holds)."""
-    out = {}
+    out: dict[str, Any] = {}
     for name, v in flat.items():
         d = out
         parts = name.split('.')
@@ -685,7 +701,7 @@ def unflatten(flat):
     return out
 
 
-def read_params_file(path):
+def read_params_file(path: str | os.PathLike[str]) -> dict[str, object]:
     """
     Return the parameters of a ROS params file, flattened to dotted names.
 
