@@ -14,10 +14,14 @@ decoder=...)`` takes another decoder factory: :data:`RAW` keeps the CDR bytes,
 :func:`attitude_sim.node.messages.rclpy_decoder` (node layer) gives rclpy message objects.
 """
 
+from __future__ import annotations
+
+from collections.abc import Callable, Container, Iterable, Sequence
 from dataclasses import dataclass, field
 import glob
 import json
 import os
+from typing import Any
 
 from attitude_sim import contract
 from mcap import records
@@ -25,9 +29,17 @@ from mcap.exceptions import McapError
 from mcap.stream_reader import StreamReader
 from mcap_ros2.decoder import DecoderFactory
 import numpy as np
+from numpy.typing import NDArray
+
+Decoder = Callable[[bytes], Any]
+"""Serialized message -> decoded message (fields as attributes)."""
+DecoderFor = Callable[[records.Schema], Decoder]
+"""A decoder factory: the decoder of one recorded schema."""
+Messages = list[tuple[int, Any]]
+"""A topic's messages: ``[(log_time_ns, message)]``."""
 
 
-def python_decoder():
+def python_decoder() -> DecoderFor:
     """
     Return the default decoder factory: ``schema -> (bytes -> message)``, no ROS needed.
 
@@ -36,7 +48,7 @@ def python_decoder():
     """
     factory = DecoderFactory()
 
-    def decoder_for(schema):
+    def decoder_for(schema: records.Schema) -> Decoder:
         dec = factory.decoder_for('cdr', schema)
         if dec is None:
             raise ValueError(f'schema {schema.name!r} ({schema.encoding}) cannot be decoded')
@@ -44,12 +56,12 @@ def python_decoder():
     return decoder_for
 
 
-def RAW(schema):  # noqa: N802 (a constant-like decoder factory)
+def RAW(schema: records.Schema) -> type[bytes]:  # noqa: N802 (a constant-like decoder factory)
     """Return ``bytes``: the decoder factory that keeps the serialized CDR (no decoding)."""
     return bytes
 
 
-def mcap_path(path):
+def mcap_path(path: str) -> str:
     """Return the .mcap file of a bag directory (or the path itself)."""
     if os.path.isdir(path):
         files = sorted(glob.glob(os.path.join(path, '*.mcap')))
@@ -64,26 +76,26 @@ class Recording:
     """Raw messages by topic plus the run's metadata."""
 
     path: str
-    messages: dict = field(default_factory=dict)   # topic -> list of (log_time_ns, msg)
-    types: dict = field(default_factory=dict)      # topic -> type name
-    qos: dict = field(default_factory=dict)        # topic -> offered_qos_profiles (YAML text)
-    metadata: dict = field(default_factory=dict)   # MCAP metadata records
+    messages: dict[str, Messages] = field(default_factory=dict)   # topic -> (log_time_ns, msg)
+    types: dict[str, str] = field(default_factory=dict)     # topic -> type name
+    qos: dict[str, str] = field(default_factory=dict)       # topic -> offered_qos_profiles
+    metadata: dict[str, dict[str, str]] = field(default_factory=dict)   # MCAP metadata records
     profile: str = ''
     complete: bool = False
     error: str = ''
 
     @property
-    def parameters(self):
+    def parameters(self) -> dict[str, Any]:
         """Parameter values recorded by the node (dict)."""
         meta = self.metadata.get('attitude_sim', {})
         return json.loads(meta['parameters']) if 'parameters' in meta else {}
 
     @property
-    def scenario(self):
+    def scenario(self) -> str:
         """Scenario name recorded by the node."""
         return self.metadata.get('attitude_sim', {}).get('scenario', '')
 
-    def topic(self, suffix):
+    def topic(self, suffix: str) -> Messages:
         """
         Messages of the topic whose name ends with ``/suffix`` (namespace-agnostic).
 
@@ -92,12 +104,13 @@ class Recording:
         names = [n for n in self.messages if n == suffix or n.endswith('/' + suffix)]
         return self.messages[min(names, key=len)] if names else []
 
-    def count(self):
+    def count(self) -> int:
         """Total number of messages."""
         return sum(len(v) for v in self.messages.values())
 
 
-def read(path, topics=None, decoder=None):
+def read(path: str, topics: Container[str] | None = None,
+         decoder: DecoderFor | None = None) -> Recording:
     """
     Read a recording; unreadable tails (a crash) are tolerated and reported in ``error``.
 
@@ -106,7 +119,9 @@ def read(path, topics=None, decoder=None):
     """
     decoder = decoder or python_decoder()
     rec = Recording(path=path)
-    schemas, channels, channel_schema = {}, {}, {}
+    schemas: dict[int, records.Schema] = {}
+    channels: dict[int, str] = {}
+    channel_schema: dict[str, records.Schema | None] = {}
     with open(mcap_path(path), 'rb') as f:
         try:
             for r in StreamReader(f, skip_magic=False).records:
@@ -130,11 +145,13 @@ def read(path, topics=None, decoder=None):
                     rec.complete = True
         except (McapError, EOFError, ValueError, KeyError, OSError) as e:
             rec.error = f'{type(e).__name__}: {e}'
-    decoders = {}
+    decoders: dict[int, Decoder] = {}
     for topic, raw in rec.messages.items():
         if not raw:
             continue
         schema = channel_schema[topic]
+        if schema is None:
+            raise ValueError(f'{path}: the messages of {topic} have no schema')
         dec = decoders.get(schema.id)
         if dec is None:
             dec = decoders[schema.id] = decoder(schema)
@@ -142,7 +159,7 @@ def read(path, topics=None, decoder=None):
     return rec
 
 
-def stamp_s(header):
+def stamp_s(header: Any) -> float:
     """Header stamp in seconds."""
     return contract.stamp_s(header.stamp.sec, header.stamp.nanosec)
 
@@ -151,22 +168,23 @@ def stamp_s(header):
 class Series:
     """The state topics as numpy arrays (time in s)."""
 
-    t: np.ndarray
-    q_AB: np.ndarray
-    q_NB: np.ndarray
-    rpy: np.ndarray
-    omega: np.ndarray
-    H_N: np.ndarray
-    h: np.ndarray
-    wheel_angle: np.ndarray
-    wheel_speed: np.ndarray
-    effort: np.ndarray
-    log_t: dict
+    t: NDArray[np.float64]
+    q_AB: NDArray[np.float64]
+    q_NB: NDArray[np.float64]
+    rpy: NDArray[np.float64]
+    omega: NDArray[np.float64]
+    H_N: NDArray[np.float64]
+    h: NDArray[np.float64]
+    wheel_angle: NDArray[np.float64]
+    wheel_speed: NDArray[np.float64]
+    effort: NDArray[np.float64]
+    log_t: dict[str, NDArray[np.float64]]
 
 
-def series(rec):
+def series(rec: Recording) -> Series:
     """Arrays of the state topics, aligned on the ``attitude`` samples (same stamps)."""
-    def vec(msgs, get):
+    def vec(msgs: Sequence[tuple[int, Any]],
+            get: Callable[[Any], Sequence[float]]) -> NDArray[np.float64]:
         return np.array([get(m) for _, m in msgs], dtype=float)
 
     att = rec.topic('attitude')
@@ -175,10 +193,10 @@ def series(rec):
             len(rec.topic('attitude_rpy')), len(rec.topic('wheel_state')))
     att, ine = att[:n], ine[:n]
 
-    def q(m):
+    def q(m: Any) -> tuple[float, float, float, float]:
         return (m.quaternion.x, m.quaternion.y, m.quaternion.z, m.quaternion.w)
 
-    def v(m):
+    def v(m: Any) -> tuple[float, float, float]:
         return (m.vector.x, m.vector.y, m.vector.z)
 
     ws = rec.topic('wheel_state')[:n]
@@ -187,13 +205,13 @@ def series(rec):
     keep = [i for i in range(n) if i == 0 or t_all[i] != t_all[i - 1]]
     att, ine, ws = [att[i] for i in keep], [ine[i] for i in keep], [ws[i] for i in keep]
 
-    def pick(msgs):
+    def pick(msgs: Messages) -> Messages:
         return [msgs[i] for i in keep]
     nw = len(ws[0][1].name) if ws else 0
 
     n = len(keep)
 
-    def wheel(get):
+    def wheel(get: Callable[[Any], Iterable[float]]) -> NDArray[np.float64]:
         return np.array([list(get(m)) for _, m in ws], dtype=float).reshape(n, nw)
 
     return Series(
