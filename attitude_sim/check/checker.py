@@ -12,17 +12,21 @@ meet (too short for its statistics, wheels driven where it needs them idle) is r
 judged, with the reason. Exit 0 only if no judged check fails.
 """
 
+from __future__ import annotations
+
 import argparse
+from collections.abc import Callable, Sequence
 from dataclasses import asdict
 import json
 import math
 import os
 import sys
+from typing import Any
 
 from attitude_sim import analysis
 from attitude_sim import config as cfg
 from attitude_sim.check import laws, reader, sensor_checks
-from attitude_sim.check.verdict import at_most, close, holds, not_judged, verdict
+from attitude_sim.check.verdict import at_most, Check, close, holds, not_judged, verdict
 from attitude_sim.dynamics import closed_forms as cf
 from attitude_sim.dynamics import equations
 from attitude_sim.dynamics import inertia as inertia_mod
@@ -31,6 +35,7 @@ from attitude_sim.engine import Simulator
 from attitude_sim.kinematics import euler
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
+from numpy.typing import NDArray
 
 QUATERNIONS = 'docs/conventions.md#quaternions'
 STAMPS = 'docs/conventions.md#time-and-stamps'
@@ -40,18 +45,23 @@ STAMPS = 'docs/conventions.md#time-and-stamps'
 class Context:
     """A recording with its configuration, model and arrays."""
 
-    def __init__(self, rec):
+    notes: list[str]
+    """Lines printed before the table (set by :func:`run_checks`)."""
+    invariant_tol: float
+    """The scenario's tolerance of the invariant's drift (set by :func:`run_checks`)."""
+
+    def __init__(self, rec: reader.Recording) -> None:
         self.rec = rec
-        self.params = rec.parameters
+        self.params: dict[str, Any] = rec.parameters
         self.config = cfg.build_config({k: v for k, v in self.params.items()
                                         if k in cfg.SPECS})
         self.sim = Simulator(self.config)
         self.model = self.sim.model
         self.orbit = self.config.orbit
         self.s = reader.series(rec)
-        self.J = np.array(self.config.inertia).reshape(3, 3)
+        self.J: NDArray[np.float64] = np.array(self.config.inertia).reshape(3, 3)
 
-    def state(self, i):
+    def state(self, i: int) -> list[float]:
         """Model state at sample i (gyrostat: q, w, h, wheel angles; others: q, w only)."""
         s = self.s
         y = list(s.q_NB[i]) + list(s.omega[i])
@@ -59,12 +69,12 @@ class Context:
             y += list(s.h[i]) + list(s.wheel_angle[i])
         return y
 
-    def principal(self):
+    def principal(self) -> NDArray[np.float64]:
         """Principal moments of the recorded inertia in the body axes (must be diagonal)."""
         return np.diag(self.J)
 
     @property
-    def externally_driven(self):
+    def externally_driven(self) -> bool | int | np.bool_:
         """Tell whether a body torque (parameter or command) or a wheel torque ever acted."""
         return (any(self.config.body_torque) or bool(self.rec.topic('body_torque_cmd'))
                 or (self.s.effort.size and np.any(self.s.effort != 0.0)))
@@ -72,7 +82,7 @@ class Context:
 
 # --- universal checks ------------------------------------------------------------------------
 
-def universal(ctx, invariant_tol):
+def universal(ctx: Context, invariant_tol: float) -> list[Check]:
     """Run the checks that hold for every recording."""
     s, out = ctx.s, []
     worst_norm, min_w = 0.0, 1.0
@@ -108,7 +118,7 @@ def universal(ctx, invariant_tol):
     return out
 
 
-def invariant_checks(ctx, tol):
+def invariant_checks(ctx: Context, tol: float) -> list[Check]:
     """Check the conserved quantity of the active model, if one holds in the run."""
     s = ctx.s
     if ctx.externally_driven or sensor_checks.friction_breaks_invariant(ctx):
@@ -131,11 +141,11 @@ def invariant_checks(ctx, tol):
 
 # --- book checks -----------------------------------------------------------------------------
 
-def _rates(ctx):
+def _rates(ctx: Context) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     return ctx.s.t, ctx.s.omega
 
 
-def check_principal_axes(ctx):
+def check_principal_axes(ctx: Context) -> list[Check]:
     """6.3 example: principal moments and C of (6.35) from the recorded inertia; H, T."""
     moments, c = inertia_mod.principal_axes(ctx.J)
     out = [close(f'principal moment J{i + 1}', '(6.31)-(6.33)', e, m, 1e-12)
@@ -153,7 +163,7 @@ def check_principal_axes(ctx):
     return out
 
 
-def check_axisymmetric(ctx):
+def check_axisymmetric(ctx: Context) -> list[Check]:
     """6.5: w1, w2 rotate at lambda (6.58); nutation (6.61) constant; precession (6.69)."""
     t, w = _rates(ctx)
     Jt, J3 = ctx.J[0, 0], ctx.J[2, 2]
@@ -179,7 +189,7 @@ def check_axisymmetric(ctx):
     return out
 
 
-def check_asymmetric(ctx):
+def check_asymmetric(ctx: Context) -> list[Check]:
     """6.6: H (6.75), T (6.76) constant; polhode (6.80)-(6.83); Jacobi elliptic w(t)."""
     t, w = _rates(ctx)
     J = tuple(ctx.principal())
@@ -194,7 +204,7 @@ def check_asymmetric(ctx):
     return out
 
 
-def check_spin(ctx):
+def check_spin(ctx: Context) -> list[Check]:
     """6.7: (6.89) frequency about the major/minor axis, growth rate about the intermediate."""
     t, w = _rates(ctx)
     J = ctx.principal()
@@ -226,7 +236,7 @@ def check_spin(ctx):
                   f'{tumble:.3g}', tumble > 0.1)]
 
 
-def check_fuel_slug(ctx):
+def check_fuel_slug(ctx: Context) -> list[Check]:
     """Problem 6.8: final w = (+-H/J1, 0, 0) with the book's polarity; H constant."""
     w = ctx.s.omega
     J1 = ctx.J[0, 0]
@@ -239,7 +249,7 @@ def check_fuel_slug(ctx):
     return out
 
 
-def check_rocket(ctx):
+def check_rocket(ctx: Context) -> list[Check]:
     """6.8 / Problem 6.9: Ap, An, wp, wn of (6.104) from the nonlinear run."""
     t = ctx.s.t
     ang = np.array([euler.euler_from_quaternion((3, 2, 1), tuple(q)) for q in ctx.s.q_NB])
@@ -255,14 +265,14 @@ def check_rocket(ctx):
             close('wn nutational frequency', '(6.104)', wn, wn_m, 1e-2)]
 
 
-def _nondim(ctx, axis):
+def _nondim(ctx: Context, axis: int) -> NDArray[np.float64]:
     J = tuple(ctx.principal())
     M = ctx.config.body_torque[axis - 1]
     _, scale, _ = cf.nondimensional_scale(J, M, axis)
     return ctx.s.omega / np.array(scale)
 
 
-def check_constant_torque_major(ctx):
+def check_constant_torque_major(ctx: Context) -> list[Check]:
     """6.9.2: (6.115) and (6.123) constant; bounded/unbounded as (6.117)-(6.125) predict."""
     x = _nondim(ctx, 1)
     e = cf.integral_6_123(x)
@@ -277,7 +287,7 @@ def check_constant_torque_major(ctx):
                   (observed < 5.0) == bounded)]
 
 
-def check_constant_torque_intermediate(ctx):
+def check_constant_torque_intermediate(ctx: Context) -> list[Check]:
     """6.9.3: (6.131) and (6.137) constant; bounded unless |x1(0)| = |x3(0)|."""
     x = _nondim(ctx, 2)
     e = cf.integral_6_137(x)
@@ -292,11 +302,11 @@ def check_constant_torque_intermediate(ctx):
                   (observed < 5.0) == bounded)]
 
 
-def _rpy(ctx):
+def _rpy(ctx: Context) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     return ctx.s.t, ctx.s.rpy
 
 
-def check_gg_pitch(ctx):
+def check_gg_pitch(ctx: Context) -> list[Check]:
     """6.10: pitch libration frequency of (6.162)."""
     t, rpy = _rpy(ctx)
     expected = cf.pitch_libration_frequency(tuple(ctx.principal()), ctx.orbit.rate)
@@ -304,7 +314,7 @@ def check_gg_pitch(ctx):
                   analysis.dominant_frequency(t, rpy[:, 1]), 1e-4)]
 
 
-def check_gg_roll_yaw(ctx):
+def check_gg_roll_yaw(ctx: Context) -> list[Check]:
     """6.10: the two roll/yaw frequencies of (6.167), measured on the roll angle."""
     t, rpy = _rpy(ctx)
     k1, k3 = cf.gg_k(tuple(ctx.principal()))
@@ -316,7 +326,7 @@ def check_gg_roll_yaw(ctx):
               cf.gg_region(k1, k3), cf.gg_region(k1, k3) != 'unstable')]
 
 
-def check_gg_unstable(ctx):
+def check_gg_unstable(ctx: Context) -> list[Check]:
     """6.10: divergence where (6.163)/(6.168) fail, at the rate of the (6.167) roots."""
     t, rpy = _rpy(ctx)
     J = tuple(ctx.principal())
@@ -348,7 +358,7 @@ def check_gg_unstable(ctx):
                   f'{float(np.max(dev) / dev[0]):.3g}', float(np.max(dev) / dev[0]) > 100.0)]
 
 
-def check_gyrostat(ctx):
+def check_gyrostat(ctx: Context) -> list[Check]:
     """6.11: roll/yaw modes of (6.174), (6.176) and the pitch mode of (6.175)."""
     t, rpy = _rpy(ctx)
     J = tuple(ctx.principal())
@@ -370,7 +380,7 @@ def check_gyrostat(ctx):
     return out
 
 
-def check_dual_spinner(ctx):
+def check_dual_spinner(ctx: Context) -> list[Check]:
     """6.12: H constant (universal), energy decreasing, nutation damped (prolate, despun)."""
     # the recording has no rotor/damper state: re-integrate the recorded run (same model and
     # inputs, deterministic) to get it, and check that it reproduces the recorded rates
@@ -396,7 +406,7 @@ def check_dual_spinner(ctx):
                   f'{nutation[-1] / nutation[0]:.3g}', nutation[-1] < 0.5 * nutation[0])]
 
 
-def check_leo_gyrostat(ctx):
+def check_leo_gyrostat(ctx: Context) -> list[Check]:
     """6.10-6.11 demo: wheels idle, so the universal Jacobi check is the book check here."""
     idle = bool(ctx.s.effort.size == 0 or np.all(ctx.s.effort == 0.0))
     row = holds('wheels idle (Jacobi energy applies)', '(6.138), (6.146)', 'idle',
@@ -407,7 +417,7 @@ def check_leo_gyrostat(ctx):
     return [row]
 
 
-SCENARIOS = {
+SCENARIOS: dict[str, tuple[Callable[[Context], list[Check]], float]] = {
     'principal_axes': (check_principal_axes, 1e-10),
     'axisymmetric_torque_free': (check_axisymmetric, 1e-10),
     'asymmetric_torque_free': (check_asymmetric, 1e-10),
@@ -431,7 +441,7 @@ SCENARIOS = {
 }
 
 
-def run_checks(rec):
+def run_checks(rec: reader.Recording) -> tuple[Context, list[Check]]:
     """
     All checks for a recording: universal, the laws (every session), the scenario's book checks.
 
@@ -453,7 +463,8 @@ def run_checks(rec):
     return ctx, out
 
 
-def check_recording(path, reference=None):
+def check_recording(path: str | os.PathLike[str], reference: bool | None = None
+                    ) -> tuple[Context, list[Check]]:
     """
     Read and check a recording; return ``(ctx, checks)`` (the table ``main`` prints).
 
@@ -469,7 +480,7 @@ def check_recording(path, reference=None):
     return ctx, checks
 
 
-def count_checks(path, rec):
+def count_checks(path: str, rec: reader.Recording) -> list[Check]:
     """Check a finished bag: counts in metadata.yaml equal the messages in the MCAP."""
     meta = os.path.join(path, 'metadata.yaml') if os.path.isdir(path) else None
     if not meta or not os.path.exists(meta):
@@ -485,7 +496,7 @@ def count_checks(path, rec):
                   rec.count(), ok, 'universal')]
 
 
-def reference_checks(ctx):
+def reference_checks(ctx: Context) -> list[Check]:
     """Re-integrate with DOP853 (rtol 1e-12) from the recorded initial state (--reference)."""
     from attitude_sim.dynamics import integrators
     s = getattr(ctx, 'law_series', ctx.s)   # up to a reset, as the laws
@@ -512,7 +523,9 @@ def reference_checks(ctx):
             if ctx.sim.kind == 'gyrostat':
                 args = (tuple(s.effort[i + 1]), tau)
             elif ctx.sim.kind == 'dual_spin':
-                args = (ctx.config.dual_spin.rotor_torque, tau)
+                dual = ctx.config.dual_spin
+                assert dual is not None   # the model of a configured dual spinner
+                args = (dual.rotor_torque, tau)
             else:
                 args = (tau,)
             y = integrators.dop853_step(model.rhs, s.t[i], y, s.t[i + 1] - s.t[i], args,
@@ -532,7 +545,7 @@ def reference_checks(ctx):
                     1e-8, 'reference')]
 
 
-def format_table(checks):
+def format_table(checks: Sequence[Check]) -> str:
     """Return the checker's table as text, then a line per row not judged with its reason."""
     head = ('check', 'equation', 'expected', 'measured', 'error', 'tolerance', 'result')
     rows = [head] + [(c.name, c.equation, c.expected, c.measured,
@@ -545,14 +558,14 @@ def format_table(checks):
     return '\n'.join(lines)
 
 
-def summary(checks):
+def summary(checks: Sequence[Check]) -> str:
     """Return the count line: passed, failed and (if any) not judged."""
     line = f'{sum(c.passed for c in checks)} passed, {sum(c.failed for c in checks)} failed'
     skipped = sum(not c.judged for c in checks)
     return line + (f', {skipped} not judged' if skipped else '')
 
 
-def main(argv=None):
+def main(argv: Sequence[str] | None = None) -> int:
     """Console script ``attitude_sim_check``."""
     ap = argparse.ArgumentParser(prog='attitude_sim_check', description=__doc__.split('\n')[1])
     ap.add_argument('path', help='bag directory or .mcap file')

@@ -19,13 +19,23 @@ From a recording with the models of :mod:`attitude_sim.dynamics.sensors` enabled
 Every bound is two-sided with false-alarm probability :data:`ALPHA` per check row.
 """
 
+from __future__ import annotations
+
 import math
+from typing import Any, Protocol, TYPE_CHECKING
 
 from attitude_sim import contract
 from attitude_sim.check.verdict import Check, not_judged
 from attitude_sim.dynamics import sensors, torques
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+if TYPE_CHECKING:
+    from attitude_sim.check.reader import Messages, Recording, Series
+    from attitude_sim.config import (GyroConfig, SimConfig, StarTrackerConfig,
+                                     WheelSpeedConfig)
+    from attitude_sim.engine import Simulator
 
 ALPHA = 1e-4
 """False-alarm probability of each statistical bound (per tau and axis, per axis)."""
@@ -39,17 +49,34 @@ SAMPLED = 't = 0, T, 2T, ... (T = 1 / rate)'
 """The sampling rule of every sensor, the equation column of its sample rows."""
 
 
-def _check(name, eq, expected, measured, error, tol, ok):
+class SessionContext(Protocol):
+    """
+    What the sensor checks and the report read of a session (a :class:`checker.Context`).
+
+    The recording, its configuration, the simulator and model built from it, the state arrays
+    and the inertia matrix (kg m^2, body axes).
+    """
+
+    rec: Recording
+    config: SimConfig
+    sim: Simulator
+    model: Any
+    s: Series
+    J: NDArray[np.float64]
+
+
+def _check(name: str, eq: str, expected: str, measured: str, error: float, tol: float,
+           ok: bool | np.bool_) -> Check:
     return Check(name, eq, expected, measured, float(error), float(tol), bool(ok), 'sensors')
 
 
-def expected_samples(ctx, period):
+def expected_samples(ctx: SessionContext, period: float) -> int:
     """Return how many sensor outputs of ``period`` fall in the session (t = 0, T, 2T, ...)."""
     span = float(ctx.s.t[-1] - ctx.s.t[0]) if len(ctx.s.t) else 0.0
     return int(math.floor(span / period + 1e-9)) + 1
 
 
-def _samples_row(ctx, row, n, period):
+def _samples_row(ctx: SessionContext, row: Check, n: int, period: float) -> Check:
     """
     Return the samples row of a statistical check that has fewer than :data:`MIN_SAMPLES`.
 
@@ -65,18 +92,19 @@ def _samples_row(ctx, row, n, period):
                            f'of {(MIN_SAMPLES - 1) * period:g} s or more)')
 
 
-def _chi2(df):
+def _chi2(df: float) -> tuple[float, float]:
     from scipy import stats
     return stats.chi2.ppf(ALPHA / 2, df) / df, stats.chi2.ppf(1 - ALPHA / 2, df) / df
 
 
-def _stamp_ns(m):
+def _stamp_ns(m: Any) -> int:
     return contract.stamp_ns(m.header.stamp.sec, m.header.stamp.nanosec)
 
 
-def measured(rec, topic):
+def measured(rec: Recording, topic: str) -> Messages:
     """``[(stamp_ns, msg)]`` of a sensor topic, the first message of each stamp only."""
-    out, seen = [], set()
+    out: Messages = []
+    seen: set[int] = set()
     for _, m in rec.topic(topic):
         ns = _stamp_ns(m)
         if ns not in seen:
@@ -85,21 +113,21 @@ def measured(rec, topic):
     return out
 
 
-def _truth_index(ctx):
+def _truth_index(ctx: SessionContext) -> dict[int, int]:
     return {contract.time_ns(t): i for i, t in enumerate(ctx.s.t)}
 
 
-def has_friction(config):
+def has_friction(config: SimConfig) -> bool:
     """Tell whether any wheel has Coulomb or viscous friction."""
     return any(w.coulomb_friction > 0.0 or w.viscous_friction > 0.0 for w in config.wheels)
 
 
-def friction_breaks_invariant(ctx):
+def friction_breaks_invariant(ctx: SessionContext) -> bool:
     """Friction dissipates energy: with gravity gradient no invariant is left to check."""
     return ctx.sim.kind == 'gyrostat' and ctx.model.gravity_gradient and has_friction(ctx.config)
 
 
-def friction_torques(ctx):
+def friction_torques(ctx: SessionContext) -> NDArray[np.float64]:
     """
     Friction torque f_i (N m) of every wheel at every recorded sample, shape (samples, wheels).
 
@@ -116,7 +144,8 @@ def friction_torques(ctx):
     return f
 
 
-def friction_integral(ctx, kinked=None):
+def friction_integral(ctx: SessionContext, kinked: NDArray[np.bool_] | None = None
+                      ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """
     Per publish period and wheel: the trapezoid integral of f (N m s) and its error bound.
 
@@ -165,10 +194,10 @@ def friction_integral(ctx, kinked=None):
     return F, bound
 
 
-def checks(ctx):
+def checks(ctx: SessionContext) -> list[Check]:
     """All sensor and friction checks that apply to the recording (empty if none)."""
     c = ctx.config
-    out = []
+    out: list[Check] = []
     sc = c.sensors
     if sc is not None and sc.gyro is not None:
         out += gyro_checks(ctx, sc.gyro)
@@ -181,13 +210,15 @@ def checks(ctx):
     return out
 
 
-def gyro_errors(ctx, g):
+def gyro_errors(ctx: SessionContext, g: GyroConfig
+                ) -> tuple[NDArray[np.float64], NDArray[np.float64], sensors.Gyro]:
     """Return (times s, errors (N, 3) rad/s): measured minus the ideal of the true rate."""
     msgs = measured(ctx.rec, GYRO_TOPIC)
     index = _truth_index(ctx)
     model = sensors.Gyro(g.period, g.arw, g.rrw, g.bias, g.scale_factor, g.misalignment,
                          g.quantization, None)
-    t, e = [], []
+    t: list[float] = []
+    e: list[tuple[float, float, float]] = []
     for ns, m in msgs:
         i = index.get(ns)
         if i is None:
@@ -199,13 +230,14 @@ def gyro_errors(ctx, g):
     return np.array(t), np.array(e).reshape(-1, 3), model
 
 
-def allan_table(e, g):
+def allan_table(e: NDArray[np.float64], g: GyroConfig
+                ) -> list[tuple[float, list[float], float, float, float]]:
     """
     Per cluster size n: (tau, avar per axis, expected avar, low, high) at n = 1, 2, 4, ...
 
     Up to 10 clusters at the longest tau; ``low``/``high`` the chi-square bounds on avar.
     """
-    rows = []
+    rows: list[tuple[float, list[float], float, float, float]] = []
     n = 1
     q2 = g.quantization ** 2 / 12.0
     while len(e) // n >= 10:
@@ -220,7 +252,7 @@ def allan_table(e, g):
     return rows
 
 
-def gyro_checks(ctx, g):
+def gyro_checks(ctx: SessionContext, g: GyroConfig) -> list[Check]:
     """Allan variance of the gyro error per axis; the published covariance."""
     t, e, model = gyro_errors(ctx, g)
     eq = 'IEEE 952 (ARW tau^-1/2, RRW tau^+1/2)'
@@ -264,7 +296,8 @@ def gyro_checks(ctx, g):
     return out
 
 
-def _sigma_check(name, eq, residuals, sigma, extra_var=0.0):
+def _sigma_check(name: str, eq: str, residuals: ArrayLike, sigma: float,
+                 extra_var: float = 0.0) -> Check:
     var_model = sigma * sigma + extra_var
     r = np.asarray(residuals, dtype=float)
     if var_model == 0.0:
@@ -278,7 +311,7 @@ def _sigma_check(name, eq, residuals, sigma, extra_var=0.0):
                   abs(math.sqrt(ratio) - 1.0), math.sqrt(hi) - 1.0, ok)
 
 
-def star_tracker_checks(ctx, st):
+def star_tracker_checks(ctx: SessionContext, st: StarTrackerConfig) -> list[Check]:
     """Residual rotation components across (2) and about the boresight: sigma."""
     index = _truth_index(ctx)
     e1, e2, b = (np.array(a) for a in sensors.boresight_axes(st.boresight))
@@ -304,7 +337,7 @@ def star_tracker_checks(ctx, st):
             _sigma_check('star tracker residual about boresight', eq, res @ b, st.noise_about)]
 
 
-def wheel_speed_checks(ctx, ws):
+def wheel_speed_checks(ctx: SessionContext, ws: WheelSpeedConfig) -> list[Check]:
     """Wheel speed residual (measured - wheel_state velocity): sigma with quantization."""
     index = _truth_index(ctx)
     res = []
@@ -333,7 +366,7 @@ def wheel_speed_checks(ctx, ws):
                          res.reshape(-1), ws.noise, q * q / 12.0)]
 
 
-def friction_checks(ctx):
+def friction_checks(ctx: SessionContext) -> list[Check]:
     """
     Per wheel: ``(h_{k+1} - h_k) / P = u_{k+1} - mean f`` over every publish period.
 
@@ -359,7 +392,8 @@ def friction_checks(ctx):
         dh = np.diff(s.h[:, i]) / dt
         # the period's mean motor torque: the laws' replay where it differs from the
         # published one (a limit reached inside a period whose last step's torque is published)
-        u = np.mean(inputs.u_acting[:, :, i], axis=1) if kinked is not None else s.effort[1:, i]
+        u = (np.mean(inputs.u_acting[:, :, i], axis=1)
+             if kinked is not None and inputs is not None else s.effort[1:, i])
         err = np.abs(dh - (u - F[:, i] / dt))
         tol = (bound[:, i] / dt
                + 64 * np.finfo(float).eps * (np.abs(s.h[1:, i]) + np.abs(s.h[:-1, i])) / dt)
@@ -370,10 +404,12 @@ def friction_checks(ctx):
     return out
 
 
-def scenario_checks(ctx):
+def scenario_checks(ctx: SessionContext) -> list[Check]:
     """``leo_sensors``: every enabled sensor published at its rate over the whole run."""
     sc = ctx.config.sensors
-    out = []
+    out: list[Check] = []
+    if sc is None:
+        return out
     for topic, cfg_ in ((GYRO_TOPIC, sc.gyro), (STAR_TOPIC, sc.star_tracker),
                         (SPEED_TOPIC, sc.wheel_speed)):
         if cfg_ is None:
