@@ -2,29 +2,41 @@
 # SPDX-License-Identifier: Apache-2.0
 """``attitude_sim_check --report DIR``: Markdown with PNG plots (matplotlib, Agg)."""
 
+from __future__ import annotations
+
+from collections.abc import Sequence
 import math
 import os
+from types import ModuleType
+from typing import TYPE_CHECKING
 
 from attitude_sim.dynamics import closed_forms as cf
 from attitude_sim.kinematics import euler
 import numpy as np
+from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from attitude_sim.check.sensor_checks import SessionContext
+    from attitude_sim.check.verdict import Check
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 
-def _plt():
+def _plt() -> ModuleType:
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     return plt
 
 
-def _save(fig, out_dir, name):
+def _save(fig: Figure, out_dir: str, name: str) -> str:
     path = os.path.join(out_dir, name)
     fig.savefig(path, dpi=90, bbox_inches='tight')
     _plt().close(fig)
     return name
 
 
-def plot_states(ctx, out_dir):
+def plot_states(ctx: SessionContext, out_dir: str) -> str:
     """Body rates, roll/pitch/yaw, wheel momenta and applied torques against time."""
     plt = _plt()
     s = ctx.s
@@ -49,7 +61,7 @@ def plot_states(ctx, out_dir):
     return _save(fig, out_dir, 'states.png')
 
 
-def plot_polhode(ctx, out_dir):
+def plot_polhode(ctx: SessionContext, out_dir: str) -> str:
     """Return the polhode on the momentum and energy ellipsoids (6.77), (6.78)."""
     plt = _plt()
     J = np.diag(ctx.J)
@@ -69,7 +81,7 @@ def plot_polhode(ctx, out_dir):
     return _save(fig, out_dir, 'polhode.png')
 
 
-def plot_nutation(ctx, out_dir):
+def plot_nutation(ctx: SessionContext, out_dir: str) -> str:
     """Nutation angle and precession of b3 about H (6.61), (6.69)."""
     plt = _plt()
     from attitude_sim.kinematics import quaternion as quat
@@ -89,7 +101,7 @@ def plot_nutation(ctx, out_dir):
     return _save(fig, out_dir, 'nutation.png')
 
 
-def plot_epicycloid(ctx, out_dir):
+def plot_epicycloid(ctx: SessionContext, out_dir: str) -> str:
     """Problem 6.9: path of the tip of the symmetry axis in the (theta1, theta2) plane."""
     plt = _plt()
     s = ctx.s
@@ -107,7 +119,7 @@ def plot_epicycloid(ctx, out_dir):
     return _save(fig, out_dir, 'epicycloid.png')
 
 
-def _phase_plane_theta(ctx, ax, x):
+def _phase_plane_theta(ctx: SessionContext, ax: Axes, x: NDArray[np.float64]) -> None:
     """Fig. 6.6 (Section 6.9.2): trajectories of (6.120), separatrices (6.125), the record."""
     theta = 2.0 * np.unwrap(np.arctan2(x[:, 2], x[:, 1]))
     xx = 2.0 * x[:, 0]
@@ -139,7 +151,7 @@ def _phase_plane_theta(ctx, ax, x):
     ax.legend(loc='lower right', fontsize=8)
 
 
-def _phase_plane_hyperbola(ctx, ax, x):
+def _phase_plane_hyperbola(ctx: SessionContext, ax: Axes, x: NDArray[np.float64]) -> None:
     """Section 6.9.3: (6.131) hyperbolas in the (x1, x3) plane; separatrices |x1| = |x3|."""
     top = 1.2 * max(np.abs(x[:, 0]).max(), np.abs(x[:, 2]).max(), 1.0)
     x1, x3 = np.meshgrid(np.linspace(-top, top, 500), np.linspace(-top, top, 500))
@@ -157,7 +169,7 @@ def _phase_plane_hyperbola(ctx, ax, x):
     ax.legend(loc='lower right', fontsize=8)
 
 
-def plot_phase_plane(ctx, out_dir, axis):
+def plot_phase_plane(ctx: SessionContext, out_dir: str, axis: int) -> str:
     """Fig. 6.6 for a torque on the major axis (1); the (6.131) hyperbolas for axis 2."""
     plt = _plt()
     J = tuple(np.diag(ctx.J))
@@ -171,7 +183,7 @@ def plot_phase_plane(ctx, out_dir, axis):
     return _save(fig, out_dir, 'phase_plane.png')
 
 
-def plot_stability(ctx, out_dir):
+def plot_stability(ctx: SessionContext, out_dir: str) -> str:
     """Fig. 6.9: the (k1, k3) plane, the regions of (6.163)/(6.168), the scenario's point."""
     plt = _plt()
     k1s, k3s = np.meshgrid(np.linspace(-1, 1, 801), np.linspace(-1, 1, 801))
@@ -201,7 +213,7 @@ def plot_stability(ctx, out_dir):
     return _save(fig, out_dir, 'stability.png')
 
 
-def plot_fuel_slug(ctx, out_dir):
+def plot_fuel_slug(ctx: SessionContext, out_dir: str) -> str:
     """Problem 6.8: the body-rate components going to a major-axis spin."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(9, 4))
@@ -213,7 +225,7 @@ def plot_fuel_slug(ctx, out_dir):
     return _save(fig, out_dir, 'fuel_slug.png')
 
 
-def plot_closed_loop(ctx, out_dir):
+def plot_closed_loop(ctx: SessionContext, out_dir: str) -> str:
     """Commanded session: attitude error from LVLH, commanded vs applied torque, wheel momenta."""
     plt = _plt()
     from attitude_sim.kinematics import quaternion as quat
@@ -249,11 +261,14 @@ def plot_closed_loop(ctx, out_dir):
     return _save(fig, out_dir, 'closed_loop.png')
 
 
-def plot_allan(ctx, out_dir):
+def plot_allan(ctx: SessionContext, out_dir: str) -> str | None:
     """Gyro Allan deviation of (measured - ideal) per axis, the IEEE 952 line and chi2 band."""
     from attitude_sim.dynamics import sensors
     from attitude_sim.check import sensor_checks
-    g = ctx.config.sensors.gyro
+    sc = ctx.config.sensors
+    g = sc.gyro if sc is not None else None
+    if g is None:
+        return None
     _, e, _ = sensor_checks.gyro_errors(ctx, g)
     rows = sensor_checks.allan_table(e, g)
     if not rows:
@@ -278,7 +293,7 @@ def plot_allan(ctx, out_dir):
     return _save(fig, out_dir, 'allan.png')
 
 
-def write(out_dir, ctx, checks):
+def write(out_dir: str, ctx: SessionContext, checks: Sequence[Check]) -> str:
     """Write ``report.md`` and its plots into out_dir; return the report's path."""
     os.makedirs(out_dir, exist_ok=True)
     scen = ctx.rec.scenario
