@@ -17,20 +17,27 @@ how many cases the campaign has; and adding a dispersion leaves the others' draw
   RMS rotation angle is sigma); three values: delta_k ~ N(0, sigma_k) about body axis k.
 """
 
+from __future__ import annotations
+
 import math
+from typing import Any, TYPE_CHECKING
 import zlib
 
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
 
+if TYPE_CHECKING:
+    from attitude_sim.campaign.spec import CampaignSpec, Dispersion
 
-def rng_for(seed, case, name):
+
+def rng_for(seed: int, case: int, name: str) -> np.random.Generator:
     """Return the random generator of one (seed, case, dispersion name)."""
     return np.random.Generator(np.random.PCG64(
         np.random.SeedSequence([int(seed), int(case), zlib.crc32(name.encode())])))
 
 
-def _draw_one(d, rng, case):
+def _draw_one(d: Dispersion, rng: np.random.Generator, case: int
+              ) -> tuple[object, dict[str, float]]:
     """Return (value for the parameter, {column: drawn number})."""
     name = d['name']
     if d['kind'] == 'normal':
@@ -73,7 +80,8 @@ def _draw_one(d, rng, case):
     return ([float(x) for x in v] if d['vector'] else float(v[0])), cols
 
 
-def draw_case(spec, case):
+def draw_case(spec: CampaignSpec, case: int
+              ) -> tuple[dict[str, Any], dict[str, Any], dict[str, float]]:
     """
     Draw case ``case`` of a resolved campaign spec.
 
@@ -82,7 +90,7 @@ def draw_case(spec, case):
     """
     node = dict(spec['base'])
     fsw = dict(spec['fsw']['parameters'])
-    columns = {}
+    columns: dict[str, float] = {}
     for d in spec['dispersions']:
         value, cols = _draw_one(d, rng_for(spec['seed'], case, d['name']), case)
         (fsw if d['target'] == 'fsw' else node)[d['param']] = value

@@ -19,22 +19,37 @@ ROS-free functions on numpy arrays (SI units, angles reported in degrees as GNC 
   interval ending at t_k.
 """
 
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
 import math
+from typing import TYPE_CHECKING
 
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+if TYPE_CHECKING:
+    from attitude_sim.check.reader import Series
+
+Column = NDArray[np.float64] | Sequence[float]
+"""One value per sample."""
+Rows = NDArray[np.float64] | Sequence[Sequence[float]]
+"""One row (vector) per sample."""
+Criteria = Mapping[str, Mapping[str, float]]
+"""{metric: {'min' / 'max' / 'threshold': value}}, as in the campaign file."""
 
 SATURATION_MARGIN = 1e-9
 """Relative margin of 'at the limit': the node clamps exactly to the limit, rounding aside."""
 
 
-def attitude_error_deg(q_AB, target):
+def attitude_error_deg(q_AB: Rows, target: Iterable[float]) -> NDArray[np.float64]:
     """Angle (deg) between each attitude (rows of x, y, z, w) and the target quaternion."""
     tgt = tuple(target)
     return np.array([math.degrees(quat.angle_between(tgt, tuple(q))) for q in q_AB])
 
 
-def settling_time(t, err, threshold):
+def settling_time(t: Column, err: ArrayLike, threshold: float) -> float:
     """First sample time after which every error is <= threshold (0 if always, inf if never)."""
     above = np.nonzero(np.asarray(err) > threshold)[0]
     if above.size == 0:
@@ -43,7 +58,7 @@ def settling_time(t, err, threshold):
     return float('inf') if k == len(t) - 1 else float(t[k + 1])
 
 
-def rate_error(q_AB, omega_BN_B, n):
+def rate_error(q_AB: Rows, omega_BN_B: Rows, n: float) -> NDArray[np.float64]:
     """omega^{B/A} in body axes (rad/s), rows per sample."""
     out = np.empty_like(np.asarray(omega_BN_B, dtype=float))
     for k, (q, w) in enumerate(zip(q_AB, omega_BN_B)):
@@ -52,7 +67,8 @@ def rate_error(q_AB, omega_BN_B, n):
     return out
 
 
-def saturation_time(t, h, u, max_torque, max_momentum):
+def saturation_time(t: ArrayLike, h: ArrayLike, u: ArrayLike, max_torque: ArrayLike,
+                    max_momentum: ArrayLike) -> float:
     """Return the simulated seconds with a wheel at its torque or momentum limit (module doc)."""
     t = np.asarray(t, dtype=float)
     h = np.abs(np.asarray(h, dtype=float))
@@ -67,7 +83,9 @@ def saturation_time(t, h, u, max_torque, max_momentum):
     return float(np.sum(np.diff(t)[sat[1:]]))
 
 
-def compute(s, orbit_rate, max_torque, max_momentum, target, wanted):
+def compute(s: Series, orbit_rate: float, max_torque: Sequence[float],
+            max_momentum: Sequence[float], target: Iterable[float],
+            wanted: Criteria) -> dict[str, float]:
     """
     Return {metric: value} for the metrics named in ``wanted`` ({name: criteria}).
 
@@ -75,7 +93,7 @@ def compute(s, orbit_rate, max_torque, max_momentum, target, wanted):
     :class:`attitude_sim.check.reader.Series`).
     """
     err = attitude_error_deg(s.q_AB, target)
-    out = {}
+    out: dict[str, float] = {}
     for name, crit in wanted.items():
         if name == 'final_attitude_error':
             out[name] = float(err[-1])
@@ -97,9 +115,9 @@ def compute(s, orbit_rate, max_torque, max_momentum, target, wanted):
     return out
 
 
-def judge(values, wanted):
+def judge(values: Mapping[str, float], wanted: Criteria) -> dict[str, bool]:
     """Return {metric: passed} for each criterion set (min <= value <= max; NaN fails)."""
-    out = {}
+    out: dict[str, bool] = {}
     for name, crit in wanted.items():
         v = values.get(name, float('nan'))
         ok = v == v  # NaN fails

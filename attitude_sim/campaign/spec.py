@@ -11,6 +11,9 @@ worker on another machine needs the package but not the files.
 Every rule violated raises :class:`CampaignError` naming the key.
 """
 
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
 import copy
 import hashlib
 import importlib.util
@@ -19,6 +22,7 @@ import math
 import os
 import pathlib
 import shutil
+from typing import Any, NotRequired, TypedDict
 
 from attitude_sim import config as cfg
 import yaml
@@ -40,15 +44,48 @@ PACKAGE_EXECUTABLES = {
 """Console scripts of this package, run as ``python -m module`` (no PATH needed)."""
 
 
+Dispersion = dict[str, Any]
+"""One resolved dispersion: name, target, param, kind, vector and the distribution's settings."""
+
+
+class FswSpec(TypedDict):
+    """The resolved ``fsw`` block: ``executable`` and ``args``, or ``python``; the parameters."""
+
+    mode: str
+    parameters: dict[str, Any]
+    executable: NotRequired[str]
+    args: NotRequired[list[str]]
+    python: NotRequired[str]
+
+
+class CampaignSpec(TypedDict):
+    """The resolved campaign (:func:`resolve`): a plain, picklable dictionary."""
+
+    name: str
+    description: str
+    source: str
+    scenario: str
+    base: dict[str, Any]
+    cases: int
+    seed: int
+    dispersions: list[Dispersion]
+    fsw: FswSpec
+    stop_after: float
+    timeout: float
+    target: list[float]
+    metrics: dict[str, dict[str, float]]
+    domains: list[int]
+
+
 class CampaignError(ValueError):
     """An invalid campaign file: ``str()`` names the key and the rule."""
 
-    def __init__(self, key, rule):
+    def __init__(self, key: str, rule: str) -> None:
         super().__init__(f"campaign key '{key}': {rule}")
         self.key = key
 
 
-def read_params_file(path):
+def read_params_file(path: str | os.PathLike[str]) -> dict[str, object]:
     """Return the flat parameters of a params file (:func:`config.read_params_file`)."""
     try:
         return cfg.read_params_file(path)
@@ -56,13 +93,13 @@ def read_params_file(path):
         raise CampaignError('scenario', str(e)) from None
 
 
-def params_yaml(flat):
+def params_yaml(flat: Mapping[str, object]) -> str:
     """Text of a ROS params file (``/**: ros__parameters:``) holding ``flat``."""
     return yaml.safe_dump({'/**': {'ros__parameters': cfg.unflatten(flat)}}, sort_keys=True,
                           default_flow_style=None, width=10000)
 
 
-def _scenario_path(name, base_dir):
+def _scenario_path(name: str, base_dir: str | os.PathLike[str]) -> pathlib.Path:
     from attitude_sim.testing import scenario_path
     p = pathlib.Path(name)
     if p.suffix in ('.yaml', '.yml'):
@@ -76,7 +113,7 @@ def _scenario_path(name, base_dir):
         raise CampaignError('scenario', str(e)) from None
 
 
-def _double(key, x):
+def _double(key: str, x: object) -> float:
     """Return a number as a float, an integer exactly (:func:`config.as_double`)."""
     try:
         return cfg.as_double(key, x)
@@ -84,7 +121,7 @@ def _double(key, x):
         raise CampaignError(key, e.rule) from None
 
 
-def _number_list(key, v, n):
+def _number_list(key: str, v: object, n: int) -> list[float]:
     """Return a scalar (broadcast to n) or a list of n numbers as n floats."""
     if isinstance(v, (int, float)) and not isinstance(v, bool):
         return [_double(key, v)] * n
@@ -94,7 +131,8 @@ def _number_list(key, v, n):
     raise CampaignError(key, f'must be a number or a list of {n} numbers, got {v!r}')
 
 
-def _as_declared(flat, key, named=False):
+def _as_declared(flat: Mapping[str, Any], key: Callable[[str], str],
+                 named: bool = False) -> dict[str, Any]:
     """
     Return node parameters with integers for double (array) parameters as exact floats.
 
@@ -114,7 +152,7 @@ def _as_declared(flat, key, named=False):
     return out
 
 
-def _base_value(name, base):
+def _base_value(name: str, base: Mapping[str, Any]) -> Any:
     if name in base:
         return base[name]
     spec = cfg.SPECS[name]
@@ -123,7 +161,8 @@ def _base_value(name, base):
     return copy.deepcopy(spec.default)
 
 
-def _dispersion(name, d, base, fsw_params):
+def _dispersion(name: str, d: object, base: Mapping[str, Any],
+                fsw_params: Mapping[str, Any]) -> Dispersion:
     """Validate one dispersion; return its normalised form."""
     key = f'dispersions.{name}'
     if not isinstance(d, dict) or len(d) != 1 or next(iter(d)) not in DISTRIBUTIONS:
@@ -210,7 +249,7 @@ def _dispersion(name, d, base, fsw_params):
     return out
 
 
-def _metrics(m):
+def _metrics(m: object) -> dict[str, dict[str, float]]:
     if not isinstance(m, dict) or not m:
         raise CampaignError('metrics', f'must map metric names ({", ".join(METRICS)}) to '
                                        'criteria, e.g. {final_attitude_error: {max: 0.1}}')
@@ -231,7 +270,7 @@ def _metrics(m):
     return out
 
 
-def _fsw(f, base_dir):
+def _fsw(f: object, base_dir: str | os.PathLike[str]) -> FswSpec:
     if not isinstance(f, dict):
         raise CampaignError('fsw', 'must be a mapping with executable (+ args) or python')
     modes = [k for k in ('executable', 'python') if k in f]
@@ -242,7 +281,7 @@ def _fsw(f, base_dir):
     if extra:
         raise CampaignError('fsw', f'unknown keys {sorted(extra)}')
     params = cfg.flatten(f.get('parameters') or {})
-    out = {'mode': modes[0], 'parameters': params}
+    out: FswSpec = {'mode': modes[0], 'parameters': params}
     if modes[0] == 'executable':
         args = f.get('args') or []
         if not isinstance(args, list) or not all(isinstance(a, (str, int, float)) for a in args):
@@ -263,12 +302,12 @@ def _fsw(f, base_dir):
     return out
 
 
-def python_mode_available():
+def python_mode_available() -> bool:
     """Whether ``attitude_sim.testing`` is installed: the in-process FSW mode."""
     return importlib.util.find_spec('attitude_sim.testing') is not None
 
 
-def load(path, cases=None):
+def load(path: str | os.PathLike[str], cases: int | None = None) -> CampaignSpec:
     """Read and validate a campaign file; return the resolved spec (a plain dict)."""
     path = pathlib.Path(path)
     try:
@@ -279,7 +318,8 @@ def load(path, cases=None):
     return resolve(doc, path.parent, cases=cases, source=str(path))
 
 
-def resolve(doc, base_dir='.', cases=None, source='<dict>'):
+def resolve(doc: object, base_dir: str | os.PathLike[str] = '.', cases: int | None = None,
+            source: str = '<dict>') -> CampaignSpec:
     """Validate a campaign document (already parsed); see :func:`load`."""
     if not isinstance(doc, dict):
         raise CampaignError('file', 'must be a YAML mapping')
@@ -334,7 +374,7 @@ def resolve(doc, base_dir='.', cases=None, source='<dict>'):
     if not (isinstance(domains, list) and len(domains) == 2
             and all(isinstance(x, int) for x in domains) and 0 <= domains[0] <= domains[1] <= 232):
         raise CampaignError('domains', 'must be [first, last] ROS domain ids within 0..232')
-    spec = {
+    spec: CampaignSpec = {
         'name': str(doc.get('name', pathlib.Path(source).stem)),
         'description': str(doc.get('description', '')).strip(),
         'source': source,
@@ -353,7 +393,7 @@ def resolve(doc, base_dir='.', cases=None, source='<dict>'):
     return spec
 
 
-def fingerprint(spec):
+def fingerprint(spec: CampaignSpec) -> str:
     """Hash of what decides a case's result (not ``cases``, ``domains``, ``timeout``, paths)."""
     keep = {k: v for k, v in spec.items() if k not in ('cases', 'domains', 'source', 'timeout')}
     return hashlib.sha256(json.dumps(keep, sort_keys=True).encode()).hexdigest()[:16]
