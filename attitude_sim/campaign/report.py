@@ -11,15 +11,20 @@ the units do not). The pass rate carries its exact (Clopper-Pearson) 95 % interv
 ``DIR/report/`` through matplotlib's Agg backend.
 """
 
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
 import math
+import os
 import pathlib
 
 from attitude_sim.campaign import results
 from attitude_sim.campaign import spec as spec_mod
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 
-def clopper_pearson(k, n, level=0.95):
+def clopper_pearson(k: int, n: int, level: float = 0.95) -> tuple[float, float]:
     """Exact binomial confidence interval of k successes in n trials."""
     from scipy.stats import beta
     if n == 0:
@@ -30,7 +35,7 @@ def clopper_pearson(k, n, level=0.95):
     return lo, hi
 
 
-def spearman(x, y):
+def spearman(x: ArrayLike, y: ArrayLike) -> float:
     """Spearman rank correlation of the finite pairs (NaN if fewer than 3 or constant)."""
     from scipy.stats import spearmanr
     x, y = np.asarray(x, float), np.asarray(y, float)
@@ -40,7 +45,7 @@ def spearman(x, y):
     return float(spearmanr(x[ok], y[ok]).statistic)
 
 
-def influences(cols, drawn, metric):
+def influences(cols: results.Table, drawn: Iterable[str], metric: str) -> list[tuple[str, float]]:
     """[(|rho| sorted descending) (parameter, rho)] of one metric over the cases that ran."""
     ran = np.array([s == 'ok' for s in cols['status']])
     y = np.array(cols[metric], float)[ran]
@@ -49,7 +54,7 @@ def influences(cols, drawn, metric):
     return sorted(out, key=lambda pr: -abs(pr[1]))
 
 
-def _fmt(v):
+def _fmt(v: float) -> str:
     if v != v:
         return 'nan'
     if math.isinf(v):
@@ -57,7 +62,7 @@ def _fmt(v):
     return f'{v:.4g}'
 
 
-def _criterion(crit):
+def _criterion(crit: Mapping[str, float]) -> str:
     parts = []
     if 'min' in crit:
         parts.append(f'>= {crit["min"]:g}')
@@ -66,13 +71,15 @@ def _criterion(crit):
     return ' and '.join(parts) or '(none)'
 
 
-def _limits_in_view(values, crit):
+def _limits_in_view(values: NDArray[np.float64], crit: Mapping[str, float]
+                    ) -> tuple[list[tuple[str, float]], str]:
     """Criteria within a data span of the data (drawn), and a note for those beyond."""
     if not values.size:
         return [], ''
     lo, hi = float(values.min()), float(values.max())
     span = max(hi - lo, 1e-12 * max(abs(lo), abs(hi), 1.0))
-    shown, beyond = [], []
+    shown: list[tuple[str, float]] = []
+    beyond: list[tuple[str, float]] = []
     for k in ('min', 'max'):
         if k in crit:
             near = lo - span <= crit[k] <= hi + span
@@ -81,7 +88,8 @@ def _limits_in_view(values, crit):
     return shown, note
 
 
-def write(spec, cols, out):
+def write(spec: spec_mod.CampaignSpec, cols: results.Table, out: str | os.PathLike[str]
+          ) -> pathlib.Path:
     """Write report.md and its PNGs into ``out``; return the report's path."""
     import matplotlib
     matplotlib.use('Agg')

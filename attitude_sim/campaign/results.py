@@ -8,10 +8,24 @@ and ``<metric>_ok``, :data:`LAST_COLUMNS`. Read by :mod:`.run` (which writes the
 :mod:`.report`.
 """
 
+from __future__ import annotations
+
+from collections.abc import Mapping
+import os
 import pathlib
+from typing import Any, TYPE_CHECKING
 
 from attitude_sim.campaign import draws
 from attitude_sim.campaign.metrics import judge
+
+if TYPE_CHECKING:
+    from attitude_sim.campaign.spec import CampaignSpec
+    import pyarrow
+
+Row = dict[str, Any]
+"""One case's results: {column: value} (``result.json``)."""
+Table = dict[str, list[Any]]
+"""The results table: {column: one value per case}."""
 
 FIRST_COLUMNS = ('case', 'status', 'passed', 'error', 'checker_passed', 'checker_failures')
 LAST_COLUMNS = ('samples', 'sim_time', 'wall_time', 'domain_id', 'worker')
@@ -19,7 +33,7 @@ NONDETERMINISTIC = ('wall_time', 'domain_id', 'worker')
 """Columns that depend on scheduling and the machine, not on the case."""
 
 
-def _float(v):
+def _float(v: str | float | None) -> float:
     if isinstance(v, str):
         try:
             return float(v)
@@ -28,7 +42,7 @@ def _float(v):
     return float('nan') if v is None else float(v)
 
 
-def build_table(spec, rows):
+def build_table(spec: CampaignSpec, rows: Mapping[int, Row]) -> Table:
     """Return the results as {column: list} in a fixed column order, pass columns judged."""
     rows = [rows[i] for i in sorted(rows)]
     metric_names = list(spec['metrics'])
@@ -36,7 +50,7 @@ def build_table(spec, rows):
     drawn = list(draws.draw_case(spec, 0)[2])
     for r in rows:
         drawn += [k for k in r if k not in known and k not in drawn]
-    cols = {k: [] for k in FIRST_COLUMNS}
+    cols: Table = {k: [] for k in FIRST_COLUMNS}
     cols.update({k: [] for k in drawn})
     cols.update({k: [] for k in metric_names})
     cols.update({f'{k}_ok': [] for k in metric_names})
@@ -65,7 +79,7 @@ def build_table(spec, rows):
     return cols
 
 
-def write_table(cols, out):
+def write_table(cols: Table, out: str | os.PathLike[str]) -> pyarrow.Table:
     """Write ``results.parquet`` and ``results.csv``."""
     import pyarrow as pa
     import pyarrow.csv as pacsv
