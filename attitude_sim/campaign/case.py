@@ -26,6 +26,9 @@ Afterwards the offline checker (:mod:`attitude_sim.check.checker`) judges the ba
 (``check.txt``) and :mod:`.metrics` measures it; ``result.json`` is written by the campaign.
 """
 
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
 import importlib
 import os
 import pathlib
@@ -37,11 +40,15 @@ import sys
 import tempfile
 import time
 import traceback
+from typing import Any, TYPE_CHECKING
 
 from attitude_sim.campaign import draws
 from attitude_sim.campaign import metrics as metrics_mod
 from attitude_sim.campaign.spec import PACKAGE_EXECUTABLES, params_yaml
 from attitude_sim.domains import DomainLease
+
+if TYPE_CHECKING:
+    from attitude_sim.campaign.spec import CampaignSpec, FswSpec
 
 TOKEN_FILE = '.campaign_token'
 """Written by the campaign in DIR: a worker that reads the same token shares DIR's disk."""
@@ -53,7 +60,7 @@ class CaseFailed(Exception):
     """The case did not produce a checked recording; ``str()`` is the reason."""
 
 
-def _worker_name():
+def _worker_name() -> str:
     try:
         from distributed import get_worker
         return str(get_worker().name)
@@ -73,7 +80,7 @@ os.execvp(sys.argv[2], sys.argv[2:])
 """
 
 
-def _launch(cmd, **kwargs):
+def _launch(cmd: Sequence[object], **kwargs: Any) -> subprocess.Popen[bytes]:
     """
     Start ``cmd`` in a new session; it gets SIGTERM if this worker dies (Linux).
 
@@ -85,7 +92,7 @@ def _launch(cmd, **kwargs):
                             + [str(c) for c in cmd], start_new_session=True, **kwargs)
 
 
-def _tail(path):
+def _tail(path: str | os.PathLike[str]) -> str:
     try:
         text = pathlib.Path(path).read_text(errors='replace').strip()
     except OSError:
@@ -95,7 +102,7 @@ def _tail(path):
     return out[-LOG_TAIL:]
 
 
-def _stop(proc, grace=5.0):
+def _stop(proc: subprocess.Popen[bytes] | None, grace: float = 5.0) -> int | None:
     """SIGINT the process group, then SIGKILL after ``grace`` s; return the exit code."""
     if proc is None:
         return None
@@ -115,7 +122,7 @@ def _stop(proc, grace=5.0):
     return proc.returncode
 
 
-def fsw_command(fsw, fsw_params_file):
+def fsw_command(fsw: FswSpec, fsw_params_file: str | os.PathLike[str] | None) -> list[str]:
     """Command line of the FSW under test (executable mode)."""
     exe = fsw['executable']
     if exe in PACKAGE_EXECUTABLES:
@@ -133,13 +140,15 @@ def fsw_command(fsw, fsw_params_file):
     return cmd
 
 
-def node_command(params_file):
+def node_command(params_file: str | os.PathLike[str]) -> list[str]:
     """Command line of the simulator with the case's self-contained params file."""
     return [sys.executable, '-m', 'attitude_sim.node.sim_node', '--ros-args', '--params-file',
             str(params_file)]
 
 
-def _run_executable(spec, case_dir, node_params, fsw_params, domains, timeout, used):
+def _run_executable(spec: CampaignSpec, case_dir: pathlib.Path, node_params: Mapping[str, object],
+                    fsw_params: Mapping[str, object], domains: Sequence[int], timeout: float,
+                    used: dict[str, int]) -> None:
     """Run node + FSW processes until the node stops; ``used['domain_id']`` = the id."""
     node_file = case_dir / 'params.yaml'
     node_file.write_text(params_yaml(node_params))
@@ -178,7 +187,7 @@ def _run_executable(spec, case_dir, node_params, fsw_params, domains, timeout, u
             raise CaseFailed(f'node exited with code {rc}: {_tail(case_dir / "node.log")}')
 
 
-def _entry_point(text):
+def _entry_point(text: str) -> Callable[..., object]:
     module, _, name = text.partition(':')
     try:
         return getattr(importlib.import_module(module), name)
@@ -187,7 +196,9 @@ def _entry_point(text):
                          f'{type(e).__name__}: {e}') from None
 
 
-def _run_python(spec, case_dir, node_params, fsw_params, domains, timeout, used):
+def _run_python(spec: CampaignSpec, case_dir: pathlib.Path, node_params: Mapping[str, object],
+                fsw_params: Mapping[str, Any], domains: Sequence[int], timeout: float,
+                used: dict[str, int]) -> None:
     """
     Run the FSW entry point in this process through ``attitude_sim.testing.Simulation``.
 
@@ -230,7 +241,7 @@ def _run_python(spec, case_dir, node_params, fsw_params, domains, timeout, used)
                 os.environ[k] = v
 
 
-def check_and_measure(spec, bag):
+def check_and_measure(spec: CampaignSpec, bag: str | os.PathLike[str]) -> dict[str, Any]:
     """Run the offline checker on a bag and extract the metrics; return a partial row."""
     from attitude_sim.check import checker, reader
     try:
@@ -259,12 +270,13 @@ def check_and_measure(spec, bag):
             **values}
 
 
-def _collect(case_dir):
+def _collect(case_dir: pathlib.Path) -> dict[str, bytes]:
     return {str(p.relative_to(case_dir)): p.read_bytes()
             for p in sorted(case_dir.rglob('*')) if p.is_file()}
 
 
-def run_case(spec, case, out_dir, token=None):
+def run_case(spec: CampaignSpec, case: int, out_dir: str | os.PathLike[str],
+             token: str | None = None) -> dict[str, Any]:
     """
     Run case ``case`` of a resolved campaign spec with its artefacts in ``out_dir/cases/<i>``.
 
@@ -307,13 +319,13 @@ def run_case(spec, case, out_dir, token=None):
     row['wall_time'] = time.perf_counter() - t0
     row['domain_id'] = used['domain_id']
     row['worker'] = _worker_name()
-    if not shared:
+    if tmp is not None:   # not shared
         row['_files'] = _collect(case_dir)
         shutil.rmtree(tmp, ignore_errors=True)
     return row
 
 
-def _read(path):
+def _read(path: pathlib.Path) -> str | None:
     try:
         return path.read_text()
     except OSError:

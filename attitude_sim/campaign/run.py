@@ -17,7 +17,10 @@ Exit 0 if every case ran and passed (checker and metric criteria), 1 if some did
 invalid campaign or command line.
 """
 
+from __future__ import annotations
+
 import argparse
+from collections.abc import Iterable, Sequence
 import json
 import logging
 import os
@@ -25,17 +28,21 @@ import pathlib
 import secrets
 import sys
 import time
+from typing import TextIO, TYPE_CHECKING
 
 from attitude_sim.campaign import case as case_mod
 from attitude_sim.campaign import draws
 from attitude_sim.campaign import results
 from attitude_sim.campaign import spec as spec_mod
 
+if TYPE_CHECKING:
+    from distributed import Client, LocalCluster
+
 
 class Progress:
     """A one-line text progress bar (rewritten in place on a terminal, a line per case else)."""
 
-    def __init__(self, total, done, stream=None):
+    def __init__(self, total: int, done: int, stream: TextIO | None = None) -> None:
         self.total, self.done = total, done
         self.stream = stream or sys.stdout
         self.tty = hasattr(self.stream, 'isatty') and self.stream.isatty()
@@ -43,7 +50,7 @@ class Progress:
         self.new = 0
         self.counts = {'ok': 0, 'failed': 0}
 
-    def update(self, row):
+    def update(self, row: results.Row) -> None:
         """Account one finished case and redraw."""
         self.done += 1
         self.new += 1
@@ -63,20 +70,21 @@ class Progress:
             self.stream.write(line + '\n')
         self.stream.flush()
 
-    def close(self):
+    def close(self) -> None:
         """End the line."""
         if self.tty:
             self.stream.write('\n')
             self.stream.flush()
 
 
-def _case_dir(out, i):
+def _case_dir(out: str | os.PathLike[str], i: int) -> pathlib.Path:
     return pathlib.Path(out) / 'cases' / str(i)
 
 
-def finished_rows(out, n, retry_failed=False):
+def finished_rows(out: str | os.PathLike[str], n: int,
+                  retry_failed: bool = False) -> dict[int, results.Row]:
     """Rows of the cases 0..n-1 that have a ``result.json`` (failed ones dropped if retried)."""
-    rows = {}
+    rows: dict[int, results.Row] = {}
     for i in range(n):
         p = _case_dir(out, i) / 'result.json'
         if p.exists():
@@ -90,7 +98,7 @@ def finished_rows(out, n, retry_failed=False):
     return rows
 
 
-def _prepare(spec, out):
+def _prepare(spec: spec_mod.CampaignSpec, out: pathlib.Path) -> str:
     """Create DIR, refuse a different campaign in it, write campaign.json and the token."""
     out.mkdir(parents=True, exist_ok=True)
     fp = spec_mod.fingerprint(spec)
@@ -107,7 +115,7 @@ def _prepare(spec, out):
     return token
 
 
-def _write_row(out, row):
+def _write_row(out: pathlib.Path, row: results.Row) -> None:
     d = _case_dir(out, row['case'])
     if row.pop('_duplicate', False):
         return
@@ -126,7 +134,8 @@ def _write_row(out, row):
     os.replace(tmp, d / 'result.json')
 
 
-def _client(scheduler, workers):
+def _client(scheduler: str | None, workers: int | None
+            ) -> tuple[Client, LocalCluster | None]:
     from distributed import Client, LocalCluster
     if scheduler:
         return Client(scheduler, timeout='30s'), None
@@ -136,7 +145,9 @@ def _client(scheduler, workers):
     return Client(cluster), cluster
 
 
-def run_cases(spec, out, todo, scheduler=None, workers=None, progress=None):
+def run_cases(spec: spec_mod.CampaignSpec, out: str | os.PathLike[str], todo: Iterable[int],
+              scheduler: str | None = None, workers: int | None = None,
+              progress: Progress | None = None) -> None:
     """Run the cases ``todo`` on Dask; write each ``result.json`` as it arrives."""
     from distributed import as_completed
     out = pathlib.Path(out).resolve()
@@ -169,8 +180,9 @@ def run_cases(spec, out, todo, scheduler=None, workers=None, progress=None):
             cluster.close()
 
 
-def run(spec, out, scheduler=None, workers=None, retry_failed=False, stream=None,
-        report=True):
+def run(spec: spec_mod.CampaignSpec, out: str | os.PathLike[str], scheduler: str | None = None,
+        workers: int | None = None, retry_failed: bool = False, stream: TextIO | None = None,
+        report: bool = True) -> results.Table:
     """Run (or resume) a campaign into ``out``; return the results as {column: list}."""
     out = pathlib.Path(out).resolve()
     _prepare(spec, out)
@@ -197,7 +209,7 @@ def run(spec, out, scheduler=None, workers=None, retry_failed=False, stream=None
     return cols
 
 
-def _domains(text):
+def _domains(text: str) -> list[int]:
     try:
         a, b = (int(x) for x in text.split('-'))
     except ValueError:
@@ -207,7 +219,7 @@ def _domains(text):
     return [a, b]
 
 
-def main(argv=None):
+def main(argv: Sequence[str] | None = None) -> int:
     """Console script ``attitude_sim_campaign``."""
     ap = argparse.ArgumentParser(prog='attitude_sim_campaign',
                                  description='Monte Carlo campaign of closed-loop cases on Dask '
