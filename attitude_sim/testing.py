@@ -24,7 +24,9 @@ The pytest plugin (:mod:`attitude_sim.pytest_plugin`, entry point ``pytest11``) 
 fixture ``attitude_sim``, a factory of simulations closed at the end of the test.
 """
 
-import collections
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Mapping, Sequence
 import math
 import os
 import pathlib
@@ -34,12 +36,33 @@ import subprocess
 import sys
 import tempfile
 import time
+from types import TracebackType
+from typing import Any, Literal, NamedTuple, Self, TYPE_CHECKING, TypeVar
 
 from attitude_sim import domains
 from attitude_sim.contract import stamp_of
 from attitude_sim.domains import DomainLease, DOMAINS_ENV, LOCK_DIR_ENV  # noqa: F401
 from attitude_sim.node import fastdds
 import numpy as np
+from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    import threading
+
+    from attitude_sim.check.checker import Context as CheckContext
+    from attitude_sim.check.verdict import Check
+    from attitude_sim.config import SimConfig
+    from attitude_sim.engine import Sample, Simulator
+    from attitude_sim.node.sim_node import AttitudeSimNode
+    from rclpy.context import Context
+    from rclpy.executors import Executor, SingleThreadedExecutor
+    from rclpy.node import Node
+    from rclpy.publisher import Publisher
+
+N = TypeVar('N', bound='Node')
+"""The type of an FSW node a factory makes."""
+Command = tuple[float, tuple[float, ...]]
+"""A command received: (simulated time s, values)."""
 
 # before this process's first rclpy.init: fast DDS acknowledgements for the lockstep of a timer
 # FSW (attitude_sim.node.fastdds; a profile file the user set is kept)
@@ -54,12 +77,19 @@ class SimulationTimeout(SimulationError):
     """``run_until`` did not reach its goal within the wall-clock timeout."""
 
 
-SaturationEvent = collections.namedtuple('SaturationEvent', 'wheel t limit')
-SaturationEvent.__doc__ = ('A wheel limit starting to act: wheel name, simulated time (s), '
-                           "``'max_torque'`` or ``'max_momentum'``.")
+class SaturationEvent(NamedTuple):
+    """
+    A wheel limit starting to act: wheel name, simulated time (s), limit.
+
+    ``limit``: ``'max_torque'`` or ``'max_momentum'``.
+    """
+
+    wheel: str
+    t: float
+    limit: str
 
 
-def reserve_domain():
+def reserve_domain() -> DomainLease:
     """
     Reserve a free ROS domain id of :func:`attitude_sim.domains.domain_range` (a lock file).
 
@@ -81,7 +111,7 @@ def reserve_domain():
     return lease
 
 
-def scenario_path(scenario):
+def scenario_path(scenario: str | os.PathLike[str]) -> pathlib.Path:
     """
     Return the params file of a scenario: a path, or a name in ``config/scenarios/``.
 
@@ -102,13 +132,13 @@ def scenario_path(scenario):
     raise FileNotFoundError(f'no scenario {scenario!r}; known: {", ".join(known)}')
 
 
-def load_params(path):
+def load_params(path: str | os.PathLike[str]) -> dict[str, object]:
     """Return a ROS params file's parameters, dotted names (:func:`config.read_params_file`)."""
     from attitude_sim import config as cfg
     return cfg.read_params_file(path)
 
 
-_FIELDS = {
+_FIELDS: dict[str, tuple[tuple[str, str], ...]] = {
     # topic -> (field, Sample attribute) beside 't'
     'attitude': (('q', 'q_AB'),),
     'attitude_inertial': (('q', 'q_NB'),),
@@ -133,30 +163,31 @@ class CheckResult:
     not meet, e.g. too short for a sensor statistic) are listed in :attr:`not_judged`.
     """
 
-    def __init__(self, path, checks, notes):
+    def __init__(self, path: str | os.PathLike[str], checks: Iterable[Check],
+                 notes: Iterable[str]) -> None:
         self.path = str(path)
         self.checks = list(checks)
         self.notes = list(notes)
         self.passed = not any(c.failed for c in self.checks)
 
     @property
-    def failed(self):
+    def failed(self) -> list[Check]:
         """Return the rows that failed."""
         return [c for c in self.checks if c.failed]
 
     @property
-    def not_judged(self):
+    def not_judged(self) -> list[Check]:
         """Return the rows not judged (``reason`` says why)."""
         return [c for c in self.checks if not c.judged]
 
-    def row(self, name_part):
+    def row(self, name_part: str) -> Check:
         """Return the first row whose name contains ``name_part`` (KeyError if none)."""
         for c in self.checks:
             if name_part in c.name:
                 return c
         raise KeyError(name_part)
 
-    def __str__(self):
+    def __str__(self) -> str:
         from attitude_sim.check.checker import format_table
         return '\n'.join(self.notes + [format_table(self.checks)])
 
@@ -176,7 +207,22 @@ class Simulation:
     :class:`attitude_sim.config.ConfigError` naming the parameter and the rule.
     """
 
-    def __init__(self, scenario, overrides=None, record=None, namespace=None):
+    node: AttitudeSimNode
+    """The simulator node (``node.sim``: its engine)."""
+    config: SimConfig
+    """The node's validated configuration."""
+    executor: SingleThreadedExecutor
+    """The executor of the simulator and the FSW nodes added by :meth:`add_node`."""
+    context: Context
+    """The simulation's rclpy Context (its own ROS domain, :attr:`domain_id`)."""
+    check_context: CheckContext
+    """The checker's view of the recording, after :meth:`check`."""
+    _test_node: Node
+
+    def __init__(self, scenario: str | os.PathLike[str],
+                 overrides: Mapping[str, object] | None = None,
+                 record: str | os.PathLike[str] | None = None,
+                 namespace: str | None = None) -> None:
         import rclpy
         from rclpy.executors import SingleThreadedExecutor
         from rclpy.parameter import Parameter
@@ -187,7 +233,7 @@ class Simulation:
         params.setdefault('scenario', pathlib.Path(self.scenario_file).stem)
         params.update({'lockstep': True, 'rate_factor': 0.0, 'publish_clock': True})
         params.update(overrides or {})
-        self._tmp = None
+        self._tmp: str | None = None
         if record is None:
             self._tmp = tempfile.mkdtemp(prefix='attitude_sim_')
             record = os.path.join(self._tmp, 'session')
@@ -197,19 +243,17 @@ class Simulation:
         self.namespace = namespace
         self._closed = False
         self._finished = False
-        self._fsw = []
-        self._procs = []
-        self._threads = []
-        self._pred = None
-        self._samples = []
-        self._commands = {'wheel_torque_cmd': [], 'body_torque_cmd': []}
-        self._events = []
-        self._sat_state = {}
-        self._cmd_pub = None
-        self._body_pub = None
-        self._test_node = None
-        self.node = None
-        self.executor = None
+        self._fsw: list[Node] = []
+        self._procs: list[subprocess.Popen[Any]] = []
+        self._threads: list[tuple[threading.Event, threading.Thread, Executor, Node]] = []
+        self._pred: Callable[[Simulation], bool] | None = None
+        self._samples: list[Sample] = []
+        self._commands: dict[str, list[Command]] = {'wheel_torque_cmd': [],
+                                                    'body_torque_cmd': []}
+        self._events: list[SaturationEvent] = []
+        self._sat_state: dict[tuple[str, str], bool] = {}
+        self._cmd_pub: Publisher | None = None
+        self._body_pub: Publisher | None = None
         self._lease = reserve_domain()
         self.domain_id = self._lease.domain_id
         os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
@@ -239,16 +283,17 @@ class Simulation:
 
     # --- context manager -----------------------------------------------------------------
 
-    def __enter__(self):
+    def __enter__(self) -> Self:
         return self
 
-    def __exit__(self, exc_type, exc, tb):
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> Literal[False]:
         self.close()
         return False
 
     # --- FSW -----------------------------------------------------------------------------
 
-    def add_node(self, node_factory):
+    def add_node(self, node_factory: Callable[[Context], N]) -> N:
         """
         Run an FSW node in this simulation's executor: ``node_factory(context)`` -> Node.
 
@@ -261,7 +306,7 @@ class Simulation:
         self._fsw.append(fsw)
         return fsw
 
-    def child_env(self):
+    def child_env(self) -> dict[str, str]:
         """Return the environment that places a process in this simulation's ROS graph."""
         env = dict(os.environ)
         env['ROS_DOMAIN_ID'] = str(self.domain_id)
@@ -270,7 +315,7 @@ class Simulation:
         fastdds.use_lockstep_profile(env)
         return env
 
-    def spawn(self, argv, **popen_kwargs):
+    def spawn(self, argv: Iterable[object], **popen_kwargs: Any) -> subprocess.Popen[Any]:
         """
         Run an FSW executable in another process that reaches this simulation.
 
@@ -279,61 +324,62 @@ class Simulation:
         is stopped (SIGINT, then SIGKILL after 5 s) at close. Returns the ``Popen``.
         """
         self._require_open()
-        argv = [str(a) for a in argv]
+        args = [str(a) for a in argv]
         if self.namespace:
-            argv += ['--ros-args', '-r', f'__ns:={self.namespace}']
-        proc = subprocess.Popen(argv, env=self.child_env(), **popen_kwargs)
+            args += ['--ros-args', '-r', f'__ns:={self.namespace}']
+        proc = subprocess.Popen(args, env=self.child_env(), **popen_kwargs)
         self._procs.append(proc)
         return proc
 
     # --- running -------------------------------------------------------------------------
 
     @property
-    def t(self):
+    def t(self) -> float:
         """Return the simulated time, s."""
         return self.node.sim.t
 
     @property
-    def finished(self):
+    def finished(self) -> bool:
         """Tell whether the simulation has ended (``stop_after`` reached or :meth:`check`)."""
-        return self._finished or (self.node is not None and self.node.finished)
+        return self._finished or self.node.finished
 
-    def _require_open(self):
+    def _require_open(self) -> None:
         if self._closed:
             raise SimulationError('the simulation is closed')
 
-    def _require_running(self):
+    def _require_running(self) -> None:
         self._require_open()
         if self.finished:
             raise SimulationError(f'the simulation has ended at t = {self.t:g} s '
                                   '(stop_after reached or check() called)')
 
-    def _spin(self, timeout):
+    def _spin(self, timeout: float) -> None:
         """Process one event; in lockstep (or paused) advance by the steps it brought."""
         self.executor.spin_once(timeout_sec=timeout)
         if self.config.lockstep or self.node.paused:
             self.node.update()
 
-    def _drain(self, rounds=50):
+    def _drain(self, rounds: int = 50) -> None:
         """Process what is ready (deliveries to the FSW and to the simulator), no waiting."""
         for _ in range(rounds):
             self._spin(0.0)
 
-    def step(self, n=1):
+    def step(self, n: int = 1) -> float:
         """Advance ``n`` publish periods with the held commands; return the simulated time."""
         self._require_running()
         self.node.horizon = math.inf   # an explicit request to advance
         self._step(n)
         return self.t
 
-    def _step(self, n=1):
+    def _step(self, n: int = 1) -> None:
         for _ in range(int(n)):
             if self.node.finished:
                 break
             self.node._advance()
             self._drain(5)
 
-    def add_fsw_executor(self, executor_factory, node_factory):
+    def add_fsw_executor(self, executor_factory: Callable[[Context], Executor],
+                         node_factory: Callable[[Context], N]) -> N:
         """
         Run an FSW node on an executor of its own, in a thread: for FSWs built around one.
 
@@ -348,7 +394,7 @@ class Simulation:
         executor.add_node(fsw)
         stop = threading.Event()
 
-        def spin():
+        def spin() -> None:
             while not stop.is_set():
                 try:
                     executor.spin_once(timeout_sec=0.05)
@@ -362,7 +408,7 @@ class Simulation:
         self._threads.append((stop, thread, executor, fsw))
         return fsw
 
-    def _command_publisher(self, attr, msg_type, topic):
+    def _command_publisher(self, attr: str, msg_type: type[Any], topic: str) -> Publisher:
         from attitude_sim.node.sim_node import COMMAND_QOS
         pub = getattr(self, attr)
         if pub is None:
@@ -376,7 +422,7 @@ class Simulation:
                 self._spin(0.01)
         return pub
 
-    def command_wheels(self, u, timeout=10.0):
+    def command_wheels(self, u: Iterable[float], timeout: float = 10.0) -> float:
         """
         Send one ``wheel_torque_cmd`` (N m per wheel) as an FSW would, and wait until handled.
 
@@ -395,7 +441,7 @@ class Simulation:
         self._drain(5)
         return self.t
 
-    def command_body_torque(self, torque, timeout=10.0):
+    def command_body_torque(self, torque: Iterable[float], timeout: float = 10.0) -> float:
         """Send one ``body_torque_cmd`` (N m, body axes) and wait until it is handled."""
         from geometry_msgs.msg import Vector3Stamped
         self._require_running()
@@ -410,7 +456,7 @@ class Simulation:
                    'the simulator to receive the body_torque_cmd')
         return self.t
 
-    def _wait(self, cond, timeout, what):
+    def _wait(self, cond: Callable[[], bool], timeout: float, what: str) -> None:
         deadline = time.monotonic() + timeout
         while not cond():
             if time.monotonic() > deadline:
@@ -418,7 +464,8 @@ class Simulation:
                                         f'{what} (simulated time {self.t:g} s)')
             self._spin(0.01)
 
-    def run_until(self, until, timeout=60.0):
+    def run_until(self, until: float | Callable[[Simulation], bool],
+                  timeout: float = 60.0) -> float:
         """
         Advance simulated time until ``until`` (s) is reached or ``until(sim)`` is true.
 
@@ -444,7 +491,7 @@ class Simulation:
             if target < self.t - 1e-9 * max(1.0, abs(target)):
                 raise SimulationError(f'simulated time {target:g} s has passed (t = {self.t:g} s)')
 
-            def pred(sim):
+            def pred(sim: Simulation) -> bool:
                 return node._at_horizon()
             what = f'simulated time {target:g} s'
             node.horizon = target
@@ -481,13 +528,14 @@ class Simulation:
             node.horizon = math.inf if callable(until) else node.horizon
         return self.t
 
-    def _timeout_message(self, what, timeout):
+    def _timeout_message(self, what: str, timeout: float) -> str:
         node = self.node
         cmds = self._commands['wheel_torque_cmd']
         last = (f'the last wheel_torque_cmd arrived at simulated time {cmds[-1][0]:g} s'
                 if cmds else 'no wheel_torque_cmd has arrived')
         fsw = [n.get_name() for n in self._fsw]
-        fsw += [' '.join(map(str, p.args)) for p in self._procs]
+        fsw += [' '.join(map(str, p.args)) if isinstance(p.args, list) else str(p.args)
+                for p in self._procs]
         who = f'FSW: {", ".join(fsw)}' if fsw else 'no FSW attached'
         if not self.config.lockstep:
             waits = 'the simulator runs free (lockstep false)'
@@ -505,12 +553,12 @@ class Simulation:
 
     # --- observations --------------------------------------------------------------------
 
-    def _on_sample(self, node):
+    def _on_sample(self, node: AttitudeSimNode) -> None:
         self._observe(node.sim.sample(), node.sim)
         if self._pred is not None and self._pred(self):
             node.horizon = node.sim.t   # the first sample where the predicate holds: stop here
 
-    def _observe(self, sample, sim):
+    def _observe(self, sample: Sample, sim: Simulator) -> None:
         if self._samples and self._samples[-1].t == sample.t:
             self._samples[-1] = sample   # a republished sample (heartbeat, reset)
         else:
@@ -527,10 +575,10 @@ class Simulation:
                     self._events.append(SaturationEvent(w.name, sample.t, limit))
                 self._sat_state[key] = on
 
-    def _observe_command(self, name, data, t):
+    def _observe_command(self, name: str, data: Iterable[float], t: float) -> None:
         self._commands[name].append((t, tuple(float(x) for x in data)))
 
-    def history(self, topic):
+    def history(self, topic: str) -> NDArray[np.void]:
         """
         Return what the simulation published on a state topic, as a numpy structured array.
 
@@ -545,9 +593,10 @@ class Simulation:
         """
         return self._table(topic, self._samples, self._commands)
 
-    def _table(self, topic, samples, commands):
+    def _table(self, topic: str, samples: Sequence[Sample],
+               commands: Mapping[str, Sequence[Command]]) -> NDArray[np.void]:
         name = topic
-        ns = self.node.get_namespace().rstrip('/') if self.node is not None else ''
+        ns = self.node.get_namespace().rstrip('/')
         if name.startswith(ns + '/'):
             name = name[len(ns) + 1:]   # a fully qualified name in this namespace
         if name in commands:
@@ -562,7 +611,7 @@ class Simulation:
             raise KeyError(f'no history of {topic!r}; available: '
                            f'{", ".join(sorted(list(_FIELDS) + list(self._commands)))}')
         fields = _FIELDS[name]
-        dtype = [('t', 'f8')]
+        dtype: list[tuple[str, str] | tuple[str, str, tuple[int]]] = [('t', 'f8')]
         for field, attr in fields:
             width = len(getattr(samples[0], attr)) if samples else 0
             dtype.append((field, '?' if attr == 'saturated' else 'f8', (width,)))
@@ -573,27 +622,27 @@ class Simulation:
                 out[field].shape)
         return out
 
-    def latest(self, topic):
+    def latest(self, topic: str) -> np.void | None:
         """Return the last row of :meth:`history` (a numpy record), or None before any."""
         last = {k: v[-1:] for k, v in self._commands.items()}
         h = self._table(topic, self._samples[-1:], last)
         return h[-1] if len(h) else None
 
-    def saturation_events(self):
+    def saturation_events(self) -> list[SaturationEvent]:
         """Return the wheel limits that started to act: [SaturationEvent(wheel, t, limit)]."""
         return list(self._events)
 
     # --- verdict and shutdown ------------------------------------------------------------
 
-    def finish(self):
+    def finish(self) -> None:
         """End the session: stop advancing, finish the recording (idempotent)."""
-        if self.node is not None and not self._finished:
+        if not self._finished:
             self._finished = True
             failed = self.node.finish()
             if failed is not None:
                 raise SimulationError(f'recording failed: {failed}')
 
-    def check(self, reference=None):
+    def check(self, reference: bool | None = None) -> CheckResult:
         """
         End the session and return the offline checker's verdict on its recording.
 
@@ -607,12 +656,15 @@ class Simulation:
         self.check_context = ctx
         return CheckResult(self.record_path, checks, getattr(ctx, 'notes', []))
 
-    def close(self):
+    def close(self) -> None:
         """Stop spawned processes, finish the recording, shut the context down (idempotent)."""
         if self._closed:
             return
         self._closed = True
-        errors = []
+        # the constructor may have failed before the node, the executor or the test node
+        node = getattr(self, 'node', None)
+        executor = getattr(self, 'executor', None)
+        errors: list[Exception] = []
         for p in self._procs:
             stop_process(p)
         for stop, thread, executor, fsw in self._threads:
@@ -624,22 +676,22 @@ class Simulation:
             except Exception:  # noqa: B902 - a user's executor failing to stop must not leak
                 pass
         try:
-            if self.node is not None and not self._finished:
+            if node is not None and not self._finished:
                 self._finished = True
-                self.node.finish()
+                node.finish()
         except Exception as e:  # noqa: B902 - report after the cleanup below
             errors.append(e)
-        for n in list(self._fsw) + [self._test_node, self.node]:
+        for n in list(self._fsw) + [getattr(self, '_test_node', None), node]:
             if n is None:
                 continue
             try:
-                if self.executor is not None:
-                    self.executor.remove_node(n)
+                if executor is not None:
+                    executor.remove_node(n)
                 n.destroy_node()
             except Exception:  # noqa: B902 - a user's node failing to die must not leak more
                 pass
-        if self.executor is not None:
-            self.executor.shutdown(timeout_sec=1.0)
+        if executor is not None:
+            executor.shutdown(timeout_sec=1.0)
         import rclpy
         if hasattr(self, 'context'):
             rclpy.try_shutdown(context=self.context)
@@ -650,14 +702,14 @@ class Simulation:
         if errors:
             raise errors[0]
 
-    def __del__(self):
+    def __del__(self) -> None:
         try:
             self.close()
         except Exception:  # noqa: B902 - nothing to report to at interpreter exit
             pass
 
 
-def stop_process(proc, grace=5.0):
+def stop_process(proc: subprocess.Popen[Any], grace: float = 5.0) -> int:
     """SIGINT a child process, SIGKILL it after ``grace`` s; return its exit code."""
     if proc.poll() is None:
         proc.send_signal(signal.SIGINT)
@@ -669,7 +721,7 @@ def stop_process(proc, grace=5.0):
     return proc.returncode
 
 
-def _param_value(name, v):
+def _param_value(name: str, v: object) -> object:
     """Return ``v`` as rclpy wants it (:func:`attitude_sim.config.parameter_value`)."""
     from attitude_sim import config as cfg
     return cfg.parameter_value(name, v)

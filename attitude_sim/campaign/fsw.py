@@ -10,8 +10,16 @@ the campaign's ``fsw.parameters`` (dispersed ones included); it attaches the FSW
 runs the session to ``stop.after`` and checks and measures the recording.
 """
 
+from __future__ import annotations
 
-def example_controller(sim, **parameters):
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from attitude_sim.node.example_controller import ExampleController
+    from attitude_sim.testing import Simulation
+
+
+def example_controller(sim: Simulation, **parameters: object) -> ExampleController:
     """Attach ``attitude_sim_example_controller`` in process, with ``parameters``."""
     from attitude_sim.node.example_controller import ExampleController
     from rclpy.parameter import Parameter
