@@ -22,7 +22,7 @@ setup(
     name=package_name,
     version=_version(),
     packages=find_packages(exclude=['test']),
-    package_data={'attitude_sim.node': ['fastdds_lockstep.xml']},
+    package_data={'attitude_sim': ['py.typed'], 'attitude_sim.node': ['fastdds_lockstep.xml']},
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
