@@ -1,12 +1,14 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
-"""The README's code a user copies runs as written."""
+"""The README is a short tour, and the code a user copies from it runs as written."""
 
 import pathlib
 import subprocess
 import sys
 
 README = pathlib.Path(__file__).resolve().parents[1] / 'README.md'
+MAX_LINES = 150
+"""The README is a tour; reference and rationale live in docs/ (test_docs.py holds them)."""
 
 
 def _python_block(section):
@@ -23,3 +25,9 @@ def test_the_fsw_test_of_testing_your_flight_software_passes_as_copied(tmp_path)
                        capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert p.returncode == 0, p.stdout + p.stderr
     assert '1 passed' in p.stdout
+
+
+def test_the_readme_stays_a_short_tour():
+    """At most MAX_LINES lines: what grows goes to a page of docs/."""
+    n = len(README.read_text().splitlines())
+    assert n <= MAX_LINES, f'README.md has {n} lines'
