@@ -25,6 +25,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 DOCS = ROOT / 'docs'
 CONVENTIONS = DOCS / 'conventions.md'
 INTERFACES = DOCS / 'interfaces.md'
+TESTING = DOCS / 'testing.md'
 PRODUCT = ('attitude_sim', 'config', 'bench', 'examples')
 PAGES = [ROOT / 'README.md'] + sorted(DOCS.glob('*.md'))
 RCLPY_OWN = {'use_sim_time', 'start_type_description_service'}
@@ -76,7 +77,7 @@ def _links(markdown):
 
 
 def _cells(line):
-    """Return the cells of a Markdown table row (``\\|`` inside a cell is no separator)."""
+    """Return the cells of a Markdown table row (an escaped pipe is no separator)."""
     return [c.strip().replace('\\|', '|') for c in re.split(r'(?<!\\)\|', line.strip())[1:-1]]
 
 
@@ -241,10 +242,14 @@ def test_every_console_script_is_in_the_executables_table():
 
 def test_the_example_controller_table_is_its_parameters():
     """The example controller's parameter table: its PARAMETERS, names and defaults."""
-    from attitude_sim.node import example_controller
+    # read from the source, not imported: the module imports rclpy, this test needs no ROS
+    src = ROOT / 'attitude_sim' / 'node' / 'example_controller.py'
+    declared = next(ast.literal_eval(n.value) for n in ast.parse(src.read_text()).body
+                    if isinstance(n, ast.Assign)
+                    and getattr(n.targets[0], 'id', '') == 'PARAMETERS')
     rows = _table(INTERFACES.read_text(), '## Example controller')
     table = {_code(r[0]): _code(r[1]) for r in rows}
-    assert table == {name: repr(default) for name, default, _ in example_controller.PARAMETERS}
+    assert table == {name: repr(default) for name, default, _ in declared}
 
 
 def _qos(profile):
@@ -259,7 +264,7 @@ def _type_name(cls):
 
 @pytest.fixture(scope='module')
 def node():
-    """A simulator node with every topic it can have: wheels, sensors, /clock (no recording)."""
+    """Build a simulator node with every topic it can have: wheels, sensors, /clock."""
     import rclpy
     from rclpy.parameter import Parameter
     from attitude_sim.node.sim_node import AttitudeSimNode
@@ -330,11 +335,10 @@ def test_the_diagnostics_table_is_what_the_node_reports(node):
 # --- code a user copies ------------------------------------------------------------------------
 
 @pytest.mark.ros
-@pytest.mark.parametrize('index', range(len(_blocks((DOCS / 'testing.md').read_text(),
-                                                      'python'))))
+@pytest.mark.parametrize('index', range(len(_blocks(TESTING.read_text(), 'python'))))
 def test_the_tests_of_testing_md_pass_as_copied(tmp_path, index):
     """Each python block of docs/testing.md, saved as a test file, passes under pytest."""
-    block = _blocks((DOCS / 'testing.md').read_text(), 'python')[index]
+    block = _blocks(TESTING.read_text(), 'python')[index]
     f = tmp_path / f'test_copied_from_docs_{index}.py'
     f.write_text(block)
     p = subprocess.run([sys.executable, '-m', 'pytest', '-q', '-p', 'no:cacheprovider', str(f)],
