@@ -10,7 +10,7 @@
   <license>Apache-2.0</license>
 
   <!-- every key is a Jazzy package (jazzy/distribution.yaml) or a rosdep key (rosdep/base.yaml,
-       rosdep/python.yaml) of ros/rosdistro: test/test_package_xml.py checks them against
+       rosdep/python.yaml) of ros/rosdistro: test/package/test_package_xml.py checks them against
        test/fixtures/rosdistro_jazzy_keys.yaml -->
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>

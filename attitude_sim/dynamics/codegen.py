@@ -18,9 +18,9 @@ as :func:`attitude_sim.dynamics.integrators.rk4_step`). The vectorised batch
 Every rewrite is exact in IEEE arithmetic (``a + (-b) = a - b``, ``(-a) b = -(a b)``,
 ``a + b = b + a``, ``1 a = a``) except dropping ``0 * x`` and ``+ 0`` terms, which differ only
 for an infinite or NaN x or in the sign of a zero: on finite states the generated step equals
-``integrators.rk4_step(model.rhs, ...)`` bit for bit (``test/test_core_physics.py``, seven
+``integrators.rk4_step(model.rhs, ...)`` bit for bit (``test/dynamics/test_core_physics.py``, seven
 models), and every scenario's states equal those of the step generated before the equations
-were written once in :mod:`equations` (``test/test_state_regression.py``). Like
+were written once in :mod:`equations` (``test/engine/test_state_regression.py``). Like
 ``sympy.lambdify`` with common-subexpression elimination, for one fixed model.
 
 :func:`exact_trace` is the third use: only the rewrites exact for every double (signed zeros

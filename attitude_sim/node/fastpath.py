@@ -23,7 +23,7 @@ choice of ``canonical``, the clamping before ``asin``) are recorded through
 recorded operations are written out with the model's and orbit's constants as literals, a
 subexpression used twice computed once, and the stamp is :func:`attitude_sim.contract.stamp_of`.
 The bytes are therefore identical to ``StatePacker.pack(sim.sample())``;
-``test/test_fastpath.py`` checks that bit for bit over driven, tumbling and noisy runs and
+``test/node/test_fastpath.py`` checks that bit for bit over driven, tumbling and noisy runs and
 states with signed zeros, and the recordings of the book scenarios were compared before and
 after (``bench/compare_recordings.py``). The quantities go onto the topics' fields through
 :func:`attitude_sim.cdr.fastcdr.topic_values`, the one mapping, also ``StatePacker.pack``'s.
