@@ -18,6 +18,15 @@ def _version():
     raise RuntimeError('no __version__')
 
 
+def _pins(name):
+    """The pinned requirements of ``requirements-NAME.txt`` (an extra), comments left out."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), f'requirements-{name}.txt')
+    if not os.path.exists(path):   # a build from a copy without them: no extras
+        return []
+    with open(path) as f:
+        return [line.strip() for line in f if line.strip() and not line.startswith('#')]
+
+
 setup(
     name=package_name,
     version=_version(),
@@ -36,7 +45,7 @@ setup(
     maintainer_email='attitude-sim@example.com',
     description='Spacecraft attitude simulator after Wie Chapter 6, with MCAP recording.',
     license='Apache-2.0',
-    tests_require=['pytest'],
+    extras_require={'campaign': _pins('campaign'), 'test': _pins('campaign') + _pins('test')},
     entry_points={
         'console_scripts': [
             'attitude_sim_node = attitude_sim.node.sim_node:main',
