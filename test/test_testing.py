@@ -2,6 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """attitude_sim.testing: isolation, stepping, commands, history, saturation, timeouts, spawn."""
 
+import json
 import os
 import subprocess
 import sys
@@ -190,3 +191,74 @@ def test_the_test_run_holds_a_domain_of_its_own():
              '    sys.exit(3)\n')
     path = os.path.join(domains.lock_dir(), f'{domain}.lock')
     assert subprocess.run([sys.executable, '-c', probe, path]).returncode == 3
+
+
+# --- the FSW test runs the deployed path ----------------------------------------------------
+
+BYTES_SCENARIO = 'leo_sensors'    # state and sensor topics, noise, friction, command latency
+BYTES_SECONDS = 10.0
+
+
+def _tapped_hex(node):
+    return {topic: {int(t): ps for t, ps in by_t.items()}
+            for topic, by_t in node.as_json().items()}
+
+
+def test_an_fsw_test_receives_the_bytes_of_a_plain_node_run(tmp_path):
+    """
+    The same FSW, in Simulation and against the node as a process: the same bytes, every one.
+
+    The FSW (the example controller with a raw tap, test/tap_fsw.py) flies leo_sensors in
+    lockstep for 10 s twice: in this process through attitude_sim.testing, and as a process of
+    its own against ``attitude_sim_node`` started from the command line. Every stamped topic
+    it receives carries, at every stamp, one payload, the same in both runs; the two
+    recordings agree message for message (``/diagnostics`` aside: wall-clock figures).
+    """
+    sys.path.insert(0, os.path.dirname(__file__))
+    import tap_fsw
+    from attitude_sim.node.example_controller import parameters_for
+    from fixtures import compare_recordings
+
+    end = {'stop_after': BYTES_SECONDS}
+    with Simulation(BYTES_SCENARIO, overrides=end, record=tmp_path / 'in_test') as sim:
+        params = parameters_for(sim.config)
+        fsw = sim.add_node(lambda context: tap_fsw.TappedController(
+            context=context, parameter_overrides=params))
+        sim.run_until(BYTES_SECONDS, timeout=120.0)
+        sim.finish()
+        in_test = _tapped_hex(fsw)
+
+    lease = testing.reserve_domain()
+    env = dict(os.environ, ROS_DOMAIN_ID=str(lease.domain_id))
+    ros_params = [a for p in params for a in ('-p', f'{p.name}:={json.dumps(p.value)}')]
+    out = tmp_path / 'received.json'
+    try:
+        fsw_proc = subprocess.Popen([sys.executable, tap_fsw.__file__, '--out', str(out),
+                                     '--ros-args', *ros_params], env=env,
+                                    stderr=subprocess.PIPE, text=True)
+        node = subprocess.run(
+            [sys.executable, '-m', 'attitude_sim.node.sim_node', '--ros-args', '--params-file',
+             str(testing.scenario_path(BYTES_SCENARIO)), '-p', 'lockstep:=true',
+             '-p', 'publish_clock:=true', '-p', 'rate_factor:=0.0',
+             '-p', f'stop_after:={BYTES_SECONDS}', '-p', f'record.path:={tmp_path / "plain"}'],
+            env=env, capture_output=True, text=True, timeout=300)
+        assert node.returncode == 0, node.stderr
+        assert testing.stop_process(fsw_proc) == 0, fsw_proc.stderr.read()
+    finally:
+        if fsw_proc.poll() is None:
+            fsw_proc.kill()
+        lease.release()
+    plain = {topic: {int(t): ps for t, ps in by_t.items()}
+             for topic, by_t in json.loads(out.read_text()).items()}
+
+    # the node process publishes t = 0 .. 10 s before it exits; run_until returns once the
+    # sample of t = 10 s is published, which the FSW in this process may not have taken yet
+    last = round(BYTES_SECONDS * 1e9)
+    for topic in tap_fsw.TAPPED:
+        assert set(in_test[topic]) | {last} == set(plain[topic]) | {last}, topic
+        for t, payloads in in_test[topic].items():
+            assert len(payloads) == 1 and payloads == plain[topic][t], (topic, t)
+        assert len(plain[topic][last]) == 1
+    assert len(plain['attitude']) == round(BYTES_SECONDS * sim.config.publish_rate) + 1
+    assert len(plain['sensors/star_tracker']) == round(BYTES_SECONDS * 5.0) + 1  # at 5 Hz
+    assert compare_recordings.main(tmp_path / 'in_test', tmp_path / 'plain') == 0
