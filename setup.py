@@ -19,7 +19,7 @@ def _version():
 
 
 def _pins(name):
-    """The pinned requirements of ``requirements-NAME.txt`` (an extra), comments left out."""
+    """Return the pinned requirements of ``requirements-NAME.txt`` (an extra), no comments."""
     path = os.path.join(os.path.dirname(os.path.abspath(__file__)), f'requirements-{name}.txt')
     if not os.path.exists(path):   # a build from a copy without them: no extras
         return []

@@ -23,7 +23,7 @@ import sys
 import time
 
 from attitude_sim import config as cfg
-from attitude_sim import testing
+from attitude_sim import processes
 from attitude_sim.check import checker
 
 DEFAULT_SCENARIO = 'leo_slew'
@@ -32,7 +32,7 @@ DEFAULT_SCENARIO = 'leo_slew'
 def scenario_config(path):
     """Return the validated configuration of a params file (defaults for what it omits)."""
     values = cfg.defaults()
-    values.update(testing.load_params(path))
+    values.update(processes.load_params(path))
     return cfg.build_config({k: v for k, v in values.items() if k in cfg.SPECS})
 
 
@@ -54,7 +54,7 @@ def run_closed_loop(params, bag, timeout, extra=()):
     if not config.wheels:
         print(f'{params}: a closed loop needs wheels', file=sys.stderr)
         return 2
-    lease = testing.reserve_domain()
+    lease = processes.reserve_domain()
     env = dict(os.environ, ROS_DOMAIN_ID=str(lease.domain_id),
                ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
     print(f'closed loop on ROS domain {lease.domain_id}: attitude_sim_node (lockstep) + '
@@ -70,9 +70,9 @@ def run_closed_loop(params, bag, timeout, extra=()):
         except subprocess.TimeoutExpired:
             print(f'attitude_sim_node did not finish within {timeout:g} s of wall time '
                   '(is the controller answering?)', file=sys.stderr)
-            testing.stop_process(node)
+            processes.stop_process(node)
             rc = 1
-        ctl_rc = testing.stop_process(ctl)
+        ctl_rc = processes.stop_process(ctl)
     finally:
         lease.release()
     if rc != 0:
@@ -111,14 +111,14 @@ def main(argv=None):
     ap.add_argument('--stop-after', type=float, metavar='S',
                     help="simulated seconds (default: the scenario's stop_after)")
     args = ap.parse_args(argv)
-    params = testing.scenario_path(args.scenario)
+    params = processes.scenario_path(args.scenario)
     name = pathlib.Path(params).stem
     out = pathlib.Path(args.out).resolve()
     bag = out / name
     if out.exists():
         shutil.rmtree(out)
     out.mkdir(parents=True)
-    closed = bool(testing.load_params(params).get('lockstep', False))
+    closed = bool(processes.load_params(params).get('lockstep', False))
     t0 = time.monotonic()
     extra = [] if args.stop_after is None else ['-p', f'stop_after:={args.stop_after!r}']
     rc = (run_closed_loop(params, bag, args.timeout, extra) if closed

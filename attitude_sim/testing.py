@@ -31,18 +31,18 @@ import math
 import os
 import pathlib
 import shutil
-import signal
 import subprocess
-import sys
 import tempfile
 import time
 from types import TracebackType
 from typing import Any, Literal, NamedTuple, Self, TYPE_CHECKING, TypeVar
 
-from attitude_sim import domains
+from attitude_sim import processes
 from attitude_sim.contract import stamp_of
 from attitude_sim.domains import DomainLease, DOMAINS_ENV, LOCK_DIR_ENV  # noqa: F401
 from attitude_sim.node import fastdds
+# the process control testing shares with the demo and the campaign runner, re-exported
+from attitude_sim.processes import load_params, scenario_path, stop_process  # noqa: F401
 import numpy as np
 from numpy.typing import NDArray
 
@@ -91,51 +91,14 @@ class SaturationEvent(NamedTuple):
 
 def reserve_domain() -> DomainLease:
     """
-    Reserve a free ROS domain id of :func:`attitude_sim.domains.domain_range` (a lock file).
+    Reserve a free ROS domain id (:func:`attitude_sim.processes.reserve_domain`).
 
-    Returns the :class:`attitude_sim.domains.DomainLease` (``domain_id``, ``release()``);
-    lock files live in ``ATTITUDE_SIM_LOCK_DIR`` (default ``<tmp>/attitude_sim_domains``).
     Raises :class:`SimulationError` when every id is taken or the range is malformed.
     """
     try:
-        lo, hi = domains.domain_range()
-    except ValueError as e:
+        return processes.reserve_domain()
+    except processes.DomainsTaken as e:
         raise SimulationError(str(e)) from None
-    lease = domains.DomainLease(lo, hi, wait=0.0, spread=True)
-    try:
-        lease.acquire()
-    except domains.NoFreeDomain:
-        raise SimulationError(f'every ROS domain id {lo}-{hi} is taken by a running simulation '
-                              f'(lock files in {lease.directory}); set {DOMAINS_ENV} to a wider '
-                              'range') from None
-    return lease
-
-
-def scenario_path(scenario: str | os.PathLike[str]) -> pathlib.Path:
-    """
-    Return the params file of a scenario: a path, or a name in ``config/scenarios/``.
-
-    Names are looked up in the source tree, then in the installed ``share/attitude_sim``.
-    """
-    p = pathlib.Path(scenario)
-    if p.suffix in ('.yaml', '.yml') or os.sep in str(scenario):
-        if not p.exists():
-            raise FileNotFoundError(f'scenario file {scenario} does not exist')
-        return p
-    candidates = [pathlib.Path(__file__).resolve().parents[1] / 'config' / 'scenarios',
-                  pathlib.Path(sys.prefix) / 'share' / 'attitude_sim' / 'config' / 'scenarios']
-    for d in candidates:
-        f = d / f'{scenario}.yaml'
-        if f.exists():
-            return f
-    known = sorted({f.stem for d in candidates if d.is_dir() for f in d.glob('*.yaml')})
-    raise FileNotFoundError(f'no scenario {scenario!r}; known: {", ".join(known)}')
-
-
-def load_params(path: str | os.PathLike[str]) -> dict[str, object]:
-    """Return a ROS params file's parameters, dotted names (:func:`config.read_params_file`)."""
-    from attitude_sim import config as cfg
-    return cfg.read_params_file(path)
 
 
 _FIELDS: dict[str, tuple[tuple[str, str], ...]] = {
@@ -707,18 +670,6 @@ class Simulation:
             self.close()
         except Exception:  # noqa: B902 - nothing to report to at interpreter exit
             pass
-
-
-def stop_process(proc: subprocess.Popen[Any], grace: float = 5.0) -> int:
-    """SIGINT a child process, SIGKILL it after ``grace`` s; return its exit code."""
-    if proc.poll() is None:
-        proc.send_signal(signal.SIGINT)
-        try:
-            proc.wait(grace)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
-    return proc.returncode
 
 
 def _param_value(name: str, v: object) -> object:

@@ -32,7 +32,6 @@ def ros():
         rclpy.shutdown()
 
 
-
 # `make test-fast` (ATTITUDE_SIM_TEST_FAST=1) runs the tests marked neither ros, tools nor slow,
 # each with an RMW name that does not exist: a node started by such a test in a child process
 # fails (rcl exits at load, naming the RMW), and so does rclpy.init in this process (the fixture
@@ -50,7 +49,7 @@ def _no_ros_unless_marked(request, monkeypatch):
     if not FAST:
         yield
         return
-    import rclpy.context
+    import rclpy  # noqa: F811 - loaded above; the name is bound here
 
     def refuse(*args, **kwargs):
         pytest.fail(f'{request.node.nodeid} initialises rclpy: mark it ros', pytrace=False)
@@ -64,7 +63,7 @@ def _no_ros_unless_marked(request, monkeypatch):
 @pytest.fixture
 def help_env():
     """
-    The environment for a child that loads rclpy but refuses rclpy.init (``--help`` tests).
+    Return the environment of a child that loads rclpy but refuses rclpy.init (``--help``).
 
     Under ``make test-fast`` the RMW name is restored for it: such a child guards rclpy.init
     itself, and rcl's check at load would stop it before it could.

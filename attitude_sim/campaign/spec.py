@@ -100,7 +100,7 @@ def params_yaml(flat: Mapping[str, object]) -> str:
 
 
 def _scenario_path(name: str, base_dir: str | os.PathLike[str]) -> pathlib.Path:
-    from attitude_sim.testing import scenario_path
+    from attitude_sim.processes import scenario_path
     p = pathlib.Path(name)
     if p.suffix in ('.yaml', '.yml'):
         p = p if p.is_absolute() else pathlib.Path(base_dir) / p
