@@ -10,8 +10,10 @@ import shutil
 import sys
 import tempfile
 
+from attitude_sim import config as cfg
+from attitude_sim.node import rclpy_private
+from rcl_interfaces.srv import ListParameters
 import rclpy
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 
 
 def non_ros_args(argv, program):
@@ -24,7 +26,7 @@ def non_ros_args(argv, program):
     """
     try:
         return rclpy.utilities.remove_ros_args(list(argv))
-    except _rclpy.RCLInvalidROSArgsError as e:
+    except rclpy_private.RCLInvalidROSArgsError as e:
         # rcl appends the C source positions (", at /project/src/...c:NNN"): not for users
         why = re.sub(r', at [^,]*:\d+', '', str(e)).strip()
         print(f'{program}: invalid ROS arguments: {why}', file=sys.stderr)
@@ -76,11 +78,12 @@ def dropped_string_rules(argv, node):
     """
     import yaml
     names = ('', node.get_name(), node.get_fully_qualified_name().lstrip('/'))
+    overrides = rclpy_private.parameter_overrides(node)
     out = []
     for target, name, text in parameter_rules(argv):
         if target not in names:
             continue
-        given = node._parameter_overrides.get(name)
+        given = overrides.get(name)
         try:
             parsed = yaml.safe_load(text)
         except yaml.YAMLError:
@@ -88,6 +91,18 @@ def dropped_string_rules(argv, node):
         if given is not None and isinstance(parsed, str) and not isinstance(given.value, str):
             out.append((name, text, given.value))
     return out
+
+
+def refuse_undeclared(node):
+    """
+    Refuse a parameter given to ``node`` (``-p``, params file, override) that it never declared.
+
+    Call once the node has declared its parameters: :func:`attitude_sim.config.check_known`
+    (which raises :class:`attitude_sim.config.ConfigError`) on every override rclpy holds for
+    the node and every name the node declared, rclpy's own (``use_sim_time``) included.
+    """
+    declared = node.list_parameters([], ListParameters.Request.DEPTH_RECURSIVE).names
+    cfg.check_known(rclpy_private.parameter_overrides(node), declared)
 
 
 _RCL_BOOLS = {'y', 'Y', 'yes', 'Yes', 'YES', 'true', 'True', 'TRUE', 'on', 'On', 'ON',

@@ -104,7 +104,7 @@ class ExampleController(Node):
                                                ParameterDescriptor(description=desc)).value
                   for name, default, desc in PARAMETERS}
         # a misspelled name must not be silently ignored (as the simulator node)
-        cfg.check_known(self._parameter_overrides, self._parameters)
+        cli.refuse_undeclared(self)
 
         def p(name):
             return values[name]

@@ -35,17 +35,16 @@ from attitude_sim.check import reader
 from attitude_sim.node import cli
 from attitude_sim.node.fastdds import use_lockstep_profile
 from attitude_sim.node.messages import clock_message, message_class
+from attitude_sim.node.rclpy_private import RCLError
 import rclpy
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, qos_profile_sensor_data, QoSProfile,
                        ReliabilityPolicy)
 from rosgraph_msgs.msg import Clock
 
 
-RCLError = _rclpy.RCLError
 FINAL_ACK_TIMEOUT = Duration(seconds=10.0)  # waited at most for the readers at the end
 LOCKSTEP_HEARTBEAT = 1.0
 """Wall seconds without an answer after which --lockstep republishes the current sample."""

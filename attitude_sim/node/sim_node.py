@@ -25,6 +25,7 @@ from attitude_sim.engine import CommandRejected, Simulator
 from attitude_sim.node import cli
 from attitude_sim.node import fastdds
 from attitude_sim.node import messages as msgs
+from attitude_sim.node import rclpy_private
 from attitude_sim.node import sensor_messages
 from attitude_sim.node.fastpath import make_state_packer
 from attitude_sim.orbit.circular import MU_EARTH, R_EARTH
@@ -39,7 +40,6 @@ from rclpy.duration import Duration
 from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterValueException,
                               ParameterUninitializedException)
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, qos_profile_sensor_data, QoSProfile
@@ -101,7 +101,7 @@ def declare_parameters(node):
     Type and range errors of overrides become :class:`attitude_sim.config.ConfigError`.
     """
     values = {}
-    overrides = node._parameter_overrides
+    overrides = rclpy_private.parameter_overrides(node)
     for p in cfg.PARAMETERS:
         ptype, uninit = _TYPES[p.type]
         d = ParameterDescriptor(name=p.name, type=ptype, description=p.description,
@@ -156,7 +156,7 @@ class _Refused(Parameter):
         self.reason = reason
 
 
-RCLError = _rclpy.RCLError
+RCLError = rclpy_private.RCLError
 _ACK_SLICE = Duration(nanoseconds=int(ACK_SLICE * 1e9))
 
 
@@ -174,9 +174,8 @@ class AttitudeSimNode(Node):
                                   f'-p, which rcl drops for the params file: {value!r} would '
                                   'act)')
         self.param_values = declare_parameters(self)
-        # a misspelled override or params-file entry must not be silently ignored (rclpy keeps
-        # every override for this node in _parameter_overrides, declared or not)
-        cfg.check_known(self._parameter_overrides, self._parameters)
+        # a misspelled override or params-file entry must not be silently ignored
+        cli.refuse_undeclared(self)
         self.config = cfg.build_config(self.param_values)
         self.sim = Simulator(self.config)
         self.rate_factor = self.config.rate_factor
@@ -250,12 +249,13 @@ class AttitudeSimNode(Node):
             self.recorder = _NodeRecorder(self)
         self._diag_timer = self.create_timer(1.0, self.publish_diagnostics)
         # the per-sample path: the generated state packer (gyrostat) straight from the state,
-        # published through the publishers' handles; a subclass that overrides publish_sample
-        # (attitude_sim.testing observes each Sample) gets it called instead
+        # published as bytes (rclpy_private.raw_publisher); attitude_sim.testing observes each
+        # sample through add_sample_observer
         self._fast = None
         self._state_topics = tuple(msgs.STATE_TOPICS) + (
             ('/clock',) if '/clock' in self._pubs else ())
-        self._state_publish = tuple(self._pubs[k].handle.publish_raw for k in self._state_topics)
+        self._state_publish = tuple(
+            rclpy_private.raw_publisher(self._pubs[k]) for k in self._state_topics)
         self._data_pubs = tuple(self._pubs[k] for k in msgs.STATE_TOPICS) + tuple(
             self._pubs[topic] for topic, _ in self._sensor_msgs.topics.values())
         self._publish = self._publish_state
@@ -512,7 +512,7 @@ class AttitudeSimNode(Node):
                 if not self._timer_fsw:
                     self._publish(record=False)
                 elif self._clock_out is not None and self._awaiting_tick():
-                    self._pubs['/clock'].handle.publish_raw(self._clock_out)
+                    rclpy_private.raw_publisher(self._pubs['/clock'])(self._clock_out)
                     self._last_publish = now
             if timeout > 0.0 and not self.paused:
                 return max(0.0, min(0.1, self._last_sample_wall + timeout - time.monotonic()))
@@ -583,7 +583,7 @@ class AttitudeSimNode(Node):
                         f'the sample at t = {self.sim.t:g} s before publishing /clock')
                 return False
         data = self._clock_pending
-        self._pubs['/clock'].handle.publish_raw(data)
+        rclpy_private.raw_publisher(self._pubs['/clock'])(data)
         if self._clock_record and self.recorder is not None:
             self.recorder.write('/clock', data, msgs.stamp_ns(self.sim.t))
         self._clock_out = data
@@ -960,24 +960,20 @@ class CommandWait:
 
     def __init__(self, context, subs):
         self._subs = tuple(subs)
-        self._wait_set = _rclpy.WaitSet(len(self._subs), 0, 0, 0, 0, 0, context.handle)
+        self._subscriptions = tuple(sub for sub, _ in self._subs)
+        self._wait_set = rclpy_private.subscription_wait_set(context, len(self._subs))
 
     def wait(self, timeout):
         """Wait up to ``timeout`` s for a message; run the callbacks; return how many ran."""
-        ws = self._wait_set
-        ws.clear_entities()
-        for sub, _ in self._subs:
-            ws.add_subscription(sub.handle)
-        ws.wait(max(0, int(timeout * 1e9)))
-        ready = ws.get_ready_entities('subscription')
+        ready = rclpy_private.wait_for_subscriptions(self._wait_set, self._subscriptions,
+                                                     timeout)
         ran = 0
         if ready:
             for sub, callback in self._subs:
-                if sub.handle.pointer in ready:
-                    with sub.handle:
-                        got = sub.handle.take_message(sub.msg_type, sub.raw)
+                if sub in ready:
+                    got = rclpy_private.take_message(sub)
                     if got is not None:
-                        callback(got[0])
+                        callback(got)
                         ran += 1
         return ran
 
