@@ -5,8 +5,9 @@ Conversions between engine samples and rclpy ROS messages.
 
 The state topics and their types (:data:`STATE_TOPICS`; the node publishes the bytes of
 :mod:`attitude_sim.cdr.fastcdr`), ``/clock``, ``diagnostics`` and the latched ``orbit`` and
-``wheel_set``. The sensor topics are built in
-:mod:`.sensor_messages`. Frame ids and time conversion come from :mod:`attitude_sim.contract`.
+``wheel_set``; the QoS of the node's topics (:data:`STATE_QOS`, :data:`COMMAND_QOS`,
+:data:`LATCHED_QOS`). The sensor topics are built in :mod:`.sensor_messages`. Frame ids and
+time conversion come from :mod:`attitude_sim.contract`.
 """
 
 import importlib
@@ -16,6 +17,7 @@ from attitude_sim.contract import time_ns as stamp_ns  # noqa: F401 (the node ca
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
+from rclpy.qos import DurabilityPolicy, qos_profile_sensor_data, QoSProfile
 from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
@@ -40,6 +42,14 @@ LATCHED_TOPICS = {
     'orbit': DiagnosticArray,
     'wheel_set': DiagnosticArray,
 }
+
+STATE_QOS = QoSProfile(depth=10)
+"""State topics: reliable, volatile, keep last 10."""
+COMMAND_QOS = QoSProfile(depth=10, reliability=qos_profile_sensor_data.reliability,
+                         durability=qos_profile_sensor_data.durability)
+"""Command subscriptions: best effort, so that both reliable and sensor-data publishers match."""
+LATCHED_QOS = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+"""Descriptions published once (orbit, wheel_set): reliable, transient local, keep last 1."""
 
 LVLH_DEFINITION = (
     'lvlh = Wie frame A: a1 along the orbital velocity, a2 = -orbit normal, a3 toward the '

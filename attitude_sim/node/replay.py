@@ -200,7 +200,7 @@ class ReplayNode(Node):
         self._unacked = {}
         self.command_topics = {}
         if lockstep:
-            from attitude_sim.node.sim_node import CommandWait
+            from attitude_sim.node.command_wait import CommandWait
             from geometry_msgs.msg import Vector3Stamped
             from std_msgs.msg import Float64MultiArray
             qos = QoSProfile(depth=10, reliability=qos_profile_sensor_data.reliability)

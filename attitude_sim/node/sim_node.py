@@ -27,11 +27,11 @@ from attitude_sim.node import fastdds
 from attitude_sim.node import messages as msgs
 from attitude_sim.node import rclpy_private
 from attitude_sim.node import sensor_messages
+from attitude_sim.node.command_wait import CommandWait
 from attitude_sim.node.fastpath import make_state_packer
+from attitude_sim.node.messages import COMMAND_QOS, LATCHED_QOS, STATE_QOS
+from attitude_sim.node.recorder import NodeRecorder
 from attitude_sim.orbit.circular import MU_EARTH, R_EARTH
-from attitude_sim.recording import bag as bagmod
-from attitude_sim.recording import msgdefs
-from attitude_sim.recording.writer_process import AsyncRecorder
 from geometry_msgs.msg import Vector3Stamped
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
 from rcl_interfaces.msg import SetParametersResult
@@ -42,7 +42,6 @@ from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterVal
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, qos_profile_sensor_data, QoSProfile
 from rclpy.serialization import serialize_message
 from rclpy.signals import install_signal_handlers, SignalHandlerOptions, uninstall_signal_handlers
 from rosgraph_msgs.msg import Clock
@@ -83,13 +82,6 @@ acknowledge: a stopped process, until DDS drops it)."""
 LOCKSTEP_FULL_SPIN_PERIOD = 0.01
 """Wall seconds between full event processing (services, parameters, timers) in lockstep;
 in between, the node waits on its command subscriptions only (:class:`CommandWait`)."""
-STATE_QOS = QoSProfile(depth=10)
-"""State topics: reliable, volatile, keep last 10."""
-COMMAND_QOS = QoSProfile(depth=10, reliability=qos_profile_sensor_data.reliability,
-                         durability=qos_profile_sensor_data.durability)
-"""Command subscriptions: best effort, so that both reliable and sensor-data publishers match."""
-LATCHED_QOS = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-"""Descriptions published once (orbit, wheel_set): reliable, transient local, keep last 1."""
 
 
 def declare_parameters(node):
@@ -246,7 +238,7 @@ class AttitudeSimNode(Node):
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.add_pre_set_parameters_callback(self._on_pre_set_parameters)
         if self.config.record_path:
-            self.recorder = _NodeRecorder(self)
+            self.recorder = NodeRecorder(self, self._pubs)
         self._diag_timer = self.create_timer(1.0, self.publish_diagnostics)
         # the per-sample path: the generated state packer (gyrostat) straight from the state,
         # published as bytes (rclpy_private.raw_publisher); attitude_sim.testing observes each
@@ -946,94 +938,6 @@ class AttitudeSimNode(Node):
             self._recording_failed = self.recorder.error
             self.recorder = None
         return self._recording_failed
-
-
-class CommandWait:
-    """
-    A wait on a few subscriptions only, their callbacks run on arrival (the lockstep loop).
-
-    ``subs`` are (subscription, callback) pairs; per wait, at most one message of each ready
-    subscription is taken, in the order given (what is left is ready at the next wait). Built
-    on rclpy's own wait set, as :func:`rclpy.wait_for_message` is; the executor still serves
-    these subscriptions in its full spins.
-    """
-
-    def __init__(self, context, subs):
-        self._subs = tuple(subs)
-        self._subscriptions = tuple(sub for sub, _ in self._subs)
-        self._wait_set = rclpy_private.subscription_wait_set(context, len(self._subs))
-
-    def wait(self, timeout):
-        """Wait up to ``timeout`` s for a message; run the callbacks; return how many ran."""
-        ready = rclpy_private.wait_for_subscriptions(self._wait_set, self._subscriptions,
-                                                     timeout)
-        ran = 0
-        if ready:
-            for sub, callback in self._subs:
-                if sub in ready:
-                    got = rclpy_private.take_message(sub)
-                    if got is not None:
-                        callback(got)
-                        ran += 1
-        return ran
-
-
-class _NodeRecorder:
-    """Adapter from the node's topics to the recording: resolved names, QoS, channels."""
-
-    def __init__(self, node):
-        try:
-            self.bag = AsyncRecorder(
-                node.config.record_path,
-                custom_data={'scenario': node.config.scenario, 'package': 'attitude_sim'},
-                metadata=bagmod.parameters_metadata(node.param_values, node.config.scenario,
-                                                    node.get_fully_qualified_name()))
-        except bagmod.BagError as e:
-            raise cfg.ConfigError('record.path', str(e)) from None
-        state_qos = bagmod.offered_qos(STATE_QOS)
-        latched_qos = bagmod.offered_qos(LATCHED_QOS)
-        cmd_qos = bagmod.offered_qos(COMMAND_QOS)
-        self.channels = {}
-        self._gid = None
-        for name, pub in node._pubs.items():
-            self._add(name, pub.topic_name, pub.msg_type,
-                      latched_qos if name in msgs.LATCHED_TOPICS else state_qos)
-        ns = node.get_namespace().rstrip('/')
-        for name, t in (('wheel_torque_cmd', Float64MultiArray),
-                        ('body_torque_cmd', Vector3Stamped)):
-            self._add(name, f'{ns}/{name}', t, cmd_qos)
-            self._add(name + '/rejected', f'{ns}/{name}/rejected', t, cmd_qos)
-
-    def _add(self, name, topic, msg_type, qos):
-        cid = self.bag.channel(topic, msgdefs.type_name(msg_type), qos)
-        self.channels[name] = (topic, cid)
-
-    def write(self, name, data, ns):
-        self.bag.write(self.channels[name][1], ns, data)
-
-    def write_sample(self, topics, datas, ns):
-        # the state packer's topics, their order and payload lengths are fixed at start-up
-        # (a change would be refused by the recorder), so the group is registered once
-        gid = self._gid
-        if gid is None:
-            gid = self._gid = self.bag.group([self.channels[k][1] for k in topics],
-                                             [len(d) for d in datas])
-        self.bag.write_group(gid, datas, ns)
-
-    def record_command(self, name, msg, t, rejected):
-        key = name + ('/rejected' if rejected else '')
-        self.write(key, cdr.exact(serialize_message(msg), msg), msgs.stamp_ns(t))
-
-    def maybe_send(self):
-        self.bag.maybe_send()
-
-    @property
-    def error(self):
-        """Why the recording stopped, or None."""
-        return self.bag.error
-
-    def close(self):
-        self.bag.close()
 
 
 def make_executor():
