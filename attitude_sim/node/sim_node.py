@@ -15,7 +15,6 @@ import math
 import os
 import signal
 import sys
-import textwrap
 import time
 
 from attitude_sim import config as cfg
@@ -25,37 +24,26 @@ from attitude_sim.engine import CommandRejected, Simulator
 from attitude_sim.node import cli
 from attitude_sim.node import fastdds
 from attitude_sim.node import messages as msgs
+from attitude_sim.node import parameters
 from attitude_sim.node import rclpy_private
 from attitude_sim.node import sensor_messages
 from attitude_sim.node.command_wait import CommandWait
 from attitude_sim.node.fastpath import make_state_packer
+from attitude_sim.node.help_text import usage
 from attitude_sim.node.messages import COMMAND_QOS, LATCHED_QOS, STATE_QOS
 from attitude_sim.node.recorder import NodeRecorder
 from attitude_sim.orbit.circular import MU_EARTH, R_EARTH
 from geometry_msgs.msg import Vector3Stamped
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
 from rcl_interfaces.msg import SetParametersResult
 import rclpy
 from rclpy.duration import Duration
-from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterValueException,
-                              ParameterUninitializedException)
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from rclpy.serialization import serialize_message
 from rclpy.signals import install_signal_handlers, SignalHandlerOptions, uninstall_signal_handlers
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import SetBool, Trigger
-
-_TYPES = {
-    'double': (ParameterType.PARAMETER_DOUBLE, None),
-    'bool': (ParameterType.PARAMETER_BOOL, None),
-    'int': (ParameterType.PARAMETER_INTEGER, None),
-    'string': (ParameterType.PARAMETER_STRING, None),
-    'double[]': (ParameterType.PARAMETER_DOUBLE_ARRAY, Parameter.Type.DOUBLE_ARRAY),
-    'string[]': (ParameterType.PARAMETER_STRING_ARRAY, Parameter.Type.STRING_ARRAY),
-}
 
 AFAP_SPIN_PERIOD = 0.02
 """Wall seconds between event processing while running as fast as possible."""
@@ -84,70 +72,6 @@ LOCKSTEP_FULL_SPIN_PERIOD = 0.01
 in between, the node waits on its command subscriptions only (:class:`CommandWait`)."""
 
 
-def declare_parameters(node):
-    """
-    Declare every parameter of :data:`attitude_sim.config.PARAMETERS`; return name->value.
-
-    An integer override of a double (array) parameter is declared as its exact double
-    (:func:`attitude_sim.config.declared_value`), so the parameter keeps its declared type.
-    Type and range errors of overrides become :class:`attitude_sim.config.ConfigError`.
-    """
-    values = {}
-    overrides = rclpy_private.parameter_overrides(node)
-    for p in cfg.PARAMETERS:
-        ptype, uninit = _TYPES[p.type]
-        d = ParameterDescriptor(name=p.name, type=ptype, description=p.description,
-                                read_only=p.read_only)
-        if p.low is not None:
-            d.floating_point_range = [FloatingPointRange(from_value=p.low, to_value=p.high)]
-        default = p.default
-        if uninit is not None and not default:
-            default = uninit
-        elif default is None:
-            default = Parameter.Type.DOUBLE_ARRAY
-        given = overrides.get(p.name)
-        ignore_override = given is not None and _has_int(p, given.value)
-        if ignore_override:
-            default = cfg.declared_value(p.name, _plain(given.value))
-        try:
-            par = node.declare_parameter(p.name, default, d, ignore_override=ignore_override)
-            values[p.name] = par.value
-        except InvalidParameterTypeException as e:
-            raise cfg.ConfigError(p.name, f'must be of type {p.type} ({e.args[0]})') from None
-        except InvalidParameterValueException:
-            raise cfg.ConfigError(p.name, f'must be in [{p.low:g}, {p.high:g}]') from None
-        except ParameterUninitializedException:
-            values[p.name] = None
-        if values[p.name] is None and uninit is not None and p.default is not None:
-            values[p.name] = []
-    return {k: (list(v) if isinstance(v, (list, tuple)) or hasattr(v, 'tolist') else v)
-            for k, v in values.items()}
-
-
-def _plain(value):
-    """Return a parameter value as Python scalars and lists (rclpy gives array.array)."""
-    if isinstance(value, (list, tuple)) or hasattr(value, 'tolist'):
-        return list(value)
-    return value
-
-
-def _has_int(spec, value):
-    """Tell whether a value for a double (array) parameter holds an integer (bools aside)."""
-    if spec.type not in ('double', 'double[]'):
-        return False
-    items = _plain(value) if spec.type == 'double[]' else [value]
-    return isinstance(items, list) and any(
-        isinstance(x, int) and not isinstance(x, bool) for x in items)
-
-
-class _Refused(Parameter):
-    """A run-time change refused before rclpy's type check: the value in force, and why."""
-
-    def __init__(self, current, reason):
-        super().__init__(current.name, current.type_, current.value)
-        self.reason = reason
-
-
 RCLError = rclpy_private.RCLError
 _ACK_SLICE = Duration(nanoseconds=int(ACK_SLICE * 1e9))
 
@@ -165,7 +89,7 @@ class AttitudeSimNode(Node):
             raise cfg.ConfigError(name, f'must be of type {kind} (got the string {text!r} from '
                                   f'-p, which rcl drops for the params file: {value!r} would '
                                   'act)')
-        self.param_values = declare_parameters(self)
+        self.param_values = parameters.declare_parameters(self)
         # a misspelled override or params-file entry must not be silently ignored
         cli.refuse_undeclared(self)
         self.config = cfg.build_config(self.param_values)
@@ -392,28 +316,8 @@ class AttitudeSimNode(Node):
         return response
 
     def _on_pre_set_parameters(self, params):
-        """
-        Give each run-time change of a writable parameter its declared type, before rclpy's check.
-
-        An integer for a double (``ros2 param set /attitude_sim rate_factor 2``) becomes its
-        exact double, so that the parameter stays a double. A value that has no such form (a
-        string, an integer beyond 2**53) is replaced by the value in force, marked
-        :class:`_Refused`, for :meth:`_on_set_parameters` to refuse with the rule: rclpy's own
-        type check would refuse it without naming the parameter.
-        """
-        out = []
-        for p in params:
-            spec = cfg.SPECS.get(p.name)
-            if spec is None or spec.read_only or p.type_ == Parameter.Type.NOT_SET:
-                out.append(p)   # rclpy's own, undeclared, read-only or an undeclare: as given
-                continue
-            try:
-                value = cfg.declared_value(p.name, _plain(p.value))
-            except cfg.ConfigError as e:
-                out.append(_Refused(self.get_parameter(p.name), str(e)))
-                continue
-            out.append(Parameter(p.name, Parameter.Type(_TYPES[spec.type][0]), value))
-        return out
+        """Give each run-time change its declared type (:func:`parameters.as_declared_types`)."""
+        return parameters.as_declared_types(params, self.get_parameter)
 
     def _on_set_parameters(self, params):
         """
@@ -421,15 +325,11 @@ class AttitudeSimNode(Node):
 
         ``initial.*`` changes take effect at the next ``~/reset``.
         """
-        for p in params:
-            if isinstance(p, _Refused):
-                return SetParametersResult(successful=False, reason=p.reason)
-        for p in params:
-            if p.name == 'rate_factor':
-                if not (isinstance(p.value, float) and math.isfinite(p.value) and p.value >= 0):
-                    return SetParametersResult(successful=False,
-                                               reason='rate_factor must be a double >= 0')
-        initial = {p.name: _plain(p.value) for p in params if p.name.startswith('initial.')}
+        reason = parameters.refusal(params)
+        if reason is not None:
+            return SetParametersResult(successful=False, reason=reason)
+        initial = {p.name: parameters.plain(p.value) for p in params
+                   if p.name.startswith('initial.')}
         if initial:
             values = dict(self.param_values, **initial)
             try:
@@ -951,34 +851,6 @@ def make_executor():
         from rclpy.experimental import EventsExecutor
         return EventsExecutor()
     return SingleThreadedExecutor()
-
-
-USAGE = """usage: attitude_sim_node [-h] [--ros-args [--params-file FILE] [-p NAME:=VALUE ...]
-                         [-r __ns:=/NAMESPACE]]
-
-The attitude_sim simulator node (node name attitude_sim): a rigid body or gyrostat in a
-circular orbit on ROS 2 topics. Exit 0 on stop_after, SIGINT or SIGTERM; 2 on invalid
-parameters (one line naming the parameter and the rule); 1 if the recording failed.
-
-example:
-  attitude_sim_node --ros-args --params-file config/scenarios/leo_gyrostat.yaml \\
-      -p stop_after:=600.0 -p record.path:=out/leo
-
-parameters (* = writable at run time):
-"""
-
-
-def usage():
-    """Return the ``--help`` text: usage and the table of :data:`config.PARAMETERS`."""
-    lines = [USAGE]
-    for p in cfg.PARAMETERS:
-        default = 'required' if p.default is None else repr(p.default)
-        rng = '' if p.low is None else f' Range [{p.low:g}, {p.high:g}].'
-        star = '' if p.read_only else ' *'
-        lines.append(f'  {p.name}{star} ({p.type}, default {default})')
-        lines.append(textwrap.fill(f'{p.description}.{rng}', 95, initial_indent=' ' * 6,
-                                   subsequent_indent=' ' * 6))
-    return '\n'.join(lines) + '\n'
 
 
 _STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
