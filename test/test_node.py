@@ -634,9 +634,9 @@ def test_two_commands_before_an_update_each_drive_their_own_period(harness):
 def test_lockstep_heartbeat_is_published_but_not_recorded(ros, tmp_path, monkeypatch):
     """A controller joining late: the t = 0 sample is republished, yet recorded only once."""
     import time
-    from attitude_sim.node import sim_node
+    from attitude_sim.node import pacing
     from attitude_sim.check import reader
-    monkeypatch.setattr(sim_node, 'LOCKSTEP_HEARTBEAT', 0.05)
+    monkeypatch.setattr(pacing, 'LOCKSTEP_HEARTBEAT', 0.05)
     h = Harness(**{'record.path': str(tmp_path / 'late')})
     try:
         t0 = time.monotonic()

@@ -12,7 +12,7 @@ import threading
 import time
 
 from attitude_sim.check import reader
-from attitude_sim.node import replay, sim_node
+from attitude_sim.node import pacing, replay
 from attitude_sim.node.sim_node import AttitudeSimNode
 from attitude_sim.testing import load_params, stop_process
 import fsw_shapes
@@ -240,7 +240,7 @@ def _fsw(gain):
 @pytest.fixture
 def lockstep_original(ros, tmp_path, monkeypatch):
     """Record a lockstep run of the simulator driven by the FSW (21 samples, 21 answers)."""
-    monkeypatch.setattr(sim_node, 'LOCKSTEP_HEARTBEAT', 0.1)
+    monkeypatch.setattr(pacing, 'LOCKSTEP_HEARTBEAT', 0.1)
     out = tmp_path / 'original'
     node = AttitudeSimNode(parameter_overrides=[
         Parameter(k, value=v) for k, v in dict(SIM, **{'record.path': str(out)}).items()])

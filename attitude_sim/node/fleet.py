@@ -20,7 +20,7 @@ from attitude_sim import config as cfg
 from attitude_sim.node import cli
 from attitude_sim.node import fastdds
 from attitude_sim.node import messages as msgs
-from attitude_sim.node.sim_node import LOCKSTEP_HEARTBEAT
+from attitude_sim.node.pacing import LOCKSTEP_HEARTBEAT
 import rclpy
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
