@@ -24,6 +24,7 @@ from attitude_sim.node import parameters
 from attitude_sim.node import rclpy_private
 from attitude_sim.node import sensor_messages
 from attitude_sim.node.command_wait import CommandWait  # noqa: F401 (named here by README, bench)
+from attitude_sim.node.diagnostics import Diagnostics
 from attitude_sim.node.fastpath import make_state_packer
 from attitude_sim.node.help_text import usage
 from attitude_sim.node.messages import COMMAND_QOS, LATCHED_QOS, STATE_QOS
@@ -43,7 +44,7 @@ from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import SetBool, Trigger
 
 
-class AttitudeSimNode(Pacing, RunLoop, Node):
+class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
     """Simulated spacecraft attitude on ROS 2: parameters, topics, services (README)."""
 
     def __init__(self, argv=None, **kwargs):
@@ -67,7 +68,6 @@ class AttitudeSimNode(Pacing, RunLoop, Node):
         self.rejected_commands = 0
         self.received_commands = 0
         self._held_msgs = {}        # the last valid command message of each kind
-        self._diag_rejected_periods = 0
         self.published = 0
         self.recorder = None
         self._recording_failed = None
@@ -116,8 +116,7 @@ class AttitudeSimNode(Pacing, RunLoop, Node):
             self._pubs[topic] for topic, _ in self._sensor_msgs.topics.values())
         self._publish = self._publish_state
         self._anchor()
-        self._rtf_window = (time.monotonic(), 0.0)
-        self.real_time_factor = float('nan')
+        self._init_diagnostics()
         self.publish_descriptions()
         # lockstep_fsw 'timer': the first sample is recorded, not published; nobody answers it,
         # and a copy still queued at the first tick would be read in place of that tick's
@@ -322,83 +321,6 @@ class AttitudeSimNode(Pacing, RunLoop, Node):
                else self._sensor_msgs.repeat(t))
         if out:
             self._emit(out, t, record, to_topics)
-
-    # --- diagnostics ---------------------------------------------------------------------
-
-    def publish_diagnostics(self):
-        """Publish the /diagnostics status: invariant drift, RTF, overruns, rejections."""
-        now = time.monotonic()
-        w0, s0 = self._rtf_window
-        if now > w0:
-            self.real_time_factor = (self.sim.t - s0) / (now - w0)
-        self._rtf_window = (now, self.sim.t)
-        drift = self.sim.invariant_drift()
-        sat = [n for n, s in zip(self.sim.wheel_names, self.sim.saturated) if s]
-        warnings = []
-        if self.overruns:
-            warnings.append(f'{self.overruns} real-time overruns')
-        if sat:
-            warnings.append('saturated wheels: ' + ','.join(sat))
-        if self.rejected_commands:
-            warnings.append(f'{self.rejected_commands} commands rejected')
-        if 1e-6 < drift <= 1e-3:
-            warnings.append(f'invariant drift {drift:.1e} above 1e-6')
-        if self.lockstep_timeouts:
-            warnings.append(f'not reproducible: lockstep_timeout advanced '
-                            f'{self.lockstep_timeouts} periods')
-        errors = []
-        if drift > 1e-3:
-            errors.append(f'invariant drift {drift:.1e} above 1e-3')
-        if self.sim.rejected_periods > self._diag_rejected_periods:
-            errors.append('a held command was rejected: ' + self.sim.last_rejection)
-            self._diag_rejected_periods = self.sim.rejected_periods
-        if self.recording_error is not None:
-            errors.append(f'recording failed: {self.recording_error}')
-        level, summary = msgs.OK, 'ok'
-        if errors:
-            level, summary = msgs.ERROR, '; '.join(errors + warnings)
-        elif warnings:
-            level, summary = msgs.WARN, '; '.join(warnings)
-        values = [('sim_time', f'{self.sim.t:.6f}'),
-                  ('real_time_factor', f'{self.real_time_factor:.3f}'),
-                  ('overruns', self.overruns),
-                  ('received_commands', self.received_commands),
-                  ('rejected_commands', self.rejected_commands),
-                  ('rejected_periods', self.sim.rejected_periods),
-                  ('saturated_wheels', ','.join(sat)),
-                  ('invariant', self.sim.invariant_name()),
-                  ('invariant_relative_drift', f'{drift:.3e}'),
-                  ('resets', self.sim.resets),
-                  ('paused', self.paused),
-                  ('lockstep_heartbeats', self.heartbeats),
-                  ('lockstep_timeouts', self.lockstep_timeouts),
-                  ('lockstep_fsw', self.config.lockstep_fsw if self.config.lockstep else ''),
-                  ('deterministic', self.determinism()),
-                  ('recording', self.recording_status())]
-        m = msgs.diagnostics_message(self.sim.t, self.get_fully_qualified_name(), level,
-                                     summary, values)
-        self._emit({'/diagnostics': m}, self.sim.t)
-
-    def determinism(self):
-        """``yes``, or ``no: <why>`` (the diagnostics value; the recording has it too)."""
-        if not self.config.lockstep:
-            return 'no: not in lockstep (paced by the wall clock)'
-        if self.config.lockstep_timeout > 0.0:
-            return (f'no: lockstep_timeout {self.config.lockstep_timeout:g} s (wall clock), '
-                    f'{self.lockstep_timeouts} periods advanced by it')
-        return 'yes'
-
-    @property
-    def recording_error(self):
-        """Why the recording stopped (a sentence), or None."""
-        return None if self.recorder is None else self.recorder.error
-
-    def recording_status(self):
-        """``off``, ``ok`` or ``failed: ...`` (the diagnostics value)."""
-        if self.recorder is None:
-            return 'off'
-        error = self.recorder.error
-        return 'ok' if error is None else f'failed: {error}'
 
     def _emit(self, out, t, record=True, to_topics=True):
         """Publish messages objects; when recording, serialize once, publish and record."""
