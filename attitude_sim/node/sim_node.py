@@ -4,19 +4,23 @@
 The ``attitude_sim`` node: the engine on ROS 2 topics, services, parameters and /clock.
 
 The node only converts: parameters -> :func:`attitude_sim.config.build_config`, messages ->
-:class:`attitude_sim.engine.Simulator` calls, samples -> messages. Pacing (real time, k-times,
-as fast as possible, lockstep, pause) lives in :meth:`AttitudeSimNode.update`, driven by
-:meth:`AttitudeSimNode.run`.
+:class:`attitude_sim.engine.Simulator` calls, samples -> messages. :class:`AttitudeSimNode`
+wires its parts together: its parameters (:mod:`attitude_sim.node.parameters`), its pacing
+(real time, k-times, as fast as possible, lockstep, pause: :mod:`attitude_sim.node.pacing`),
+the run loop that drives the pacing (:mod:`attitude_sim.node.run_loop`), its ``/diagnostics``
+(:mod:`attitude_sim.node.diagnostics`) and its recording (:mod:`attitude_sim.node.recorder`).
+:func:`main` is the console script ``attitude_sim_node``.
 """
 
 import signal
 import sys
 import time
+from typing import Callable, List, Optional, Sequence
 
 from attitude_sim import config as cfg
 from attitude_sim.cdr import exact as cdr
 from attitude_sim.cdr.fastcdr import StatePacker
-from attitude_sim.engine import CommandRejected, Simulator
+from attitude_sim.engine import CommandRejected, Sample, Simulator
 from attitude_sim.node import cli
 from attitude_sim.node import fastdds
 from attitude_sim.node import messages as msgs
@@ -47,7 +51,7 @@ from std_srvs.srv import SetBool, Trigger
 class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
     """Simulated spacecraft attitude on ROS 2: parameters, topics, services (README)."""
 
-    def __init__(self, argv=None, **kwargs):
+    def __init__(self, argv: Optional[Sequence[str]] = None, **kwargs):
         """``argv``: the command line, whose ``-p`` rules are checked against what rcl kept."""
         super().__init__('attitude_sim', **kwargs)
         # a string given with -p for a number the params file sets is dropped by rcl, silently
@@ -123,7 +127,7 @@ class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
         self._publish_state(to_topics=not self._timer_fsw)
         self._last_sample_wall = self._last_publish
 
-    # --- callbacks -----------------------------------------------------------------------
+    # --- commands ------------------------------------------------------------------------
 
     def _reject(self, what, err, msg):
         if msg is not None:
@@ -176,7 +180,7 @@ class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
             observer('body_torque_cmd', (v.x, v.y, v.z), self.sim.t)
         return True
 
-    def add_sample_observer(self, observer):
+    def add_sample_observer(self, observer: Callable[['AttitudeSimNode'], None]) -> None:
         """
         Call ``observer(node)`` after each recorded sample is published (not for repeats).
 
@@ -185,13 +189,15 @@ class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
         """
         self._sample_observers.append(observer)
 
-    def add_command_observer(self, observer):
+    def add_command_observer(self, observer: Callable[[str, tuple, float], None]) -> None:
         """Call ``observer(topic, values, t)`` for each valid command taken (t: simulated s)."""
         self._command_observers.append(observer)
 
     def _record_command(self, name, msg, rejected):
         if self.recorder is not None:
             self.recorder.record_command(name, msg, self.sim.t, rejected)
+
+    # --- services and parameter changes --------------------------------------------------
 
     def _on_reset(self, request, response):
         self.sim.reset(self.config)
@@ -219,7 +225,11 @@ class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
         return response
 
     def _on_pre_set_parameters(self, params):
-        """Give each run-time change its declared type (:func:`parameters.as_declared_types`)."""
+        """
+        Give each run-time change its declared type, before rclpy's check.
+
+        :func:`attitude_sim.node.parameters.as_declared_types`, with the values in force.
+        """
         return parameters.as_declared_types(params, self.get_parameter)
 
     def _on_set_parameters(self, params):
@@ -249,7 +259,7 @@ class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
 
     # --- publishing ----------------------------------------------------------------------
 
-    def publish_sample(self, record=True):
+    def publish_sample(self, record: bool = True) -> Sample:
         """
         Publish (and record, unless a repeat) every state topic, and /clock, now.
 
@@ -308,7 +318,7 @@ class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
             for observer in self._sample_observers:
                 observer(self)
 
-    def publish_descriptions(self):
+    def publish_descriptions(self) -> None:
         """Publish (and record) the latched orbit and wheel-set descriptions, stamp 0."""
         name = self.get_fully_qualified_name()
         self._emit({'orbit': msgs.orbit_message(self.config.orbit, name, R_EARTH, MU_EARTH),
@@ -336,7 +346,7 @@ class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
                 self._pubs[name].publish(data)
             self.recorder.write(name, data, ns)
 
-    def finish(self):
+    def finish(self) -> Optional[str]:
         """Flush and close the recording (idempotent); return its error or None."""
         if self.recorder is not None:
             self.recorder.close()
@@ -375,7 +385,7 @@ class _Stops:
             signal.signal(sig, handler)
 
 
-def main(args=None):
+def main(args: Optional[List[str]] = None) -> int:
     """
     Console script ``attitude_sim_node``: exit 0 on stop_after, SIGINT or SIGTERM.
 
