@@ -3,9 +3,10 @@
 """
 What attitude_sim.node.rclpy_private relies on in rclpy still holds (a point release may not).
 
-One test a wrapped private use, each on an rclpy Context of its own (initialized and shut down
-in the test), so that a change of rclpy fails here, by name, before it shows as a node that
-hangs or publishes something else.
+Each wrapped private use is exercised as the package uses it (the wait set, the wait and the
+take together), each test on an rclpy Context of its own, initialized and shut down there: a
+change of rclpy fails here, by name, before it shows as a node that hangs or publishes
+something else.
 """
 
 import time
