@@ -4,166 +4,54 @@
 The ``attitude_sim`` node: the engine on ROS 2 topics, services, parameters and /clock.
 
 The node only converts: parameters -> :func:`attitude_sim.config.build_config`, messages ->
-:class:`attitude_sim.engine.Simulator` calls, samples -> messages. Pacing (real time, k-times,
-as fast as possible, lockstep, pause) lives in :meth:`AttitudeSimNode.update`, driven by
-:meth:`AttitudeSimNode.run`.
+:class:`attitude_sim.engine.Simulator` calls, samples -> messages. :class:`AttitudeSimNode`
+wires its parts together: its parameters (:mod:`attitude_sim.node.parameters`), its pacing
+(real time, k-times, as fast as possible, lockstep, pause: :mod:`attitude_sim.node.pacing`),
+the run loop that drives the pacing (:mod:`attitude_sim.node.run_loop`), its ``/diagnostics``
+(:mod:`attitude_sim.node.diagnostics`) and its recording (:mod:`attitude_sim.node.recorder`).
+:func:`main` is the console script ``attitude_sim_node``.
 """
 
-import collections
-import gc
-import math
-import os
 import signal
 import sys
-import textwrap
 import time
+from typing import Callable, List, Optional, Sequence
 
 from attitude_sim import config as cfg
 from attitude_sim.cdr import exact as cdr
 from attitude_sim.cdr.fastcdr import StatePacker
-from attitude_sim.engine import CommandRejected, Simulator
+from attitude_sim.engine import CommandRejected, Sample, Simulator
 from attitude_sim.node import cli
 from attitude_sim.node import fastdds
 from attitude_sim.node import messages as msgs
+from attitude_sim.node import parameters
+from attitude_sim.node import rclpy_private
 from attitude_sim.node import sensor_messages
+from attitude_sim.node.command_wait import CommandWait  # noqa: F401 (named here by README, bench)
+from attitude_sim.node.diagnostics import Diagnostics
 from attitude_sim.node.fastpath import make_state_packer
+from attitude_sim.node.help_text import usage
+from attitude_sim.node.messages import COMMAND_QOS, LATCHED_QOS, STATE_QOS
+from attitude_sim.node.pacing import Pacing
+from attitude_sim.node.recorder import NodeRecorder
+from attitude_sim.node.run_loop import make_executor, RunLoop
 from attitude_sim.orbit.circular import MU_EARTH, R_EARTH
-from attitude_sim.recording import bag as bagmod
-from attitude_sim.recording import msgdefs
-from attitude_sim.recording.writer_process import AsyncRecorder
 from geometry_msgs.msg import Vector3Stamped
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
 from rcl_interfaces.msg import SetParametersResult
 import rclpy
-from rclpy.duration import Duration
-from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterValueException,
-                              ParameterUninitializedException)
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, qos_profile_sensor_data, QoSProfile
 from rclpy.serialization import serialize_message
 from rclpy.signals import install_signal_handlers, SignalHandlerOptions, uninstall_signal_handlers
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import SetBool, Trigger
 
-_TYPES = {
-    'double': (ParameterType.PARAMETER_DOUBLE, None),
-    'bool': (ParameterType.PARAMETER_BOOL, None),
-    'int': (ParameterType.PARAMETER_INTEGER, None),
-    'string': (ParameterType.PARAMETER_STRING, None),
-    'double[]': (ParameterType.PARAMETER_DOUBLE_ARRAY, Parameter.Type.DOUBLE_ARRAY),
-    'string[]': (ParameterType.PARAMETER_STRING_ARRAY, Parameter.Type.STRING_ARRAY),
-}
 
-AFAP_SPIN_PERIOD = 0.02
-"""Wall seconds between event processing while running as fast as possible."""
-RT_SPIN_PERIOD = 0.005
-"""Wall seconds between event processing in fast real time (deadlines under 2 ms apart)."""
-RT_SPIN_MARGIN = 0.0005
-"""Wall seconds that must be left before the next deadline for a spin_once in fast real
-time (a spin_once takes ~0.3 ms)."""
-GC_YOUNG = 700
-"""Allocations (net) after which the run loop collects the young generation, between periods."""
-LOCKSTEP_HEARTBEAT = 1.0
-"""Wall seconds without a command after which a lockstep node republishes its last sample."""
-FSW_READY_POLL = 0.01
-"""Wall seconds between checks, in lockstep, whether an FSW has joined (graph queries)."""
-FSW_READY_SETTLE = 0.25
-"""Wall seconds an FSW must have looked ready before the node counts it as joined: a node that
-creates its command publisher before its subscriptions is seen half-built in between."""
-ACK_SLICE = 0.005
-"""Wall seconds of one wait for acknowledgements (lockstep_fsw 'timer'), between event
-processing."""
-ACK_WARN = 5.0
-"""Wall seconds after which a wait for acknowledgements is logged (a reader that does not
-acknowledge: a stopped process, until DDS drops it)."""
-LOCKSTEP_FULL_SPIN_PERIOD = 0.01
-"""Wall seconds between full event processing (services, parameters, timers) in lockstep;
-in between, the node waits on its command subscriptions only (:class:`CommandWait`)."""
-STATE_QOS = QoSProfile(depth=10)
-"""State topics: reliable, volatile, keep last 10."""
-COMMAND_QOS = QoSProfile(depth=10, reliability=qos_profile_sensor_data.reliability,
-                         durability=qos_profile_sensor_data.durability)
-"""Command subscriptions: best effort, so that both reliable and sensor-data publishers match."""
-LATCHED_QOS = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-"""Descriptions published once (orbit, wheel_set): reliable, transient local, keep last 1."""
-
-
-def declare_parameters(node):
-    """
-    Declare every parameter of :data:`attitude_sim.config.PARAMETERS`; return name->value.
-
-    An integer override of a double (array) parameter is declared as its exact double
-    (:func:`attitude_sim.config.declared_value`), so the parameter keeps its declared type.
-    Type and range errors of overrides become :class:`attitude_sim.config.ConfigError`.
-    """
-    values = {}
-    overrides = node._parameter_overrides
-    for p in cfg.PARAMETERS:
-        ptype, uninit = _TYPES[p.type]
-        d = ParameterDescriptor(name=p.name, type=ptype, description=p.description,
-                                read_only=p.read_only)
-        if p.low is not None:
-            d.floating_point_range = [FloatingPointRange(from_value=p.low, to_value=p.high)]
-        default = p.default
-        if uninit is not None and not default:
-            default = uninit
-        elif default is None:
-            default = Parameter.Type.DOUBLE_ARRAY
-        given = overrides.get(p.name)
-        ignore_override = given is not None and _has_int(p, given.value)
-        if ignore_override:
-            default = cfg.declared_value(p.name, _plain(given.value))
-        try:
-            par = node.declare_parameter(p.name, default, d, ignore_override=ignore_override)
-            values[p.name] = par.value
-        except InvalidParameterTypeException as e:
-            raise cfg.ConfigError(p.name, f'must be of type {p.type} ({e.args[0]})') from None
-        except InvalidParameterValueException:
-            raise cfg.ConfigError(p.name, f'must be in [{p.low:g}, {p.high:g}]') from None
-        except ParameterUninitializedException:
-            values[p.name] = None
-        if values[p.name] is None and uninit is not None and p.default is not None:
-            values[p.name] = []
-    return {k: (list(v) if isinstance(v, (list, tuple)) or hasattr(v, 'tolist') else v)
-            for k, v in values.items()}
-
-
-def _plain(value):
-    """Return a parameter value as Python scalars and lists (rclpy gives array.array)."""
-    if isinstance(value, (list, tuple)) or hasattr(value, 'tolist'):
-        return list(value)
-    return value
-
-
-def _has_int(spec, value):
-    """Tell whether a value for a double (array) parameter holds an integer (bools aside)."""
-    if spec.type not in ('double', 'double[]'):
-        return False
-    items = _plain(value) if spec.type == 'double[]' else [value]
-    return isinstance(items, list) and any(
-        isinstance(x, int) and not isinstance(x, bool) for x in items)
-
-
-class _Refused(Parameter):
-    """A run-time change refused before rclpy's type check: the value in force, and why."""
-
-    def __init__(self, current, reason):
-        super().__init__(current.name, current.type_, current.value)
-        self.reason = reason
-
-
-RCLError = _rclpy.RCLError
-_ACK_SLICE = Duration(nanoseconds=int(ACK_SLICE * 1e9))
-
-
-class AttitudeSimNode(Node):
+class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
     """Simulated spacecraft attitude on ROS 2: parameters, topics, services (README)."""
 
-    def __init__(self, argv=None, **kwargs):
+    def __init__(self, argv: Optional[Sequence[str]] = None, **kwargs):
         """``argv``: the command line, whose ``-p`` rules are checked against what rcl kept."""
         super().__init__('attitude_sim', **kwargs)
         # a string given with -p for a number the params file sets is dropped by rcl, silently
@@ -173,50 +61,22 @@ class AttitudeSimNode(Node):
             raise cfg.ConfigError(name, f'must be of type {kind} (got the string {text!r} from '
                                   f'-p, which rcl drops for the params file: {value!r} would '
                                   'act)')
-        self.param_values = declare_parameters(self)
-        # a misspelled override or params-file entry must not be silently ignored (rclpy keeps
-        # every override for this node in _parameter_overrides, declared or not)
-        cfg.check_known(self._parameter_overrides, self._parameters)
+        self.param_values = parameters.declare_parameters(self)
+        # a misspelled override or params-file entry must not be silently ignored
+        cli.refuse_undeclared(self)
         self.config = cfg.build_config(self.param_values)
         self.sim = Simulator(self.config)
-        self.rate_factor = self.config.rate_factor
-        self.period = self.config.steps_per_publish * self.config.dt
-        self.paused = self.config.start_paused
-        self.pending_steps = 0
-        self.horizon = math.inf
-        """Simulated time (s) the node does not advance past (attitude_sim.testing's
-        ``run_until``); commands that arrive there wait in the inbox."""
-        self._inbox = collections.deque()   # lockstep: commands not yet taken (order kept)
-        self._timer_fsw = self.config.lockstep and self.config.lockstep_fsw == 'timer'
-        self._clock_pending = None          # timer FSW: /clock bytes waiting for the acks
-        self._clock_record = True
-        self._clock_out = None              # ... the last /clock published
-        self._ack_pubs = ()                 # ... and the publishers that must be acknowledged
-        self._ack_since = 0.0
-        self._fsw_seen = False              # an FSW has been ready (lockstep)
-        self._ready_since = None
-        self._kick_due = False              # it joined after the current sample: republish
-        self._next_ready_poll = 0.0
-        self.shared_clock = None
-        """The /clock publisher of a fleet (attitude_sim.node.fleet), which this node's FSW
-        must hear too; None for a node on its own."""
+        self._init_pacing()
         self._sample_observers = []
         self._command_observers = []
         self.rejected_commands = 0
         self.received_commands = 0
         self._held_msgs = {}        # the last valid command message of each kind
-        self._diag_rejected_periods = 0
-        self.overruns = 0
         self.published = 0
-        self.heartbeats = 0
-        self.lockstep_timeouts = 0
-        self._progress_cmds = 0     # received_commands at the last progress line
-        self.finished = False
         self.recorder = None
         self._recording_failed = None
         self._recording_error_logged = False
         self._last_publish = time.monotonic()
-        self._pace_times = collections.deque(maxlen=200000)
         # state messages are packed straight to CDR (fastcdr) and published as bytes
         self._packer = StatePacker(self.sim.wheel_names)
         self._pubs = {name: self.create_publisher(t, name, STATE_QOS)
@@ -239,36 +99,35 @@ class AttitudeSimNode(Node):
                                       COMMAND_QOS), self._on_body_cmd),
             (self.create_subscription(Float64MultiArray, 'wheel_torque_cmd', self._on_wheel_cmd,
                                       COMMAND_QOS), self._on_wheel_cmd))
-        self._command_wait = None
-        self._last_full_spin = 0.0
+        self._init_run_loop()
         self.create_service(Trigger, '~/reset', self._on_reset)
         self.create_service(SetBool, '~/pause', self._on_pause)
         self.create_service(Trigger, '~/step', self._on_step)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.add_pre_set_parameters_callback(self._on_pre_set_parameters)
         if self.config.record_path:
-            self.recorder = _NodeRecorder(self)
+            self.recorder = NodeRecorder(self, self._pubs)
         self._diag_timer = self.create_timer(1.0, self.publish_diagnostics)
         # the per-sample path: the generated state packer (gyrostat) straight from the state,
-        # published through the publishers' handles; a subclass that overrides publish_sample
-        # (attitude_sim.testing observes each Sample) gets it called instead
+        # published as bytes (rclpy_private.raw_publisher); attitude_sim.testing observes each
+        # sample through add_sample_observer
         self._fast = None
         self._state_topics = tuple(msgs.STATE_TOPICS) + (
             ('/clock',) if '/clock' in self._pubs else ())
-        self._state_publish = tuple(self._pubs[k].handle.publish_raw for k in self._state_topics)
+        self._state_publish = tuple(
+            rclpy_private.raw_publisher(self._pubs[k]) for k in self._state_topics)
         self._data_pubs = tuple(self._pubs[k] for k in msgs.STATE_TOPICS) + tuple(
             self._pubs[topic] for topic, _ in self._sensor_msgs.topics.values())
         self._publish = self._publish_state
         self._anchor()
-        self._rtf_window = (time.monotonic(), 0.0)
-        self.real_time_factor = float('nan')
+        self._init_diagnostics()
         self.publish_descriptions()
         # lockstep_fsw 'timer': the first sample is recorded, not published; nobody answers it,
         # and a copy still queued at the first tick would be read in place of that tick's
         self._publish_state(to_topics=not self._timer_fsw)
         self._last_sample_wall = self._last_publish
 
-    # --- callbacks -----------------------------------------------------------------------
+    # --- commands ------------------------------------------------------------------------
 
     def _reject(self, what, err, msg):
         if msg is not None:
@@ -321,43 +180,7 @@ class AttitudeSimNode(Node):
             observer('body_torque_cmd', (v.x, v.y, v.z), self.sim.t)
         return True
 
-    def _at_horizon(self):
-        h = self.horizon
-        return self.sim.t >= h - 1e-9 * max(1.0, abs(h))
-
-    def _take_inbox(self):
-        """
-        Take the commands received in lockstep, in order, up to the horizon.
-
-        A body torque is held. A wheel command is held and, if it answers the current sample,
-        drives one period with it: every valid one with ``lockstep_fsw`` 'callback'; with
-        'timer' the one that comes while the node waits at a tick whose /clock is out (one
-        that comes at another time is held from then on).
-        """
-        inbox = self._inbox
-        while inbox:
-            # at the horizon, commands wait; after the end they are still taken (recorded)
-            if self._at_horizon() and not self.finished:
-                return
-            name, msg = inbox.popleft()
-            if name == 'body_torque_cmd':
-                self._take_body(msg)
-                continue
-            # steps asked for before this command (~/step) run with the command held before it
-            self._run_pending_steps()
-            if self._at_horizon() and not self.finished:
-                inbox.appendleft((name, msg))
-                return
-            answers = not self.finished and (not self._timer_fsw or self._awaiting_tick())
-            if self._take_wheel(msg) and answers:
-                self._advance()
-
-    def _awaiting_tick(self):
-        """lockstep_fsw 'timer': the current sample is a tick whose /clock is published."""
-        return self._clock_pending is None and self.config.is_fsw_tick(
-            self.sim.steps // self.config.steps_per_publish)
-
-    def add_sample_observer(self, observer):
+    def add_sample_observer(self, observer: Callable[['AttitudeSimNode'], None]) -> None:
         """
         Call ``observer(node)`` after each recorded sample is published (not for repeats).
 
@@ -366,13 +189,15 @@ class AttitudeSimNode(Node):
         """
         self._sample_observers.append(observer)
 
-    def add_command_observer(self, observer):
+    def add_command_observer(self, observer: Callable[[str, tuple, float], None]) -> None:
         """Call ``observer(topic, values, t)`` for each valid command taken (t: simulated s)."""
         self._command_observers.append(observer)
 
     def _record_command(self, name, msg, rejected):
         if self.recorder is not None:
             self.recorder.record_command(name, msg, self.sim.t, rejected)
+
+    # --- services and parameter changes --------------------------------------------------
 
     def _on_reset(self, request, response):
         self.sim.reset(self.config)
@@ -401,27 +226,11 @@ class AttitudeSimNode(Node):
 
     def _on_pre_set_parameters(self, params):
         """
-        Give each run-time change of a writable parameter its declared type, before rclpy's check.
+        Give each run-time change its declared type, before rclpy's check.
 
-        An integer for a double (``ros2 param set /attitude_sim rate_factor 2``) becomes its
-        exact double, so that the parameter stays a double. A value that has no such form (a
-        string, an integer beyond 2**53) is replaced by the value in force, marked
-        :class:`_Refused`, for :meth:`_on_set_parameters` to refuse with the rule: rclpy's own
-        type check would refuse it without naming the parameter.
+        :func:`attitude_sim.node.parameters.as_declared_types`, with the values in force.
         """
-        out = []
-        for p in params:
-            spec = cfg.SPECS.get(p.name)
-            if spec is None or spec.read_only or p.type_ == Parameter.Type.NOT_SET:
-                out.append(p)   # rclpy's own, undeclared, read-only or an undeclare: as given
-                continue
-            try:
-                value = cfg.declared_value(p.name, _plain(p.value))
-            except cfg.ConfigError as e:
-                out.append(_Refused(self.get_parameter(p.name), str(e)))
-                continue
-            out.append(Parameter(p.name, Parameter.Type(_TYPES[spec.type][0]), value))
-        return out
+        return parameters.as_declared_types(params, self.get_parameter)
 
     def _on_set_parameters(self, params):
         """
@@ -429,15 +238,11 @@ class AttitudeSimNode(Node):
 
         ``initial.*`` changes take effect at the next ``~/reset``.
         """
-        for p in params:
-            if isinstance(p, _Refused):
-                return SetParametersResult(successful=False, reason=p.reason)
-        for p in params:
-            if p.name == 'rate_factor':
-                if not (isinstance(p.value, float) and math.isfinite(p.value) and p.value >= 0):
-                    return SetParametersResult(successful=False,
-                                               reason='rate_factor must be a double >= 0')
-        initial = {p.name: _plain(p.value) for p in params if p.name.startswith('initial.')}
+        reason = parameters.refusal(params)
+        if reason is not None:
+            return SetParametersResult(successful=False, reason=reason)
+        initial = {p.name: parameters.plain(p.value) for p in params
+                   if p.name.startswith('initial.')}
         if initial:
             values = dict(self.param_values, **initial)
             try:
@@ -452,162 +257,9 @@ class AttitudeSimNode(Node):
                 self._anchor()
         return SetParametersResult(successful=True)
 
-    # --- time engine ---------------------------------------------------------------------
+    # --- publishing ----------------------------------------------------------------------
 
-    def _anchor(self):
-        """Re-anchor wall-clock pacing at the current simulated time (after pause/changes)."""
-        self._wall0 = time.monotonic()
-        self._sim0 = self.sim.t
-        self._epoch = getattr(self, '_epoch', -1) + 1   # period errors never span an anchor
-
-    def update(self):
-        """Advance as the pacing mode allows; return seconds to wait for events."""
-        if self.finished:
-            return 0.0
-        if self.paused or self.config.lockstep:
-            self._run_pending_steps()
-            if not self.config.lockstep or self.finished:
-                return 0.1
-            if self._clock_pending is not None and not self._publish_clock_when_acked():
-                return 0.0
-            if self._inbox:
-                self._take_inbox()
-            now = time.monotonic()
-            if not self._fsw_seen and now >= self._next_ready_poll:
-                self._next_ready_poll = now + FSW_READY_POLL
-                if not self.fsw_ready():
-                    self._ready_since = None
-                elif self._ready_since is None:
-                    self._ready_since = now
-                elif now - self._ready_since >= FSW_READY_SETTLE:
-                    self._fsw_seen = True
-                    if self._kick_due and not self._timer_fsw:
-                        # it joined after the current sample was published: publish it again
-                        # (same stamp, not recorded) so that the loop starts
-                        self._kick_due = False
-                        self._publish(record=False)
-                        return 0.0
-            if self._timer_fsw and self._fsw_seen and not self.paused \
-                    and not self._at_horizon() and not self._awaiting_tick() \
-                    and self._clock_pending is None:
-                # not a tick (t = 0, or between ticks): nobody answers, advance with the held
-                # command
-                self._advance()
-                return 0.0
-            timeout = self.config.lockstep_timeout
-            if timeout > 0.0 and not self.paused and not self._at_horizon():
-                left = self._last_sample_wall + timeout - now
-                if left <= 0.0:
-                    # no answer within lockstep_timeout: advance with the held command (a
-                    # wall-clock deadline: the run is no longer reproducible)
-                    self.lockstep_timeouts += 1
-                    self._advance()
-                    return min(timeout, 0.1)
-            if now - self._last_publish > LOCKSTEP_HEARTBEAT:
-                # nobody answered the last sample (a lost message): publish it again, same
-                # stamp, so that the loop can go on; not recorded again (the bag holds each
-                # sample once). A timer FSW gets the tick's /clock again, not a copy of the
-                # sample (which its next tick would read)
-                self.heartbeats += 1
-                if not self._timer_fsw:
-                    self._publish(record=False)
-                elif self._clock_out is not None and self._awaiting_tick():
-                    self._pubs['/clock'].handle.publish_raw(self._clock_out)
-                    self._last_publish = now
-            if timeout > 0.0 and not self.paused:
-                return max(0.0, min(0.1, self._last_sample_wall + timeout - time.monotonic()))
-            return 0.1 if self._fsw_seen else FSW_READY_POLL
-        if self.rate_factor <= 0.0:
-            self._advance()
-            return 0.0
-        due = self._wall0 + (self.sim.t + self.period - self._sim0) / self.rate_factor
-        now = time.monotonic()
-        if now < due:
-            return due - now
-        if now - due > self.period / self.rate_factor:
-            self.overruns += 1
-        self._pace_times.append((time.monotonic(), self.sim.t + self.period, self._epoch))
-        self._advance()
-        due_next = self._wall0 + (self.sim.t + self.period - self._sim0) / self.rate_factor
-        return max(0.0, due_next - time.monotonic())
-
-    def fsw_ready(self):
-        """
-        Tell whether a flight software has joined: it can answer and hears every sample.
-
-        True when a node publishing ``wheel_torque_cmd`` is in the graph, subscribes to at
-        least one topic this node publishes (whatever it reads: truth, sensors, /clock), and
-        every subscription the graph shows on those topics is matched. The node counts an FSW
-        as joined once this has held for :data:`FSW_READY_SETTLE`.
-        """
-        return self.fsw_missing() is None
-
-    def fsw_missing(self):
-        """Return what the FSW's joining still lacks (a sentence), or None (:meth:`fsw_ready`)."""
-        ns = self.get_namespace().rstrip('/')
-        cmd = f'{ns}/wheel_torque_cmd'
-        fsws = [(i.node_name, i.node_namespace) for i in self.get_publishers_info_by_topic(cmd)]
-        if not fsws:
-            return f'no publisher of {cmd}'
-        ours = {pub.topic_name: pub for pub in self._data_pubs + self._clock_pubs()}
-        unmatched = [t for t, pub in ours.items()
-                     if pub.get_subscription_count() < self.count_subscribers(t)]
-        if unmatched:
-            return 'subscriptions not yet matched on ' + ', '.join(unmatched)
-        for name, node_ns in fsws:
-            if name == self.get_name() and node_ns == self.get_namespace():
-                continue
-            try:
-                topics = self.get_subscriber_names_and_types_by_node(name, node_ns)
-            except Exception:  # noqa: B902 - a node that left the graph in between
-                continue
-            if any(t in ours for t, _ in topics):
-                return None
-        who = ', '.join(name for name, _ in fsws)
-        return f"the publisher(s) of {cmd} ({who}) subscribe to none of the simulator's topics"
-
-    def _clock_pubs(self):
-        if '/clock' in self._pubs:
-            return (self._pubs['/clock'],)
-        return () if self.shared_clock is None else (self.shared_clock,)
-
-    def _publish_clock_when_acked(self):
-        """lockstep_fsw 'timer': publish the pending /clock once the sample is acknowledged."""
-        for pub in self._ack_pubs:
-            if not pub.wait_for_all_acked(_ACK_SLICE):
-                now = time.monotonic()
-                if now - self._ack_since > ACK_WARN:
-                    self._ack_since = now
-                    self.get_logger().warning(
-                        f'lockstep: waiting for every reader of {pub.topic_name} to acknowledge '
-                        f'the sample at t = {self.sim.t:g} s before publishing /clock')
-                return False
-        data = self._clock_pending
-        self._pubs['/clock'].handle.publish_raw(data)
-        if self._clock_record and self.recorder is not None:
-            self.recorder.write('/clock', data, msgs.stamp_ns(self.sim.t))
-        self._clock_out = data
-        self._clock_pending = None
-        self._ack_pubs = ()
-        return True
-
-    def _run_pending_steps(self):
-        while self.pending_steps > 0 and not self.finished and not self._at_horizon():
-            self.pending_steps -= 1
-            self._advance()
-
-    def _advance(self):
-        for name in self.sim.advance_period():
-            # the period was undone: the held command would have made the state non-finite or
-            # unresolved (engine.MAX_ROTATION_PER_STEP); rejected like a NaN command
-            self._reject(name, self.sim.last_rejection, self._held_msgs.get(name))
-        self._publish()
-        self._last_sample_wall = self._last_publish
-        stop = self.config.stop_after
-        if stop > 0.0 and self.sim.t >= stop - 1e-9 * max(1.0, stop):
-            self.finished = True
-
-    def publish_sample(self, record=True):
+    def publish_sample(self, record: bool = True) -> Sample:
         """
         Publish (and record, unless a repeat) every state topic, and /clock, now.
 
@@ -666,7 +318,7 @@ class AttitudeSimNode(Node):
             for observer in self._sample_observers:
                 observer(self)
 
-    def publish_descriptions(self):
+    def publish_descriptions(self) -> None:
         """Publish (and record) the latched orbit and wheel-set descriptions, stamp 0."""
         name = self.get_fully_qualified_name()
         self._emit({'orbit': msgs.orbit_message(self.config.orbit, name, R_EARTH, MU_EARTH),
@@ -679,83 +331,6 @@ class AttitudeSimNode(Node):
                else self._sensor_msgs.repeat(t))
         if out:
             self._emit(out, t, record, to_topics)
-
-    # --- diagnostics ---------------------------------------------------------------------
-
-    def publish_diagnostics(self):
-        """Publish the /diagnostics status: invariant drift, RTF, overruns, rejections."""
-        now = time.monotonic()
-        w0, s0 = self._rtf_window
-        if now > w0:
-            self.real_time_factor = (self.sim.t - s0) / (now - w0)
-        self._rtf_window = (now, self.sim.t)
-        drift = self.sim.invariant_drift()
-        sat = [n for n, s in zip(self.sim.wheel_names, self.sim.saturated) if s]
-        warnings = []
-        if self.overruns:
-            warnings.append(f'{self.overruns} real-time overruns')
-        if sat:
-            warnings.append('saturated wheels: ' + ','.join(sat))
-        if self.rejected_commands:
-            warnings.append(f'{self.rejected_commands} commands rejected')
-        if 1e-6 < drift <= 1e-3:
-            warnings.append(f'invariant drift {drift:.1e} above 1e-6')
-        if self.lockstep_timeouts:
-            warnings.append(f'not reproducible: lockstep_timeout advanced '
-                            f'{self.lockstep_timeouts} periods')
-        errors = []
-        if drift > 1e-3:
-            errors.append(f'invariant drift {drift:.1e} above 1e-3')
-        if self.sim.rejected_periods > self._diag_rejected_periods:
-            errors.append('a held command was rejected: ' + self.sim.last_rejection)
-            self._diag_rejected_periods = self.sim.rejected_periods
-        if self.recording_error is not None:
-            errors.append(f'recording failed: {self.recording_error}')
-        level, summary = msgs.OK, 'ok'
-        if errors:
-            level, summary = msgs.ERROR, '; '.join(errors + warnings)
-        elif warnings:
-            level, summary = msgs.WARN, '; '.join(warnings)
-        values = [('sim_time', f'{self.sim.t:.6f}'),
-                  ('real_time_factor', f'{self.real_time_factor:.3f}'),
-                  ('overruns', self.overruns),
-                  ('received_commands', self.received_commands),
-                  ('rejected_commands', self.rejected_commands),
-                  ('rejected_periods', self.sim.rejected_periods),
-                  ('saturated_wheels', ','.join(sat)),
-                  ('invariant', self.sim.invariant_name()),
-                  ('invariant_relative_drift', f'{drift:.3e}'),
-                  ('resets', self.sim.resets),
-                  ('paused', self.paused),
-                  ('lockstep_heartbeats', self.heartbeats),
-                  ('lockstep_timeouts', self.lockstep_timeouts),
-                  ('lockstep_fsw', self.config.lockstep_fsw if self.config.lockstep else ''),
-                  ('deterministic', self.determinism()),
-                  ('recording', self.recording_status())]
-        m = msgs.diagnostics_message(self.sim.t, self.get_fully_qualified_name(), level,
-                                     summary, values)
-        self._emit({'/diagnostics': m}, self.sim.t)
-
-    def determinism(self):
-        """``yes``, or ``no: <why>`` (the diagnostics value; the recording has it too)."""
-        if not self.config.lockstep:
-            return 'no: not in lockstep (paced by the wall clock)'
-        if self.config.lockstep_timeout > 0.0:
-            return (f'no: lockstep_timeout {self.config.lockstep_timeout:g} s (wall clock), '
-                    f'{self.lockstep_timeouts} periods advanced by it')
-        return 'yes'
-
-    @property
-    def recording_error(self):
-        """Why the recording stopped (a sentence), or None."""
-        return None if self.recorder is None else self.recorder.error
-
-    def recording_status(self):
-        """``off``, ``ok`` or ``failed: ...`` (the diagnostics value)."""
-        if self.recorder is None:
-            return 'off'
-        error = self.recorder.error
-        return 'ok' if error is None else f'failed: {error}'
 
     def _emit(self, out, t, record=True, to_topics=True):
         """Publish messages objects; when recording, serialize once, publish and record."""
@@ -771,314 +346,13 @@ class AttitudeSimNode(Node):
                 self._pubs[name].publish(data)
             self.recorder.write(name, data, ns)
 
-    # --- running -------------------------------------------------------------------------
-
-    def run(self, executor):
-        """
-        Spin until stop_after, shutdown or a signal; progress logged once a wall second.
-
-        Garbage collection is kept out of the deadlines: what exists at start (modules, rclpy,
-        the model) is frozen out of the collector (``gc.freeze``), automatic collection is off
-        for the loop, and the loop collects itself right after a period, when the next
-        deadline is furthest (:meth:`_collect`). Without this a collection of the older
-        generations, which walks every object of the process, stalled a 1 kHz period by
-        up to 15 ms (bench/RESULTS.md).
-        """
-        # the first log line costs ~10 ms (rcutils sets up its outputs): written now, before
-        # the first deadline, which is then anchored at the start of the loop
-        self._log_progress()
-        gc.collect()
-        gc.freeze()
-        was_enabled = gc.isenabled()
-        gc.disable()
-        if not self.paused:
-            self._anchor()
-        t_start, sim_start = time.monotonic(), self.sim.t
-        try:
-            self._run(executor)
-        finally:
-            if was_enabled:
-                gc.enable()
-            gc.unfreeze()
-        if self._clock_pending is not None and rclpy.ok(context=self.context):
-            # the last sample's /clock (timer FSW), once acknowledged (bounded: the FSW may
-            # have gone)
-            end = time.monotonic() + 1.0
-            while not self._publish_clock_when_acked() and time.monotonic() < end:
-                pass
-        if rclpy.ok(context=self.context):
-            # the end of the run in the log and in the recording (a run shorter than the
-            # diagnostics period would otherwise have no /diagnostics at all)
-            self.publish_diagnostics()
-            wall = time.monotonic() - t_start
-            self.get_logger().info(f'finished: simulated {self.sim.t - sim_start:.1f} s in '
-                                   f'{wall:.2f} s of wall time, {self.published} samples')
-
-    def _run(self, executor):
-        last_log = time.monotonic()
-        last_spin = 0.0
-        get_count = gc.get_count
-        ok = rclpy.ok
-        # the context is checked where a shutdown shows, after processing events (a publish
-        # into a context shut down in between raises RCLError, below): rclpy.ok() costs ~3 us,
-        # a third of a period's RK4 step
-        running = ok()
-        while running and not self.finished:
-            try:
-                wait = self.update()
-                deadline = time.monotonic() + wait
-                # what waits for no deadline is done right after a period, when the next
-                # deadline is furthest: the collection, the progress line (~0.6 ms in rcutils)
-                if get_count()[0] >= GC_YOUNG:
-                    self._collect()
-                now = time.monotonic()
-                if now - last_log >= 1.0:
-                    last_log = now
-                    self._log_progress()
-                    now = time.monotonic()
-                left = deadline - now
-                if left > 0.002:
-                    # far from the next deadline: wait for events, waking 1 ms early
-                    last_spin = self._spin(executor, min(left - 0.001, 0.1))
-                    running = ok()
-                elif wait > 0.0 and (now - last_spin < RT_SPIN_PERIOD or (
-                        left < RT_SPIN_MARGIN and now - last_spin < 4.0 * RT_SPIN_PERIOD)):
-                    # close to a deadline (fast real time): sleep to it; a spin_once (~0.3 ms)
-                    # is done every RT_SPIN_PERIOD, when RT_SPIN_MARGIN is left before the
-                    # next deadline (else at the latest after 4 RT_SPIN_PERIOD)
-                    time.sleep(max(0.0, deadline - time.monotonic()))
-                elif wait > 0.0 or now - last_spin >= AFAP_SPIN_PERIOD:
-                    # as fast as possible, events are processed every AFAP_SPIN_PERIOD of wall
-                    # time: a spin_once costs more than a publish period of simulation
-                    last_spin = self._spin(executor, 0.0)
-                    running = ok()
-            except RCLError:
-                if rclpy.ok():
-                    raise
-                break  # a signal shut the context down in mid-publish: a clean stop
-
-    @staticmethod
-    def _collect():
-        """
-        Collect what the loop allocated, as the automatic collector would (same thresholds).
-
-        The older generations only hold what was created after the start (``gc.freeze``),
-        so even a full collection is short.
-        """
-        _, c1, c2 = gc.get_count()
-        gc.collect(2 if c2 >= 10 else 1 if c1 >= 10 else 0)
-
-    def _spin(self, executor, timeout):
-        """
-        Process events, then hand the recording its queued messages if due; return when.
-
-        In lockstep (not paused) a period is one command's round trip, and a ``spin_once`` of
-        the executor, which rebuilds its wait set from every publisher's, service's and
-        timer's entities in Python, cost more than the rest of the period (bench/RESULTS.md):
-        between full spins, every :data:`LOCKSTEP_FULL_SPIN_PERIOD`, the node waits on its two
-        command subscriptions only and runs their callbacks (:class:`CommandWait`).
-        """
-        if self.config.lockstep and not self.paused:
-            now = time.monotonic()
-            left = self._last_full_spin + LOCKSTEP_FULL_SPIN_PERIOD - now
-            if left > 0.0:
-                if self._command_wait is None:
-                    self._command_wait = CommandWait(self.context, self._command_subs)
-                self._command_wait.wait(min(timeout, left))
-                return self._after_spin()
-            self._last_full_spin = now
-            timeout = 0.0
-        executor.spin_once(timeout_sec=timeout)
-        return self._after_spin()
-
-    def _after_spin(self):
-        if self.recorder is not None:  # at least every 0.25 s: bounds what a kill loses
-            self.recorder.maybe_send()
-            if self.recorder.error is not None and not self._recording_error_logged:
-                self._recording_error_logged = True
-                self.get_logger().error(f'recording failed: {self.recorder.error}')
-        return time.monotonic()
-
-    def _log_progress(self):
-        now = time.monotonic()
-        w0, s0 = getattr(self, '_progress_window', (self._wall0, self._sim0))
-        rtf = (self.sim.t - s0) / (now - w0) if now > w0 else float('nan')
-        self._progress_window = (now, self.sim.t)
-        stop = self.config.stop_after
-        pct = f' ({100.0 * self.sim.t / stop:.1f} %)' if stop > 0 else ''
-        waiting = ''
-        if self.config.lockstep and self.received_commands == self._progress_cmds:
-            waiting = ', lockstep: waiting for wheel_torque_cmd (one per sample)'
-        self._progress_cmds = self.received_commands
-        self.get_logger().info(f'simulated {self.sim.t:.1f} s{pct}, real-time factor '
-                               f'{rtf:.1f}{waiting}')
-
-    def pacing_summary(self):
-        """
-        Real-time pacing measured at the node (s): period errors and the drift.
-
-        Period error: each interval between the starts of consecutive publish periods minus
-        the nominal period / rate_factor, for consecutive periods between the same two anchors
-        (start, pause, reset, rate change: time spent paused is no period error). Offset of a
-        period: its deadline (scaled simulated time) minus the wall time it started at,
-        relative to the last anchor. Drift: the median offset over the last wall second (what
-        has accumulated), and the worst offset in that second (transient stalls included).
-        """
-        paces = [p for p in self._pace_times if p[2] == self._epoch]
-        pairs = [(a[0], b[0]) for a, b in zip(self._pace_times, list(self._pace_times)[1:])
-                 if a[2] == b[2]]
-        if len(paces) < 3 or not pairs or self.rate_factor <= 0.0:
-            return None
-        times = [p[0] for p in paces]
-        nominal = self.period / self.rate_factor
-        err = sorted(abs((b - a) - nominal) for a, b in pairs)
-        offsets = [(s - self._sim0) / self.rate_factor - (w - self._wall0) for w, s, _ in paces]
-        last = [o for o, t in zip(offsets, times) if t >= times[-1] - 1.0]
-        return {'periods': len(self._pace_times), 'p50': err[len(err) // 2],
-                'p99': err[min(len(err) - 1, int(0.99 * len(err)))], 'max': err[-1],
-                'drift': sorted(last)[len(last) // 2], 'worst_offset': min(last),
-                'overruns': self.overruns}
-
-    def finish(self):
+    def finish(self) -> Optional[str]:
         """Flush and close the recording (idempotent); return its error or None."""
         if self.recorder is not None:
             self.recorder.close()
             self._recording_failed = self.recorder.error
             self.recorder = None
         return self._recording_failed
-
-
-class CommandWait:
-    """
-    A wait on a few subscriptions only, their callbacks run on arrival (the lockstep loop).
-
-    ``subs`` are (subscription, callback) pairs; per wait, at most one message of each ready
-    subscription is taken, in the order given (what is left is ready at the next wait). Built
-    on rclpy's own wait set, as :func:`rclpy.wait_for_message` is; the executor still serves
-    these subscriptions in its full spins.
-    """
-
-    def __init__(self, context, subs):
-        self._subs = tuple(subs)
-        self._wait_set = _rclpy.WaitSet(len(self._subs), 0, 0, 0, 0, 0, context.handle)
-
-    def wait(self, timeout):
-        """Wait up to ``timeout`` s for a message; run the callbacks; return how many ran."""
-        ws = self._wait_set
-        ws.clear_entities()
-        for sub, _ in self._subs:
-            ws.add_subscription(sub.handle)
-        ws.wait(max(0, int(timeout * 1e9)))
-        ready = ws.get_ready_entities('subscription')
-        ran = 0
-        if ready:
-            for sub, callback in self._subs:
-                if sub.handle.pointer in ready:
-                    with sub.handle:
-                        got = sub.handle.take_message(sub.msg_type, sub.raw)
-                    if got is not None:
-                        callback(got[0])
-                        ran += 1
-        return ran
-
-
-class _NodeRecorder:
-    """Adapter from the node's topics to the recording: resolved names, QoS, channels."""
-
-    def __init__(self, node):
-        try:
-            self.bag = AsyncRecorder(
-                node.config.record_path,
-                custom_data={'scenario': node.config.scenario, 'package': 'attitude_sim'},
-                metadata=bagmod.parameters_metadata(node.param_values, node.config.scenario,
-                                                    node.get_fully_qualified_name()))
-        except bagmod.BagError as e:
-            raise cfg.ConfigError('record.path', str(e)) from None
-        state_qos = bagmod.offered_qos(STATE_QOS)
-        latched_qos = bagmod.offered_qos(LATCHED_QOS)
-        cmd_qos = bagmod.offered_qos(COMMAND_QOS)
-        self.channels = {}
-        self._gid = None
-        for name, pub in node._pubs.items():
-            self._add(name, pub.topic_name, pub.msg_type,
-                      latched_qos if name in msgs.LATCHED_TOPICS else state_qos)
-        ns = node.get_namespace().rstrip('/')
-        for name, t in (('wheel_torque_cmd', Float64MultiArray),
-                        ('body_torque_cmd', Vector3Stamped)):
-            self._add(name, f'{ns}/{name}', t, cmd_qos)
-            self._add(name + '/rejected', f'{ns}/{name}/rejected', t, cmd_qos)
-
-    def _add(self, name, topic, msg_type, qos):
-        cid = self.bag.channel(topic, msgdefs.type_name(msg_type), qos)
-        self.channels[name] = (topic, cid)
-
-    def write(self, name, data, ns):
-        self.bag.write(self.channels[name][1], ns, data)
-
-    def write_sample(self, topics, datas, ns):
-        # the state packer's topics, their order and payload lengths are fixed at start-up
-        # (a change would be refused by the recorder), so the group is registered once
-        gid = self._gid
-        if gid is None:
-            gid = self._gid = self.bag.group([self.channels[k][1] for k in topics],
-                                             [len(d) for d in datas])
-        self.bag.write_group(gid, datas, ns)
-
-    def record_command(self, name, msg, t, rejected):
-        key = name + ('/rejected' if rejected else '')
-        self.write(key, cdr.exact(serialize_message(msg), msg), msgs.stamp_ns(t))
-
-    def maybe_send(self):
-        self.bag.maybe_send()
-
-    @property
-    def error(self):
-        """Why the recording stopped, or None."""
-        return self.bag.error
-
-    def close(self):
-        self.bag.close()
-
-
-def make_executor():
-    """
-    Return a single-threaded executor, or rclpy's EventsExecutor (ATTITUDE_SIM_EXECUTOR=events).
-
-    The EventsExecutor (``rclpy.experimental``, in the Jazzy wheels) is measured against the
-    default by ``make bench``; it is opt-in because it is experimental in Jazzy.
-    """
-    if os.environ.get('ATTITUDE_SIM_EXECUTOR', '') == 'events':
-        from rclpy.experimental import EventsExecutor
-        return EventsExecutor()
-    return SingleThreadedExecutor()
-
-
-USAGE = """usage: attitude_sim_node [-h] [--ros-args [--params-file FILE] [-p NAME:=VALUE ...]
-                         [-r __ns:=/NAMESPACE]]
-
-The attitude_sim simulator node (node name attitude_sim): a rigid body or gyrostat in a
-circular orbit on ROS 2 topics. Exit 0 on stop_after, SIGINT or SIGTERM; 2 on invalid
-parameters (one line naming the parameter and the rule); 1 if the recording failed.
-
-example:
-  attitude_sim_node --ros-args --params-file config/scenarios/leo_gyrostat.yaml \\
-      -p stop_after:=600.0 -p record.path:=out/leo
-
-parameters (* = writable at run time):
-"""
-
-
-def usage():
-    """Return the ``--help`` text: usage and the table of :data:`config.PARAMETERS`."""
-    lines = [USAGE]
-    for p in cfg.PARAMETERS:
-        default = 'required' if p.default is None else repr(p.default)
-        rng = '' if p.low is None else f' Range [{p.low:g}, {p.high:g}].'
-        star = '' if p.read_only else ' *'
-        lines.append(f'  {p.name}{star} ({p.type}, default {default})')
-        lines.append(textwrap.fill(f'{p.description}.{rng}', 95, initial_indent=' ' * 6,
-                                   subsequent_indent=' ' * 6))
-    return '\n'.join(lines) + '\n'
 
 
 _STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
@@ -1111,7 +385,7 @@ class _Stops:
             signal.signal(sig, handler)
 
 
-def main(args=None):
+def main(args: Optional[List[str]] = None) -> int:
     """
     Console script ``attitude_sim_node``: exit 0 on stop_after, SIGINT or SIGTERM.
 
