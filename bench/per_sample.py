@@ -6,8 +6,8 @@ Where a publish period of the node goes, in process: ``python bench/per_sample.p
 Times N calls of each stage of the node's per-sample path on leo_gyrostat at 10 Hz (one RK4
 step a period): the engine's period; the former path (the Sample, the CDR packing from it, the
 rclpy ``Publisher.publish`` calls); the present one (the generated ``pack_state`` from the
-state, the publishers' ``publish_raw`` handles; and the node's whole ``_publish_state``), all
-without a subscriber, and prints microseconds per call as JSON.
+state, the publishers' raw handles, ``rclpy_private.raw_publisher``; and the node's whole
+``_publish_state``), all without a subscriber, and prints microseconds per call as JSON.
 """
 
 import json
@@ -17,6 +17,7 @@ import time
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
 
+from attitude_sim.node import rclpy_private  # noqa: E402
 from attitude_sim.node.fastpath import make_state_packer  # noqa: E402
 from attitude_sim.node.sim_node import AttitudeSimNode  # noqa: E402
 import bench_core  # noqa: E402
@@ -50,7 +51,7 @@ def main(path, n):
         for _ in range(n):
             fast = pack_state(sim.t, sim.y, sim.u_applied)
         t5, c5 = time.perf_counter(), time.thread_time()
-        handles = [pubs[k].handle.publish_raw for k in topics]
+        handles = [rclpy_private.raw_publisher(pubs[k]) for k in topics]
         for _ in range(n):
             for publish, data in zip(handles, fast):
                 publish(data)
