@@ -3,8 +3,9 @@
 """
 Recordings before/after a change of the node's hot path, compared message by message.
 
-``python bench/compare_recordings.py record OUT [--source DIR]`` records the book scenarios
-below (as fast as possible, ``stop_after`` each) with the attitude_sim package found in
+``python bench/compare_recordings.py record OUT [--source DIR] [--all]`` records the scenarios
+below (``--all``: every one that runs by itself; as fast as possible, ``stop_after`` each) with
+the attitude_sim package found in
 ``DIR`` (a checkout of another commit; default: this one). ``python
 bench/compare_recordings.py compare A B`` compares every MCAP message of each scenario's two
 recordings: topic, log time, publish time and payload bytes, in order. ``/diagnostics`` is
@@ -28,14 +29,18 @@ SCENARIOS = {
     'spin_major_axis': 100.0,
     'fuel_slug_6_8e': 100.0,
 }
+# ``--all``: every scenario of config/scenarios/ that runs by itself (leo_slew waits in lockstep
+# for an FSW), the ones above for their time, the others for 120 s
+ALL = {f.stem: SCENARIOS.get(f.stem, 120.0)
+       for f in sorted((ROOT / 'config' / 'scenarios').glob('*.yaml')) if f.stem != 'leo_slew'}
 EXCLUDED = ('/diagnostics',)
 
 
-def record(out, source):
+def record(out, source, scenarios=None):
     """Record every scenario into ``out/<name>`` with the package under ``source``."""
     env = dict(os.environ, PYTHONPATH=str(source))
     os.makedirs(out, exist_ok=True)
-    for name, stop in SCENARIOS.items():
+    for name, stop in (scenarios or SCENARIOS).items():
         bag = os.path.join(out, name)
         cmd = [sys.executable, '-m', 'attitude_sim.node.sim_node', '--ros-args',
                '--params-file', str(ROOT / 'config' / 'scenarios' / f'{name}.yaml'),
@@ -58,9 +63,9 @@ def messages(bag):
 
 
 def compare(a, b):
-    """Print the comparison of each scenario; return the number that differ."""
+    """Print the comparison of each scenario recorded in ``a``; return the number that differ."""
     bad = 0
-    for name in SCENARIOS:
+    for name in sorted(n for n in ALL if os.path.isdir(os.path.join(a, n))):
         ma, mb = messages(os.path.join(a, name)), messages(os.path.join(b, name))
         first = next((i for i, (x, y) in enumerate(zip(ma, mb)) if x != y), None)
         if first is None and len(ma) == len(mb):
@@ -80,12 +85,13 @@ def main(argv=None):
     r = sub.add_parser('record')
     r.add_argument('out')
     r.add_argument('--source', default=str(ROOT))
+    r.add_argument('--all', action='store_true', help='every scenario that runs by itself')
     c = sub.add_parser('compare')
     c.add_argument('a')
     c.add_argument('b')
     args = ap.parse_args(argv)
     if args.cmd == 'record':
-        record(args.out, pathlib.Path(args.source).resolve())
+        record(args.out, pathlib.Path(args.source).resolve(), ALL if args.all else None)
         return 0
     return 1 if compare(args.a, args.b) else 0
 
