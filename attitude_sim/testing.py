@@ -516,9 +516,9 @@ class Simulation:
         else:
             self._samples.append(sample)
         wheels = self.config.wheels if hasattr(self, 'config') else sim.config.wheels
-        if not wheels or sim.kind != 'gyrostat':
+        if not wheels:
             return
-        held = sim._held(sim.u_cmd, sim.u_cmd_time, sim._zero_u)
+        held = sim.held_wheel_command()
         for j, w in enumerate(wheels):
             for limit, on in (('max_torque', w.max_torque > 0.0 and abs(held[j]) > w.max_torque),
                               ('max_momentum', bool(sample.saturated[j]))):

@@ -1,0 +1,96 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The sensor schedule: which sensors the configuration enables, and when each one is due.
+
+A sensor of period T is due at the samples ``t = 0, T, 2T, ...`` (T a multiple of the publish
+period, checked by the configuration) and measures at most once per instant (a republished
+sample does not draw again). The error models are :mod:`attitude_sim.dynamics.sensors`, each
+with its own random stream of ``sensors.seed``.
+"""
+
+from typing import Any, Optional
+
+from attitude_sim.dynamics import sensors
+
+
+def _rate(plant, y):
+    return tuple(y[plant.layout.omega_BN_B])
+
+
+def _attitude(plant, y):
+    return tuple(y[plant.layout.q_NB])
+
+
+def _wheel_speeds(plant, y):
+    return plant.model.wheel_speeds(y)
+
+
+_TRUTH = {'gyro': _rate, 'star_tracker': _attitude, 'wheel_speed': _wheel_speeds}
+"""What each sensor measures: the true value from the plant's state."""
+
+
+class Sensors:
+    """
+    The enabled sensors of a configuration and their schedule (``names``, :meth:`read`).
+
+    ``models``: ``{name: error model}`` in the order 'gyro', 'star_tracker', 'wheel_speed'.
+    """
+
+    def __init__(self, config: Any, n_wheels: int) -> None:
+        self.models = {}
+        self._every = {}
+        self._last = {}
+        sc = config.sensors
+        if sc is None:
+            return
+        seed = sc.seed
+        k = config.steps_per_publish
+        if sc.gyro is not None:
+            g = sc.gyro
+            self.models['gyro'] = sensors.Gyro(
+                g.period, g.arw, g.rrw, g.bias, g.scale_factor, g.misalignment, g.quantization,
+                sensors.stream(seed, 'sensors.gyro'))
+            self._every['gyro'] = k * int(round(g.period * config.publish_rate))
+        if sc.star_tracker is not None:
+            st = sc.star_tracker
+            self.models['star_tracker'] = sensors.StarTracker(
+                st.boresight, st.noise_cross, st.noise_about,
+                sensors.stream(seed, 'sensors.star_tracker'))
+            self._every['star_tracker'] = k * int(round(st.period * config.publish_rate))
+        if sc.wheel_speed is not None:
+            ws = sc.wheel_speed
+            self.models['wheel_speed'] = sensors.WheelSpeedSensor(
+                n_wheels, ws.noise, ws.quantization, sensors.stream(seed, 'sensors.wheel_speed'))
+            self._every['wheel_speed'] = k * int(round(ws.period * config.publish_rate))
+
+    @property
+    def names(self) -> tuple:
+        """Names of the enabled sensors ('gyro', 'star_tracker', 'wheel_speed')."""
+        return tuple(self.models)
+
+    def read(self, step: int, plant: Any, y: list) -> dict:
+        """
+        Measurements due at integrator step ``step`` of the state y, once per step.
+
+        ``{name: value}``: 'gyro': rad/s (gyro = body axes), 'star_tracker': q_NB (x, y, z, w),
+        'wheel_speed': rad/s per wheel.
+        """
+        out = {}
+        for name, model in self.models.items():
+            if step % self._every[name] or self._last.get(name) == step:
+                continue
+            self._last[name] = step
+            out[name] = model.measure(_TRUTH[name](plant, y))
+        return out
+
+    def reset(self) -> None:
+        """Put the gyro's bias back to its initial value (the random streams go on)."""
+        for sensor in self.models.values():
+            if hasattr(sensor, 'reset'):
+                sensor.reset()
+
+    def gyro_variance(self) -> Optional[float]:
+        """Per-axis variance of one gyro sample's white error (rad^2/s^2), or None."""
+        g = self.models.get('gyro')
+        return None if g is None else g.variance
