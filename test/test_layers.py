@@ -39,6 +39,8 @@ RULES = {
     'cdr': (('node', 'recording', 'check'), False),
     'recording': (('node', 'check'), False),
     'check': (('node', 'recording', 'cdr'), True),
+    'engine': (('node', 'recording', 'check', 'cdr', 'campaign', 'testing', 'sweep', 'demo',
+                'analysis', 'pytest_plugin'), True),
     'dynamics': (('node', 'recording', 'check', 'cdr'), True),
     'kinematics': (('node', 'recording', 'check', 'cdr'), True),
     'orbit': (('node', 'recording', 'check', 'cdr'), True),

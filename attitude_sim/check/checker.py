@@ -27,7 +27,7 @@ from attitude_sim.dynamics import closed_forms as cf
 from attitude_sim.dynamics import equations
 from attitude_sim.dynamics import inertia as inertia_mod
 from attitude_sim.dynamics import invariants
-from attitude_sim.engine import Simulator
+from attitude_sim.engine import plant_of, Simulator
 from attitude_sim.kinematics import euler
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
@@ -38,24 +38,24 @@ STAMPS = 'docs/conventions.md#time-and-stamps'
 
 
 class Context:
-    """A recording with its configuration, model and arrays."""
+    """A recording with its configuration, plant (model, layout, wheels) and arrays."""
 
     def __init__(self, rec):
         self.rec = rec
         self.params = rec.parameters
         self.config = cfg.build_config({k: v for k, v in self.params.items()
                                         if k in cfg.SPECS})
-        self.sim = Simulator(self.config)
-        self.model = self.sim.model
+        self.plant = plant_of(self.config)
+        self.model = self.plant.model
         self.orbit = self.config.orbit
         self.s = reader.series(rec)
         self.J = np.array(self.config.inertia).reshape(3, 3)
 
     def state(self, i):
-        """Model state at sample i (gyrostat: q, w, h, wheel angles; others: q, w only)."""
+        """Model state at sample i (whole: q, w, h, wheel angles; else q, w only)."""
         s = self.s
         y = list(s.q_NB[i]) + list(s.omega[i])
-        if self.sim.kind == 'gyrostat':
+        if self.plant.state_recorded:
             y += list(s.h[i]) + list(s.wheel_angle[i])
         return y
 
@@ -117,7 +117,7 @@ def invariant_checks(ctx, tol):
         return [not_judged(holds('invariant', 'H_N (6.7) or Jacobi', 'none (torques acted): see '
                                  'the law checks', 'n/a', True, 'universal'),
                            f'{why}: no quantity is conserved; the law checks judge the session')]
-    if ctx.sim.kind == 'gyrostat' and ctx.model.gravity_gradient:
+    if ctx.plant.gravity_gradient:
         e = np.array([invariants.jacobi_energy(ctx.model, ctx.orbit, t, ctx.state(i))
                       for i, t in enumerate(s.t)])
         scale = invariants.jacobi_energy_scale(ctx.model, ctx.orbit, s.t[0], ctx.state(0))
@@ -491,13 +491,13 @@ def reference_checks(ctx):
     s = getattr(ctx, 'law_series', ctx.s)   # up to a reset, as the laws
     full, ctx.s = ctx.s, s
     model = ctx.model
-    y = ctx.state(0) if ctx.sim.kind == 'gyrostat' else list(ctx.sim.initial_state(s.t[0]))
+    y = ctx.state(0) if ctx.plant.state_recorded else list(ctx.plant.initial_state(s.t[0]))
     worst_att = worst_rate = worst_h = 0.0
     inputs = getattr(ctx, 'inputs', None) or laws.Inputs(ctx)
     tau0 = np.array(ctx.config.body_torque, dtype=float)
     for i in range(len(s.t) - 1):
         partial = 0.0 < inputs.frac_body[i] < 1.0 or inputs.mixed_body[i]
-        if ctx.sim.kind == 'gyrostat' and (partial or not inputs.uniform[i]):
+        if ctx.plant.state_recorded and (partial or not inputs.uniform[i]):
             # the inputs change between the interval's integrator steps (a limit reached, a
             # command timing out, a command_latency switch): integrate step by step with each
             # step's inputs (with torque noise: the replayed steps shifted to the recorded
@@ -508,20 +508,14 @@ def reference_checks(ctx):
                 y = integrators.dop853_step(model.rhs, s.t[i] + m * inputs.step_dt, y,
                                             inputs.step_dt, (u, tau), rtol=1e-12, atol=1e-13)
         else:
-            tau = tuple(inputs.tau_B[i])
-            if ctx.sim.kind == 'gyrostat':
-                args = (tuple(s.effort[i + 1]), tau)
-            elif ctx.sim.kind == 'dual_spin':
-                args = (ctx.config.dual_spin.rotor_torque, tau)
-            else:
-                args = (tau,)
+            args = ctx.plant.arguments(tuple(s.effort[i + 1]), tuple(inputs.tau_B[i]))
             y = integrators.dop853_step(model.rhs, s.t[i], y, s.t[i + 1] - s.t[i], args,
                                         rtol=1e-12, atol=1e-13)
-        lay = ctx.sim.layout
+        lay = ctx.plant.layout
         worst_att = max(worst_att, quat.angle_between(tuple(y[lay.q_NB]), tuple(s.q_NB[i + 1])))
         worst_rate = max(worst_rate,
                          float(np.max(np.abs(np.array(y[lay.omega_BN_B]) - s.omega[i + 1]))))
-        if ctx.sim.kind == 'gyrostat' and ctx.sim.n_wheels:
+        if ctx.plant.n_wheels:
             worst_h = max(worst_h, float(np.max(np.abs(np.array(y[lay.h_W]) - s.h[i + 1]))))
     ctx.s = full
     return [at_most('reference DOP853: attitude deviation (rad)', 'independent', worst_att, 1e-6,

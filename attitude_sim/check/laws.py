@@ -33,6 +33,7 @@ the gyrostat's right-hand side for the derivatives and the re-integration) are n
 recorded samples, and the re-integration is :func:`attitude_sim.dynamics.batch.rk4_step`.
 """
 
+import collections
 import dataclasses
 import math
 
@@ -41,6 +42,7 @@ from attitude_sim.check import sensor_checks
 from attitude_sim.check.verdict import at_most, Check, holds, not_judged
 from attitude_sim.dynamics import batch, equations, torques
 from attitude_sim.dynamics.state import OMEGA_BN_B as W, Q_NB as Q, StateLayout
+from attitude_sim.engine import commands
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
 
@@ -69,8 +71,9 @@ class Inputs:
     interval (no command timeout, no latency switch and no limit acting inside it).
 
     ``command_latency`` L: a command received at t (its log time) acts from the first
-    integrator step at ``t + L`` and its timeout counts from then (the engine's pending
-    queue); with DOP853 it is taken at the first period start at or after ``t + L``.
+    integrator step at ``t + L`` and its timeout counts from then; with DOP853 it is taken at
+    the first period start at or after ``t + L``: the engine's
+    :class:`attitude_sim.engine.commands.Schedule`, asked here with the recorded times.
     """
 
     def __init__(self, ctx):
@@ -81,14 +84,15 @@ class Inputs:
         self.k = 1 if c.method == 'dop853' else c.steps_per_publish
         self.step_dt = c.dt * c.steps_per_publish / self.k
         self.dt = np.diff(s.t)
-        self.latency_steps = int(round(c.command_latency / c.dt))
+        self.schedule = commands.Schedule.of(c)
+        self.latency_steps = self.schedule.latency_steps
         self._receipt, self._due = [], []     # integrator steps of every valid command
         body = self._steps_schedule(ctx.rec.topic('body_torque_cmd'), s.t, 3,
                                     lambda m: (m.vector.x, m.vector.y, m.vector.z), c)
         self.body_steps = body
         self.cmd_body, self.frac_body, self.mixed_body = self._prefix_form(body)
         self.tau_B = np.mean(body, axis=1) + np.array(c.body_torque)
-        nw = ctx.sim.n_wheels if ctx.sim.kind == 'gyrostat' else 0
+        nw = ctx.plant.n_wheels
         self.nw = nw
         k = self.k
         if nw:
@@ -162,40 +166,38 @@ class Inputs:
         """
         Return the command held at each integrator step of each interval, (n - 1, k, width).
 
-        A command received at step r acts from step ``r + L`` (L = command_latency / dt;
-        DOP853: from the first period start at or after it), the last received one winning;
-        it is held while ``t_step - t_act < command_timeout`` (1e-9 s slack, as the engine).
+        The commands' receipt steps from their log times, then :attr:`schedule` as the engine
+        asks it: due ``L`` steps later (DOP853: taken at the first period start at or after),
+        the last one due held while in force (:meth:`commands.Schedule.in_force` at the
+        step's time ``t_i + m dt``).
         """
         n = len(t)
         k = self.k
         out = np.zeros((max(n - 1, 0), k, width))
+        sched = self.schedule
         cmds = []
         for ns, m in msgs:
             v = np.array(get(m), dtype=float)
             if v.shape == (width,):
-                cmds.append((int(round(ns * 1e-9 / c.dt)), v))
-        lat = self.latency_steps
+                cmds.append((sched.step_of(ns * 1e-9), v))
         self._receipt += [r for r, _ in cmds]
-        self._due += [r + lat for r, _ in cmds]
+        self._due += [sched.due(r) for r, _ in cmds]
         if not cmds:
             return out
+        pending = collections.deque((sched.due(r), r, v) for r, v in cmds)
         steps_per_period = c.steps_per_publish
         step = c.dt * steps_per_period / k
-        timeout = c.command_timeout
-        j, cur, t_act = -1, None, None
+        cur, t_act = None, None
         for i in range(n - 1):
-            n0 = int(round(t[i] / c.dt))
+            n0 = sched.step_of(t[i])
             for m in range(k):
                 now = n0 + m * (steps_per_period // k)
-                while j + 1 < len(cmds) and cmds[j + 1][0] + lat <= now:
-                    j += 1
-                    cur = cmds[j][1]
-                    t_act = now * c.dt if lat else cmds[j][0] * c.dt
+                for _, r, v in commands.take_due(pending, now):
+                    cur, t_act = v, sched.since(r, now)
                 if cur is None:
                     continue
-                if timeout > 0.0 and t[i] + m * step - t_act >= timeout - 1e-9:
-                    continue
-                out[i, m] = cur
+                if sched.in_force(t[i] + m * step, t_act):
+                    out[i, m] = cur
         return out
 
     def _prefix_form(self, steps):
@@ -251,13 +253,14 @@ class RowLaws:
     Not a copy: every method calls the one definition (:func:`equations.gyrostat`,
     :func:`equations.gyrostat_momentum_B`, :func:`equations.gyrostat_kinetic_energy`,
     :func:`equations.wheel_speed`, :func:`equations.nadir_B`,
-    :func:`attitude_sim.dynamics.torques.gravity_gradient`,
-    :func:`attitude_sim.dynamics.torques.friction_torque`) with numpy columns, one 1-D array
-    per state component and one entry per sample; that arithmetic is elementwise, so each row
-    is what the float path (``Gyrostat.rhs``) gives for that sample. States and results are
-    rows ``(N, n_state)`` in the order of :class:`StateLayout`. ``parameters``: the model's
-    :class:`equations.GyrostatParameters`, or None for a model whose internal state is not
-    recorded (fuel slug, dual spinner: the kinematics only, no gravity gradient).
+    :func:`equations.friction_torques`, :func:`attitude_sim.dynamics.torques.gravity_gradient`)
+    with numpy columns, one 1-D array per state component and one entry per sample; that
+    arithmetic is elementwise, so each row is what the float path (``Gyrostat.rhs``) gives for
+    that sample (numpy's tanh, in the friction, may differ from libm's by a few ulps). States
+    and results are rows ``(N, n_state)`` in the order of :class:`StateLayout`.
+    ``parameters``: the model's :class:`equations.GyrostatParameters`, or None for a model
+    whose internal state is not recorded (fuel slug, dual spinner: the kinematics only, no
+    gravity gradient).
     """
 
     def __init__(self, parameters=None):
@@ -296,9 +299,7 @@ class RowLaws:
         """Rows of the wheel friction torques f (N m; dh/dt = u - f), zeros without friction."""
         if not self.has_friction:
             return np.zeros((len(y), self.nw))
-        om = _columns(self.speeds(y))
-        return _stack([torques.friction_torque(om[i], *self.p.friction[i])
-                       for i in range(self.nw)], len(y))
+        return _stack(equations.friction_torques(self.p, _columns(self.speeds(y))), len(y))
 
     def kinetic_energy(self, y):
         """T = 1/2 w.J'w + sum h^2 / 2Js of states y (N,), J."""
@@ -344,10 +345,10 @@ class _Held:
 
 
 def _states(ctx):
-    """Rows of the recorded model state (gyrostat: q, w, h, wheel angles; others: q, w)."""
+    """Rows of the recorded model state (whole: q, w, h, wheel angles; else q, w only)."""
     s = ctx.s
     parts = [s.q_NB, s.omega]
-    if ctx.sim.kind == 'gyrostat':
+    if ctx.plant.state_recorded:
         parts += [s.h, s.wheel_angle]
     return np.hstack([np.asarray(x, dtype=float).reshape(len(s.t), -1) for x in parts])
 
@@ -472,7 +473,7 @@ def integrator_error(ctx, inputs):
     rtol 1e-11, atol 1e-12): 'dop853'. Other models (their state is not recorded): None.
     """
     c = ctx.config
-    if ctx.sim.kind != 'gyrostat':
+    if not ctx.plant.state_recorded:
         return None
     if c.method == 'dop853':
         return 'dop853'
@@ -499,8 +500,8 @@ def integrator_error(ctx, inputs):
 
 
 def momentum_state_N(ctx):
-    """H_N (N m s) at each sample: from the recorded state for a gyrostat, else as published."""
-    if ctx.sim.kind != 'gyrostat':
+    """H_N (N m s) at each sample: from the recorded state where whole, else as published."""
+    if not ctx.plant.state_recorded:
         return np.array(ctx.s.H_N), False
     return ctx.laws.momentum_N(ctx.states), True
 
@@ -550,11 +551,11 @@ def momentum_balance(ctx, inputs):
 def work_energy(ctx, inputs):
     """Check work-energy with motor power (gyrostats: slug and rotor states are not recorded)."""
     s = ctx.s
-    if ctx.sim.kind != 'gyrostat':
+    if not ctx.plant.state_recorded:
         return [not_judged(holds('work-energy', 'T = int P dt', 'gyrostat only',
-                                 f'not checked ({ctx.sim.kind}: its internal state is not '
+                                 f'not checked ({ctx.plant.kind}: its internal state is not '
                                  'recorded)', True, 'law'),
-                           f'the internal state of the {ctx.sim.kind} model (slug, or rotor '
+                           f'the internal state of the {ctx.plant.kind} model (slug, or rotor '
                            'and damper) is not recorded: its energy cannot be computed')]
     b = ctx.laws
     nw = inputs.nw
@@ -834,7 +835,7 @@ def law_checks(ctx):
         ctx.inputs = inputs
         ctx.law_figures = {}
         ctx.states = _states(ctx)
-        ctx.laws = RowLaws(ctx.model.parameters if ctx.sim.kind == 'gyrostat' else None)
+        ctx.laws = RowLaws(ctx.model.parameters if ctx.plant.state_recorded else None)
         return momentum_balance(ctx, inputs) + work_energy(ctx, inputs) + applied_torque(
             ctx, inputs)
     finally:

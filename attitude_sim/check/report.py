@@ -40,8 +40,8 @@ def plot_states(ctx, out_dir):
     axes[1].legend(loc='upper right')
     if s.h.size:
         for k in range(s.h.shape[1]):
-            axes[2].plot(s.t, s.h[:, k], label=ctx.sim.wheel_names[k])
-            axes[3].plot(s.t, s.effort[:, k], label=ctx.sim.wheel_names[k])
+            axes[2].plot(s.t, s.h[:, k], label=ctx.plant.wheel_names[k])
+            axes[3].plot(s.t, s.effort[:, k], label=ctx.plant.wheel_names[k])
         axes[2].set_ylabel('h (N m s)')
         axes[3].set_ylabel('applied u (N m)')
         axes[2].legend(loc='upper right')
@@ -228,7 +228,7 @@ def plot_closed_loop(ctx, out_dir):
     axes[0].set_ylabel('attitude error\nfrom LVLH (deg)')
     axes[0].grid(True, which='both', alpha=0.3)
     if s.h.size:
-        names = ctx.sim.wheel_names
+        names = ctx.plant.wheel_names
         for k in range(s.h.shape[1]):
             line, = axes[1].step(s.t[:-1], inputs.u_held[:, k], where='post', linestyle='--',
                                  linewidth=1.0, label=f'{names[k]} commanded')

@@ -23,7 +23,7 @@ import math
 
 from attitude_sim import contract
 from attitude_sim.check.verdict import Check, not_judged
-from attitude_sim.dynamics import sensors, torques
+from attitude_sim.dynamics import equations, sensors
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
 
@@ -89,14 +89,9 @@ def _truth_index(ctx):
     return {contract.time_ns(t): i for i, t in enumerate(ctx.s.t)}
 
 
-def has_friction(config):
-    """Tell whether any wheel has Coulomb or viscous friction."""
-    return any(w.coulomb_friction > 0.0 or w.viscous_friction > 0.0 for w in config.wheels)
-
-
 def friction_breaks_invariant(ctx):
     """Friction dissipates energy: with gravity gradient no invariant is left to check."""
-    return ctx.sim.kind == 'gyrostat' and ctx.model.gravity_gradient and has_friction(ctx.config)
+    return ctx.plant.gravity_gradient and ctx.plant.has_friction
 
 
 def friction_torques(ctx):
@@ -109,10 +104,9 @@ def friction_torques(ctx):
     """
     s = ctx.s
     f = np.zeros_like(s.wheel_speed)
-    for i, w in enumerate(ctx.model.wheels):
-        for k in range(len(s.t)):
-            f[k, i] = torques.friction_torque(s.wheel_speed[k, i], w.coulomb_friction,
-                                              w.viscous_friction, w.coulomb_speed)
+    p = ctx.model.parameters
+    for k in range(len(s.t)):
+        f[k] = equations.friction_torques(p, s.wheel_speed[k])
     return f
 
 
@@ -176,7 +170,7 @@ def checks(ctx):
         out += star_tracker_checks(ctx, sc.star_tracker)
     if sc is not None and sc.wheel_speed is not None:
         out += wheel_speed_checks(ctx, sc.wheel_speed)
-    if ctx.sim.kind == 'gyrostat' and (has_friction(c) or any(w.torque_noise for w in c.wheels)):
+    if ctx.plant.has_friction or any(w.torque_noise for w in c.wheels):
         out += friction_checks(ctx)
     return out
 

@@ -109,6 +109,17 @@ def wheel_speed(p, i, h_i, w):
     return h_i * p.inv_js[i] - dot(p.axes[i], w)
 
 
+def friction_torques(p, speeds):
+    """
+    Return the friction torque f_i of every wheel (N m; ``dh_i/dt = u_i - f_i``).
+
+    ``speeds``: the wheels' speeds relative to the body (rad/s, one per wheel: floats, numpy
+    columns or symbols); :func:`attitude_sim.dynamics.torques.friction_torque` with each
+    wheel's ``p.friction``.
+    """
+    return [torques.friction_torque(om, *p.friction[i]) for i, om in enumerate(speeds)]
+
+
 def gyrostat_momentum_B(p, w, h):
     """Return the total angular momentum ``H = J' w + sum h_i g_i`` (6.169), body, N m s."""
     hx, hy, hz = matvec(p.J_rate, w)
@@ -152,8 +163,8 @@ def gyrostat(p, t, q, w, h, u, tau_B):
     mx, my, mz = tau_B
     speeds = [wheel_speed(p, i, h[i], w) for i in range(nw)]
     if p.has_friction:
-        u = [(u[i] if u else 0.0) - torques.friction_torque(speeds[i], *p.friction[i])
-             for i in range(nw)]
+        f = friction_torques(p, speeds)
+        u = [(u[i] if u else 0.0) - f[i] for i in range(nw)]
     if u:
         for i in range(nw):
             g = p.axes[i]

@@ -97,12 +97,15 @@ class Gyrostat:
             inv_js=tuple(1.0 / w.spin_inertia for w in self.wheels), friction=self.friction,
             orbit=equations.OrbitPlane.of(orbit), gravity_gradient=self.gravity_gradient)
         """The public description the laws and the code generator read."""
-        self.has_friction = self.parameters.has_friction
+
+    @property
+    def has_friction(self):
+        """Tell whether any wheel has Coulomb or viscous friction (``parameters``)."""
+        return self.parameters.has_friction
 
     def friction_torques(self, y):
         """Friction torque f_i of each wheel (N m; ``dh_i/dt = u_i - f_i``) at state y."""
-        return [torques.friction_torque(om, c, b, s)
-                for om, (c, b, s) in zip(self.wheel_speeds(y), self.friction)]
+        return equations.friction_torques(self.parameters, self.wheel_speeds(y))
 
     def initial_state(self, q_NB, omega_BN_B, h=None, phi=None):
         """Flat state from attitude, rate and wheel momenta (default zero) and angles."""

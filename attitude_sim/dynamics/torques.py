@@ -90,7 +90,8 @@ def friction_torque(omega, coulomb, viscous, coulomb_speed):
 
     ``f = viscous omega + coulomb tanh(omega / coulomb_speed)`` (``sign`` if coulomb_speed <=
     0). ``omega`` is the wheel speed relative to the body, rad/s: a float, a numpy array or a
-    :mod:`codegen` symbol (written once: :mod:`equations` and the checker call it).
+    :mod:`codegen` symbol (written once: :func:`equations.friction_torques` applies it to
+    every wheel, for the model, the code generator and the checker).
     """
     f = viscous * omega
     if coulomb > 0.0:
