@@ -23,6 +23,7 @@ The laws used from elsewhere are called, not copied: quaternion kinematics
 """
 
 from dataclasses import dataclass
+from typing import Any, Sequence
 
 from attitude_sim.dynamics import torques
 from attitude_sim.dynamics.dispatch import cos, sin
@@ -109,7 +110,7 @@ def wheel_speed(p, i, h_i, w):
     return h_i * p.inv_js[i] - dot(p.axes[i], w)
 
 
-def friction_torques(p, speeds):
+def friction_torques(p: 'GyrostatParameters', speeds: Sequence[Any]) -> list:
     """
     Return the friction torque f_i of every wheel (N m; ``dh_i/dt = u_i - f_i``).
 

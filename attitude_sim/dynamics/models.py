@@ -99,7 +99,7 @@ class Gyrostat:
         """The public description the laws and the code generator read."""
 
     @property
-    def has_friction(self):
+    def has_friction(self) -> bool:
         """Tell whether any wheel has Coulomb or viscous friction (``parameters``)."""
         return self.parameters.has_friction
 
