@@ -166,10 +166,11 @@ class Inputs:
         """
         Return the command held at each integrator step of each interval, (n - 1, k, width).
 
-        The commands' receipt steps from their log times, then :attr:`schedule` as the engine
-        asks it: due ``L`` steps later (DOP853: taken at the first period start at or after),
-        the last one due held while in force (:meth:`commands.Schedule.in_force` at the
-        step's time ``t_i + m dt``).
+        The engine's rules (:attr:`schedule`): a command received at step r (its log time) is
+        due at ``schedule.due(r)`` and taken up at the first step at or after it (DOP853: the
+        first period start), the last one due winning; it is held while
+        ``schedule.in_force`` at the step's time ``t_i + m dt``, counted from
+        ``schedule.since``.
         """
         n = len(t)
         k = self.k
