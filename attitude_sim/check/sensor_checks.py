@@ -26,7 +26,7 @@ from typing import Any, Protocol, TYPE_CHECKING
 
 from attitude_sim import contract
 from attitude_sim.check.verdict import Check, not_judged
-from attitude_sim.dynamics import sensors, torques
+from attitude_sim.dynamics import equations, sensors
 from attitude_sim.kinematics import quaternion as quat
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -35,7 +35,7 @@ if TYPE_CHECKING:
     from attitude_sim.check.reader import Messages, Recording, Series
     from attitude_sim.config import (GyroConfig, SimConfig, StarTrackerConfig,
                                      WheelSpeedConfig)
-    from attitude_sim.engine import Simulator
+    from attitude_sim.engine import Plant
 
 ALPHA = 1e-4
 """False-alarm probability of each statistical bound (per tau and axis, per axis)."""
@@ -53,13 +53,13 @@ class SessionContext(Protocol):
     """
     What the sensor checks and the report read of a session (a :class:`checker.Context`).
 
-    The recording, its configuration, the simulator and model built from it, the state arrays
-    and the inertia matrix (kg m^2, body axes).
+    The recording, its configuration, the plant and model built from it, the state arrays and
+    the inertia matrix (kg m^2, body axes).
     """
 
     rec: Recording
     config: SimConfig
-    sim: Simulator
+    plant: Plant
     model: Any
     s: Series
     J: NDArray[np.float64]
@@ -117,14 +117,9 @@ def _truth_index(ctx: SessionContext) -> dict[int, int]:
     return {contract.time_ns(t): i for i, t in enumerate(ctx.s.t)}
 
 
-def has_friction(config: SimConfig) -> bool:
-    """Tell whether any wheel has Coulomb or viscous friction."""
-    return any(w.coulomb_friction > 0.0 or w.viscous_friction > 0.0 for w in config.wheels)
-
-
 def friction_breaks_invariant(ctx: SessionContext) -> bool:
     """Friction dissipates energy: with gravity gradient no invariant is left to check."""
-    return ctx.sim.kind == 'gyrostat' and ctx.model.gravity_gradient and has_friction(ctx.config)
+    return ctx.plant.gravity_gradient and ctx.plant.has_friction
 
 
 def friction_torques(ctx: SessionContext) -> NDArray[np.float64]:
@@ -137,10 +132,9 @@ def friction_torques(ctx: SessionContext) -> NDArray[np.float64]:
     """
     s = ctx.s
     f = np.zeros_like(s.wheel_speed)
-    for i, w in enumerate(ctx.model.wheels):
-        for k in range(len(s.t)):
-            f[k, i] = torques.friction_torque(s.wheel_speed[k, i], w.coulomb_friction,
-                                              w.viscous_friction, w.coulomb_speed)
+    p = ctx.model.parameters
+    for k in range(len(s.t)):
+        f[k] = equations.friction_torques(p, s.wheel_speed[k])
     return f
 
 
@@ -205,7 +199,7 @@ def checks(ctx: SessionContext) -> list[Check]:
         out += star_tracker_checks(ctx, sc.star_tracker)
     if sc is not None and sc.wheel_speed is not None:
         out += wheel_speed_checks(ctx, sc.wheel_speed)
-    if ctx.sim.kind == 'gyrostat' and (has_friction(c) or any(w.torque_noise for w in c.wheels)):
+    if ctx.plant.has_friction or any(w.torque_noise for w in c.wheels):
         out += friction_checks(ctx)
     return out
 

@@ -1,0 +1,331 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The Simulator: one spacecraft's state and simulated time, stepped with the held commands.
+
+It composes the plant (:mod:`.plant`: model, layout, how commands act), the command semantics
+(:mod:`.commands`), the sensor schedule (:mod:`.sensing`), the undoing of implausible periods
+(:mod:`.undo`), the conserved quantity (:mod:`.conservation`) and the published quantities
+(:mod:`.outputs`). Simulated time advances only in integrator steps (``t = k dt``).
+"""
+
+import collections
+import math
+from typing import Any, Optional, Sequence
+
+from attitude_sim.dynamics import integrators, sensors
+from attitude_sim.dynamics.integrators import IntegrationError
+from attitude_sim.engine import commands, conservation, undo
+from attitude_sim.engine.commands import BODY, MAX_ROTATION_PER_STEP, WHEEL
+from attitude_sim.engine.outputs import published, Sample
+from attitude_sim.engine.plant import plant_of
+from attitude_sim.engine.sensing import Sensors
+import numpy as np
+
+_ZERO3 = (0.0, 0.0, 0.0)
+
+
+class Simulator:
+    """
+    One spacecraft: plant, state, time, held commands (zero-order hold), limits.
+
+    ``plant``: the :class:`~attitude_sim.engine.plant.Plant` of the configuration; ``model``,
+    ``layout``, ``kind``, ``n_wheels``, ``wheel_names``: its dynamics model, state layout,
+    model kind and wheels. ``u_cmd``, ``tau_cmd``: the held wheel and body torque commands,
+    acting from ``u_cmd_time``, ``tau_cmd_time`` (s; None: no command).
+    """
+
+    def __init__(self, config: Any) -> None:
+        self.config = config
+        self.orbit = config.orbit
+        self.plant = plant_of(config)
+        self.model = self.plant.model
+        self.kind = self.plant.kind
+        # which state entries hold what (q_NB, omega_BN_B, h_W, ...)
+        self.layout = self.plant.layout
+        # the plant's fused RK4 step, or None: integrators.rk4_step on model.rhs
+        self._fast_step = self.plant.make_step()
+        self.n_wheels = self.plant.n_wheels
+        self.wheel_names = self.plant.wheel_names
+        self.steps = 0
+        self.resets = 0
+        self.schedule = commands.Schedule.of(config)
+        self._pending = collections.deque()   # delayed commands (due step, name, value)
+        self.u_cmd = (0.0,) * self.n_wheels
+        self.u_cmd_time = None
+        self.tau_cmd = _ZERO3
+        self.tau_cmd_time = None
+        self._zero_u = self.plant.zero_u
+        self.u_applied = self._zero_u
+        self.saturated = self.plant.no_sat
+        self._externally_driven = any(config.body_torque)
+        self._wheels_driven = False
+        self.sensors = Sensors(config, self.n_wheels)
+        self._sensor_models = self.sensors.models
+        sc = config.sensors
+        self._torque_noise = tuple(w.torque_noise for w in config.wheels)
+        self._torque_rng = (sensors.stream(sc.seed if sc is not None else 0,
+                                           'wheels.torque_noise')
+                            if any(self._torque_noise) else None)
+        self.y = self.initial_state(0.0)
+        self._restart_invariant()
+        # plausibility limits (MAX_ROTATION_PER_STEP) and the periods undone because of them
+        self.omega_max = MAX_ROTATION_PER_STEP / config.dt
+        self._j_min = _smallest_principal_moment(config.inertia)
+        self.command_torque_limit = self._j_min * self.omega_max / config.dt
+        self.rejected_periods = 0
+        self.last_rejection = ''
+
+    @property
+    def t(self) -> float:
+        """Return the simulated time, s (integer steps times dt: no accumulated round-off)."""
+        return self.steps * self.config.dt
+
+    # --- state ---------------------------------------------------------------------------
+
+    def initial_state(self, t: float) -> list:
+        """State from the initial.* parameters, with LVLH evaluated at time t."""
+        return self.plant.initial_state(t, self.config)
+
+    def reset(self, config: Any = None) -> None:
+        """
+        Back to the initial state (attitude relative to LVLH at the current time).
+
+        Simulated time keeps running (a ROS clock must not jump back); commands are cleared.
+        ``config``: a configuration that differs from the current one in ``initial_*`` only
+        (run-time ``initial.*`` parameters); its initial state is applied and kept.
+        """
+        if config is not None:
+            self.config = config
+        self.y = self.initial_state(self.t)
+        self.u_cmd = (0.0,) * self.n_wheels
+        self.u_cmd_time = None
+        self.tau_cmd = _ZERO3
+        self.tau_cmd_time = None
+        self.resets += 1
+        self._pending.clear()
+        self.sensors.reset()
+        self._externally_driven = any(self.config.body_torque)
+        self._wheels_driven = False
+        self._restart_invariant()
+
+    # --- commands ------------------------------------------------------------------------
+
+    def set_wheel_command(self, values: Sequence[float]) -> None:
+        """
+        Hold a new motor-torque command (N m per wheel); CommandRejected if invalid.
+
+        Invalid: wrong length, not finite, or above :attr:`command_torque_limit` on a wheel
+        without ``max_torque`` (a wheel with one clamps the command instead). With
+        ``command_latency`` L > 0 a valid command acts from t + L (t now), and its timeout
+        counts from then.
+        """
+        u = commands.wheel_command(values, self.config.wheels, self.command_torque_limit)
+        self._receive(WHEEL, u)
+
+    def set_body_torque_command(self, values: Sequence[float]) -> None:
+        """Hold a new external torque (N m, body axes); CommandRejected if invalid."""
+        tau = commands.body_torque_command(values, self.command_torque_limit)
+        self._receive(BODY, tau)
+
+    def _receive(self, name, value):
+        if self.schedule.latency_steps:
+            self._pending.append((self.schedule.due(self.steps), name, value))
+        else:
+            self._hold(name, value, self.steps)
+
+    def _hold(self, name, value, received):
+        since = self.schedule.since(received, self.steps)
+        if name == WHEEL:
+            self.u_cmd, self.u_cmd_time = value, since
+        else:
+            self.tau_cmd, self.tau_cmd_time = value, since
+
+    def _activate(self):
+        """Make the delayed commands that are due at the current step the held ones."""
+        for due, name, value in commands.take_due(self._pending, self.steps):
+            self._hold(name, value, due - self.schedule.latency_steps)
+
+    def held_wheel_command(self) -> tuple:
+        """Return the wheel command in force now (N m per wheel; zeros if none)."""
+        return self.schedule.held(self.u_cmd, self.u_cmd_time, self.t, self._zero_u)
+
+    def _commands_in_force(self):
+        out = []
+        t = self.t
+        if any(self.schedule.held(self.u_cmd, self.u_cmd_time, t, self._zero_u)):
+            out.append(WHEEL)
+        if any(self.schedule.held(self.tau_cmd, self.tau_cmd_time, t, _ZERO3)):
+            out.append(BODY)
+        return out
+
+    # --- sensors -------------------------------------------------------------------------
+
+    @property
+    def sensor_names(self) -> tuple:
+        """Names of the enabled sensors ('gyro', 'star_tracker', 'wheel_speed')."""
+        return self.sensors.names
+
+    def read_sensors(self) -> dict:
+        """
+        Measurements due at the current time, once per instant: ``{name: value}``.
+
+        'gyro': rad/s (gyro = body axes), 'star_tracker': q_NB (x, y, z, w), 'wheel_speed':
+        rad/s per wheel. A sensor of period T is due at t = 0, T, 2T, ...
+        """
+        if not self._sensor_models:
+            return {}
+        return self.sensors.read(self.steps, self.plant, self.y)
+
+    def gyro_variance(self) -> Optional[float]:
+        """Per-axis variance of one gyro sample's white error (rad^2/s^2), or None."""
+        return self.sensors.gyro_variance()
+
+    # --- stepping ------------------------------------------------------------------------
+
+    def _inputs(self, dt):
+        t = self.t
+        schedule = self.schedule
+        tau = schedule.held(self.tau_cmd, self.tau_cmd_time, t, _ZERO3)
+        bt = self.config.body_torque
+        tau_B = (bt[0] + tau[0], bt[1] + tau[1], bt[2] + tau[2])
+        if tau_B != _ZERO3:
+            self._externally_driven = True
+        u_cmd = schedule.held(self.u_cmd, self.u_cmd_time, t, self._zero_u)
+        if self._torque_rng is not None:
+            e = self._torque_rng.standard_normal(self.n_wheels)
+            u_cmd = tuple(u + s * float(x) for u, s, x in zip(u_cmd, self._torque_noise, e))
+        args, self.u_applied, self.saturated = self.plant.apply(u_cmd, tau_B, self.y, dt)
+        if not self._wheels_driven and any(self.u_applied):
+            self._wheels_driven = True
+        return args
+
+    def step(self) -> None:
+        """Advance by one RK4 integrator step with the held inputs."""
+        dt = self.config.dt
+        if self._pending:
+            self._activate()
+        args = self._inputs(dt)
+        if self._fast_step is not None:
+            self.y = self._fast_step(self.t, self.y, dt, *args)
+        else:
+            self.y = integrators.rk4_step(self.model.rhs, self.t, self.y, dt, args)
+        self.steps += 1
+
+    def advance_period(self) -> tuple:
+        """
+        Advance one publish period; return the names of the held commands it had to reject.
+
+        A period whose result is not finite, or that leaves ``|omega|`` or
+        :meth:`momentum_rate` above :attr:`omega_max` and higher than before while a command is
+        in force (held, or delayed by ``command_latency`` and due within the period), is undone
+        (state, time, held and delayed commands, torque-noise stream and outputs as before), the
+        commands in force are dropped (their names returned, :attr:`rejected_periods` counted)
+        and the period is run again without them. If it fails without any command in force,
+        the model itself failed: IntegrationError.
+        """
+        before = undo.Snapshot.take(self)
+        held = (self._commands_in_force()
+                if self.u_cmd_time is not None or self.tau_cmd_time is not None else [])
+        end = self.steps + self.config.steps_per_publish
+        culprits = undo.culprits(held, before.pending, end)
+        try:
+            self._advance_period()
+            if undo.plausible(self.y, before.y, culprits, self.omega_max,
+                              self.layout.omega_BN_B, self.momentum_rate):
+                return ()
+            why = (f'|omega| or |H|/J_min would exceed {self.omega_max:.6g} rad/s '
+                   f'({MAX_ROTATION_PER_STEP} rad per step)')
+        except undo.STEP_FAILURES as e:
+            why = f'{type(e).__name__}: {e}'
+        before.restore(self)
+        if not culprits:
+            raise IntegrationError(f'no command in force and the period failed ({why})')
+        self.rejected_periods += 1
+        self.last_rejection = why
+        self._pending = collections.deque(undo.without(before.pending, culprits, end))
+        if WHEEL in culprits:
+            self.u_cmd, self.u_cmd_time = self._zero_u, None
+        if BODY in culprits:
+            self.tau_cmd, self.tau_cmd_time = _ZERO3, None
+        self._advance_period()
+        if not all(map(math.isfinite, self.y)):
+            raise IntegrationError(f'state is no longer finite without commands: {self.y[:7]}')
+        return tuple(culprits)
+
+    def momentum_rate(self, y: Optional[list] = None) -> float:
+        """``|H| / J_min``, rad/s: the fastest nutation the total angular momentum can drive."""
+        h = self.model.angular_momentum_B(self.y if y is None else y)
+        return math.hypot(h[0], h[1], h[2]) / self._j_min
+
+    def _advance_period(self):
+        k = self.config.steps_per_publish
+        if self.config.method == 'dop853':
+            period = k * self.config.dt
+            if self._pending:
+                self._activate()
+            args = self._inputs(period)
+            self.y = integrators.dop853_step(self.model.rhs, self.t, self.y, period, args,
+                                             rtol=1e-11, atol=1e-12)
+            self.steps += k
+            return
+        if self._fast_step is not None and self._inputs_constant_over(k):
+            # idle wheels and no command expiring within the period: the inputs are the same
+            # for every step, so they are computed once (same results as step() k times)
+            dt = self.config.dt
+            step = self._fast_step
+            u, tau = self._inputs(dt)
+            y, n0 = self.y, self.steps
+            for i in range(k):
+                y = step((n0 + i) * dt, y, dt, u, tau)
+            self.y, self.steps = y, n0 + k
+            return
+        if self._torque_rng is not None or self._pending:
+            # noisy motor torques change every step, a delayed command may start acting within
+            # the period: publish the mean motor torque over the period, the torque that acted
+            # on average (dh/dt = u - f integrates to it exactly)
+            total = [0.0] * self.n_wheels
+            for _ in range(k):
+                self.step()
+                total = [a + b for a, b in zip(total, self.u_applied)]
+            self.u_applied = tuple(a / k for a in total)
+            return
+        for _ in range(k):
+            self.step()
+
+    def _inputs_constant_over(self, k):
+        if self._torque_rng is not None or self._pending:
+            return False
+        if any(self.held_wheel_command()):
+            return False
+        t = self.t
+        end = t + k * self.config.dt
+        return not any(self.schedule.may_time_out(since, t, end)
+                       for since in (self.u_cmd_time, self.tau_cmd_time))
+
+    # --- outputs -------------------------------------------------------------------------
+
+    def _restart_invariant(self):
+        self._inv0 = conservation.value(self.plant, self.t, self.y)
+        self._inv_scale = conservation.scale(self.plant, self.t, self.y, self._inv0)
+
+    def invariant_name(self) -> str:
+        """Name of the quantity the active model conserves in the present conditions."""
+        return conservation.conserved(self.plant, self._externally_driven, self._wheels_driven)
+
+    def invariant_drift(self) -> float:
+        """Relative drift of the conserved quantity since start/reset (NaN if none holds)."""
+        name = self.invariant_name()
+        if name == conservation.NONE:
+            return float('nan')
+        return conservation.drift(name, conservation.value(self.plant, self.t, self.y),
+                                  self._inv0, self._inv_scale)
+
+    def sample(self) -> Sample:
+        """Snapshot of the published quantities at the current time."""
+        return Sample(t=self.t, u_applied=self.u_applied, saturated=self.saturated,
+                      **published(self.model, self.orbit, self.t, self.y))
+
+
+def _smallest_principal_moment(flat):
+    return float(np.linalg.eigvalsh(np.array(flat, dtype=float).reshape(3, 3))[0])
