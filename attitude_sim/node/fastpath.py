@@ -90,7 +90,7 @@ def source(model, orbit, wheel_names, clock):
 
 def make_state_packer(sim, clock):
     """
-    Return ``(topics, pack_state)`` for a gyrostat Simulator, or None for other models.
+    Return ``(topics, pack_state)`` for a Simulator whose samples are its state, else None.
 
     ``pack_state(sim.t, sim.y, sim.u_applied)`` returns the CDR bytes of ``topics`` (the state
     topics in :data:`attitude_sim.node.messages.STATE_TOPICS` order, then ``/clock`` if
@@ -98,7 +98,7 @@ def make_state_packer(sim, clock):
     the orbit's constants: build it again if ``sim.model`` or ``sim.orbit`` is replaced. Its
     source is ``pack_state.source``.
     """
-    if sim.kind != 'gyrostat':
+    if not sim.plant.state_recorded:   # a fuel slug's or rotor's state is not all published
         return None
     src, ns, topics = source(sim.model, sim.orbit, sim.wheel_names, clock)
     exec(compile(src, '<state packer>', 'exec'), ns)  # noqa: S102
