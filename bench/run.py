@@ -553,7 +553,7 @@ def write_results(path, core_rows, dop, peer_res, rt, ls, rec, bt, quick):
           f"{fmt(ls['example'], '', 0)} |", '',
           "Measured from the node's /diagnostics (simulated time gained per wall second, steady "
           'part of the run); the node waits on its command subscriptions only between full '
-          'spins (sim_node.CommandWait). The responder row is the simulator side of the round '
+          'spins (command_wait.CommandWait). The responder row is the simulator side of the round '
           "trip plus DDS and the least an rclpy controller costs; the example controller's "
           "executor takes its four subscriptions' messages one spin each.", '',
           '## (e) Recorder', '']
@@ -658,7 +658,7 @@ def write_results(path, core_rows, dop, peer_res, rt, ls, rec, bt, quick):
           'deadlines (no accumulated drift), garbage collection and the progress line right '
           'after a period, a spin_once only with RT_SPIN_MARGIN left.',
           '- Lockstep: a period is a round trip between two processes through DDS; with the '
-          "node's command wait (sim_node.CommandWait) its side is the smaller part, and the "
+          "node's command wait (command_wait.CommandWait) its side is the smaller part, and the "
           "rest is the controller's: rclpy's executor spins once per subscribed message.", '']
     open(path, 'w').write('\n'.join(L))
 

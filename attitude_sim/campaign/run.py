@@ -223,7 +223,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Console script ``attitude_sim_campaign``."""
     ap = argparse.ArgumentParser(prog='attitude_sim_campaign',
                                  description='Monte Carlo campaign of closed-loop cases on Dask '
-                                             '(see the README, "Monte Carlo campaigns").')
+                                             '(see docs/campaigns.md#campaigns).')
     ap.add_argument('campaign', help='campaign file (YAML), e.g. '
                                      'config/campaigns/slew_dispersions.yaml')
     ap.add_argument('--out', required=True, metavar='DIR',

@@ -5,7 +5,7 @@ The campaign file: loaded once, validated, resolved into one plain, picklable di
 
 A campaign file (YAML) names a base scenario, fixed parameter overrides, the number of cases, a
 seed, the dispersions, the flight software (FSW) under test, the stop condition and the metrics
-with their pass criteria (format in the README, section "Monte Carlo campaigns"). Everything a
+with their pass criteria (format in docs/campaigns.md#the-campaign-file). Everything a
 worker needs travels in the resolved spec (the base scenario's parameters included), so that a
 worker on another machine needs the package but not the files.
 Every rule violated raises :class:`CampaignError` naming the key.

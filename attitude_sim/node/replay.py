@@ -3,7 +3,7 @@
 """
 ``attitude_sim_replay``: republish a recording, drive an FSW from it, compare recordings.
 
-Three modes (README, "Recording, checking, replaying"):
+Three modes (docs/recording.md#replaying-a-recording, docs/lockstep.md#lockstep-replay):
 
 - ``attitude_sim_replay PATH [--rate R] [--loop] [--topics T ...]``: every message in log-time
   order with the original timing scaled by R (0 = as fast as possible). ``/clock`` is always

@@ -27,7 +27,6 @@ from attitude_sim.node import messages as msgs
 from attitude_sim.node import parameters
 from attitude_sim.node import rclpy_private
 from attitude_sim.node import sensor_messages
-from attitude_sim.node.command_wait import CommandWait  # noqa: F401 (named here by README, bench)
 from attitude_sim.node.diagnostics import Diagnostics
 from attitude_sim.node.fastpath import make_state_packer
 from attitude_sim.node.help_text import usage
@@ -49,7 +48,7 @@ from std_srvs.srv import SetBool, Trigger
 
 
 class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
-    """Simulated spacecraft attitude on ROS 2: parameters, topics, services (README)."""
+    """The simulated spacecraft on ROS 2: parameters, topics, services (docs/interfaces.md)."""
 
     def __init__(self, argv: Optional[Sequence[str]] = None, **kwargs):
         """``argv``: the command line, whose ``-p`` rules are checked against what rcl kept."""

@@ -199,7 +199,8 @@ MODELS = {
     # one integrator step (dt 0.05 s, two per period): a command switches inside a period
     'command_latency': 0.05,
     # Coulomb on wheel 1 only: its speed stays above 5 rad/s (never crosses zero, where RK4's
-    # own error at the tanh turn is above the reference tolerance, see README)
+    # own error at the tanh turn is above the reference tolerance,
+    # docs/checker.md#reference-re-integration)
     'wheels.coulomb_friction': [5e-4, 0.0, 0.0, 0.0],
     'wheels.viscous_friction': [2e-6, 2e-6, 2e-6, 2e-6],
     'wheels.torque_noise': [2e-5, 2e-5, 2e-5, 2e-5],

@@ -181,7 +181,8 @@ def test_clock_always_published_and_never_ahead_of_the_data(ros, bag_with_clock,
           f'{st["lead"]:.3f} s (keep-all), ROS time of a use_sim_time node {st["lead_ros"]:.3f} s')
     # not asserted: the ROS time of a use_sim_time node (its TimeSource keeps only the newest
     # /clock) runs ahead of the data backlog it has not processed yet; measured 28 s at
-    # --rate 0, 0.1 to 0.5 s at --rate 20 depending on the machine's load (README)
+    # --rate 0, 0.1 to 0.5 s at --rate 20 depending on the machine's load
+    # (docs/recording.md#replaying-a-recording)
     if rate > 0.0:
         # paced: 30 s of recording at 20x takes 1.5 s of wall time (plus start-up, discovery)
         assert wall >= 30.0 / rate
@@ -565,7 +566,7 @@ def test_a_replay_whose_fsw_never_answers_ends_with_a_finished_bag(
 
 # --- the node's own timer mode (lockstep_fsw) and the replay's agree --------------------------
 #
-# The node's side of the rule (README, lockstep contract): sample 0 recorded, not published;
+# The node's side of the rule (docs/lockstep.md#the-contract): sample 0 recorded, not published;
 # /clock at the ticks only, after the acknowledgements of everything published since the last
 # tick; a heartbeat republishes the tick's /clock only.
 

@@ -1,6 +1,6 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
-"""The package layout is the architecture: no upward imports, no circles (README, Layout)."""
+"""The layout is the architecture: no upward imports, no import circles (docs/layout.md#layout)."""
 
 import ast
 import pathlib

@@ -34,13 +34,14 @@ PYTHON_KEYS = {
     'rosbags': 'python3-rosbags-pip',
 }
 # imported modules that have no rosdep key for Jazzy at all (checked against the fixture), with
-# the reason they may still be imported; rosdep cannot install them, so the README must say how
+# the reason they may still be imported; rosdep cannot install them, so the docs must say how
 NO_ROSDEP_KEY = {
     # no dask, distributed or pyarrow entry in base.yaml / python.yaml at the fixture's commit:
-    # attitude_sim_campaign and attitude_sim_sweep --dask need them from requirements.txt (pip)
-    'dask': 'Monte Carlo campaigns on Dask (README: Monte Carlo campaigns, pip install)',
-    'distributed': 'Monte Carlo campaigns on Dask (README: Monte Carlo campaigns, pip install)',
-    'pyarrow': 'results.parquet of campaigns (README: Monte Carlo campaigns, pip install)',
+    # attitude_sim_campaign and attitude_sim_sweep --dask need them from
+    # requirements-campaign.txt (pip)
+    'dask': 'Monte Carlo campaigns on Dask (docs/campaigns.md#on-a-cluster, pip install)',
+    'distributed': 'Monte Carlo campaigns on Dask (docs/campaigns.md#on-a-cluster, pip install)',
+    'pyarrow': 'results.parquet of campaigns (docs/campaigns.md#on-a-cluster, pip install)',
 }
 
 
