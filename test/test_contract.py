@@ -1,6 +1,10 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
-"""The contract's single sources: time conversion and frame ids (SPEC 4, 5)."""
+"""
+The contract's single sources: time conversion and frame ids.
+
+As docs/conventions.md#time-and-stamps and docs/conventions.md#frames define them.
+"""
 
 from attitude_sim import contract
 import pytest
@@ -23,8 +27,8 @@ def test_time_ns_rounds_to_the_nearest_ns(t, ns):
     assert abs(contract.stamp_s(sec, nanosec) - t) <= 0.5e-9 + 4e-16 * max(1.0, t)
 
 
-def test_frames_are_spec_section_4():
-    """The frame ids of SPEC section 4's table (lvlh = A, eci = N, body = B)."""
+def test_frames_are_the_topic_table_s():
+    """The frame ids of docs/interfaces.md#topics (lvlh = A, eci = N, body = B)."""
     spec = {'attitude': 'lvlh', 'attitude_inertial': 'eci', 'attitude_rpy': 'lvlh',
             'body_rate': 'body', 'angular_momentum': 'eci'}
     assert {k: contract.FRAMES[k] for k in spec} == spec

@@ -1,6 +1,10 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
-"""The scenario catalogue (SPEC 6): each file, run by the node and recorded, passes the check."""
+"""
+The scenario catalogue (docs/models.md#scenario-catalogue).
+
+Each file, run by the node and recorded, passes the check.
+"""
 
 import json
 import pathlib
@@ -15,7 +19,7 @@ pytestmark = pytest.mark.ros
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 DIR = ROOT / 'config' / 'scenarios'
-SPEC_FILES = [
+BOOK_FILES = [
     'principal_axes', 'axisymmetric_torque_free', 'asymmetric_torque_free', 'spin_major_axis',
     'spin_minor_axis', 'spin_intermediate_axis', 'fuel_slug_6_8e', 'fuel_slug_6_8f',
     'spinning_rocket_6_9a', 'spinning_rocket_6_9b', 'constant_torque_major_axis',
@@ -25,19 +29,20 @@ SPEC_FILES = [
 ]
 CLOSED_LOOP = ['leo_slew']
 """Scenarios for a flight-software node in lockstep (make demo); no book checks of their own."""
-# scenarios beyond the book's (issue 12): checked by the sensor and friction checks
+# scenarios beyond the book's (the sensor and actuator models): checked by the sensor and
+# friction checks
 MODEL_FILES = ['leo_sensors']
 
 
-def test_catalogue_matches_spec():
-    """The SPEC 6 files, the closed loop and the model files, each with scenario, stop_after."""
+def test_catalogue_matches_the_files():
+    """The book's files, the closed loop and the model files, each with scenario, stop_after."""
     assert sorted(p.stem for p in DIR.glob('*.yaml')) == sorted(
-        SPEC_FILES + CLOSED_LOOP + MODEL_FILES)
-    assert sorted(CHECKS) == sorted(SPEC_FILES + MODEL_FILES)
+        BOOK_FILES + CLOSED_LOOP + MODEL_FILES)
+    assert sorted(CHECKS) == sorted(BOOK_FILES + MODEL_FILES)
     for name in CLOSED_LOOP:
         params = yaml.safe_load((DIR / f'{name}.yaml').read_text())['/**']['ros__parameters']
         assert params['lockstep'] is True and params['wheels']['names']
-    for name in SPEC_FILES + CLOSED_LOOP + MODEL_FILES:
+    for name in BOOK_FILES + CLOSED_LOOP + MODEL_FILES:
         text = (DIR / f'{name}.yaml').read_text()
         params = yaml.safe_load(text)['/**']['ros__parameters']
         assert params['scenario'] == name
@@ -46,7 +51,7 @@ def test_catalogue_matches_spec():
         assert 'Wie' in text.splitlines()[0]
 
 
-@pytest.mark.parametrize('name', SPEC_FILES + MODEL_FILES)
+@pytest.mark.parametrize('name', BOOK_FILES + MODEL_FILES)
 def test_scenario_passes_the_checker(name, tmp_path):
     """Run the scenario as fast as possible with recording; attitude_sim_check exits 0."""
     out = tmp_path / name

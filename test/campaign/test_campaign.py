@@ -1,7 +1,7 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Monte Carlo campaigns (issue 13): draws, metrics, the case runner and the Dask engine.
+Monte Carlo campaigns (docs/campaigns.md): draws, metrics, the case runner and the Dask engine.
 
 The campaigns run 8 short lockstep cases (60 s simulated at 2 Hz) of a deterministic test FSW
 (``test/campaign_fsw.py``) on ROS domains 62..89, on a LocalCluster of 2 workers and on a

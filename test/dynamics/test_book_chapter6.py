@@ -376,7 +376,7 @@ def test_6_11_gyrostat_bias_momentum_modes(H0):
     n = ORBIT.rate
     js = 0.5
     wheel = models.Wheel((0.0, 1.0, 0.0), js)
-    # absolute momentum of the idle pitch wheel: h = -H0 (SPEC section 1)
+    # absolute momentum of the idle pitch wheel: h = -H0 (docs/conventions.md#wheels)
     # tau 30 s keeps the nutation mode (~H0 / sqrt(J1 J3) = 0.02 rad/s) below the log's alias
     eig = _lvlh_eigs(J, [wheel], extra=(-H0, 0.0), tau=30.0)
     j_rate = (J[0], J[1] - js, J[2])

@@ -168,7 +168,7 @@ def test_gravity_gradient_zero_at_principal_lvlh():
     (0.2, 9.99, 0.1, True),        # would cross the limit within dt = 0.1: reach it exactly
 ])
 def test_wheel_limits(u_cmd, h, expected, sat):
-    """SPEC section 1 limits: |u| <= max_torque; no increase of |h| past max_momentum."""
+    """docs/conventions.md#limits: |u| <= max_torque; no increase of |h| past max_momentum."""
     u, s = torques.limit_wheel_torque(u_cmd, h, 0.2, 10.0, 0.1)
     assert u == pytest.approx(expected, abs=1e-12) and s == sat
 

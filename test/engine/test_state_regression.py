@@ -1,7 +1,8 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Every scenario's state trajectory is bit-identical to main before issue 14 gathered the laws.
+Every scenario's state trajectory is bit-identical to main at 2a824df, before the laws were
+gathered in one module.
 
 The reference SHA-256 per case (``test/fixtures/state_hashes.json``) was computed by
 ``test/fixtures/state_hashes.py`` on main at 2a824df: 1000 publish periods of each file in

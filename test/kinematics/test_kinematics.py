@@ -1,6 +1,6 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
-"""Quaternions, DCMs and Euler sequences in the SPEC convention (Wie Chapter 5/6)."""
+"""Quaternions, DCMs and Euler sequences as docs/conventions.md defines them (Wie Chapter 5/6)."""
 
 import math
 import random
@@ -75,7 +75,7 @@ def test_book_dcm_is_transpose_and_problem_6_11_matrix():
 
 
 def test_canonical_sign_and_norm():
-    """Published form: w >= 0 and norm 1 to 1e-12 (SPEC section 1)."""
+    """Published form: w >= 0 and norm 1 to 1e-12 (docs/conventions.md#quaternions)."""
     q = quat.canonical((0.1, -0.2, 0.3, -0.9))
     assert q[3] >= 0.0 and abs(quat.norm(q) - 1.0) < 1e-12
 

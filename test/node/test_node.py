@@ -129,7 +129,7 @@ def harness(ros):
 
 
 def test_every_topic_type_stamp_and_frame(harness):
-    """Every SPEC topic arrives with sim-time stamps and its frame_id; /clock matches."""
+    """Every stamped topic arrives with sim-time stamps and its frame_id; /clock matches."""
     h = harness
     for _ in range(3):
         h.command([0.0, 0.0, 0.0])
@@ -156,7 +156,11 @@ def test_every_topic_type_stamp_and_frame(harness):
 
 
 def test_published_quaternions_unit_and_w_nonnegative_and_consistent(harness):
-    """Quaternions: w >= 0, unit to 1e-12, attitude = q_NA^-1 attitude_inertial (SPEC 1)."""
+    """
+    Quaternions: w >= 0, unit to 1e-12, attitude = q_NA^-1 attitude_inertial.
+
+    As docs/conventions.md#quaternions and #frames define them.
+    """
     h = harness
     for _ in range(5):
         h.command([0.05, -0.02, 0.01])
@@ -485,7 +489,7 @@ def test_lvlh_initial_rate_holds_lvlh(ros):
 
 @pytest.mark.parametrize('names', [['wx', 'wy', 'wz'], [], ['pitch_wheel']])
 def test_fast_cdr_packing_equals_rclpy_messages(names):
-    """Directly packed CDR decodes (rclpy) to exactly the messages of SPEC 4, exact length."""
+    """Directly packed CDR decodes (rclpy) to exactly the topics' messages, of exact length."""
     from attitude_sim.engine import Sample
     from attitude_sim.cdr.fastcdr import StatePacker
     from attitude_sim.node.messages import clock_message

@@ -149,7 +149,8 @@ def test_sensor_topics_recorded_as_published_and_checked(sensor_run):
     ('sensors.star_tracker.noise_about', 2.6e-4, 'about boresight'),  # 1.3x
     ('sensors.wheel_speed.noise', 0.03, 'wheel speed residual'),
     ('wheels.coulomb_friction', [1e-3, 5e-4, 5e-4], 'friction dh/dt = u - f, wheel wx'),
-    # the laws (issue 9) with the models: wheel wx's Coulomb dissipation (~0.3 J) is missed
+    # the law checks with the actuator models (docs/checker.md#actuator-models-in-the-laws):
+    # wheel wx's Coulomb dissipation (~0.3 J) is missed
     ('wheels.coulomb_friction', [1e-3, 5e-4, 5e-4], 'work-energy'),
     ('wheels.coulomb_friction', [1e-3, 5e-4, 5e-4], 'wheel momentum dh = sum u dt'),
     ('wheels.torque_noise', [7.5e-5, 7.5e-5, 7.5e-5], 'applied u - command'),  # 1.5x

@@ -34,8 +34,8 @@ sys.exit({func}())
 """
 
 
-def test_setup_declares_the_spec_executables():
-    """The SPEC's executables are all console scripts (so the table below is not empty)."""
+def test_setup_declares_the_documented_executables():
+    """The documented executables are all console scripts (so the table below is not empty)."""
     names = {name for name, _, _ in SCRIPTS}
     assert {'attitude_sim_node', 'attitude_sim_check', 'attitude_sim_replay',
             'attitude_sim_example_controller', 'attitude_sim_sweep',
