@@ -1,6 +1,6 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
-"""The layout is the architecture: no upward imports, no import circles (docs/layout.md#layout)."""
+"""The layout is the architecture: no upward imports, no circles (docs/layout.md#import-layers)."""
 
 import ast
 import pathlib
