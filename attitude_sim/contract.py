@@ -6,8 +6,8 @@ Contract facts of the published and recorded messages, each defined once.
 Frame ids and time stamps: docs/conventions.md#frames, docs/conventions.md#time-and-stamps.
 
 ROS-free: used by the message builders and the CDR packer of the node, by the recorder and by
-the offline checker. The QoS profiles are rclpy objects and live with the node
-(``attitude_sim.node.sim_node.STATE_QOS``, ``COMMAND_QOS``, ``LATCHED_QOS``); the recording
+the offline checker. The QoS profiles are rclpy objects and live with the node's messages
+(``attitude_sim.node.messages.STATE_QOS``, ``COMMAND_QOS``, ``LATCHED_QOS``); the recording
 derives its offered-QoS entries from them (:func:`attitude_sim.recording.bag.offered_qos`).
 """
 
