@@ -1,14 +1,14 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Every scenario's state trajectory is bit-identical to main at 2a824df, before the laws were
-gathered in one module.
+Every scenario's state trajectory is bit-identical to main before the laws were gathered.
 
 The reference SHA-256 per case (``test/fixtures/state_hashes.json``) was computed by
-``test/fixtures/state_hashes.py`` on main at 2a824df: 1000 publish periods of each file in
-``config/scenarios/`` (50 for the DOP853 case), the state after every period hashed. A refactor
-of the equations that changes any bit of any state fails here; the message gives the largest
-difference of the final state, to tell rounding from a changed law.
+``test/fixtures/state_hashes.py`` on main at 2a824df, before the laws were gathered in one
+module: 1000 publish periods of each file in ``config/scenarios/`` (50 for the DOP853 case),
+the state after every period hashed. A refactor of the equations that changes any bit of any
+state fails here; the message gives the largest difference of the final state, to tell
+rounding from a changed law.
 """
 
 import importlib.util
