@@ -42,10 +42,14 @@ def timed(cmd, env=None, cwd=None):
 def main(old, repeats=3):
     """Measure; return the figures."""
     tmp = tempfile.mkdtemp(prefix='attitude_sim_ba_')
-    case = os.path.join(tmp, 'bsk.json')
-    bench_run.basilisk_case(case)
-    bsk = [sys.executable, str(ROOT / 'bench' / 'basilisk_orbit.py'), case,
-           os.path.join(tmp, 'bsk.npz')]
+    try:
+        import Basilisk  # noqa: F401 - the reference of the ratios, when installed
+        case = os.path.join(tmp, 'bsk.json')
+        bench_run.basilisk_case(case)
+        bsk = [sys.executable, str(ROOT / 'bench' / 'basilisk_orbit.py'), case,
+               os.path.join(tmp, 'bsk.npz')]
+    except ImportError:   # outside the bench venv: the two trees side by side only
+        bsk = None
     envs = {'old': dict(os.environ, PYTHONPATH=str(old)), 'new': dict(os.environ)}
     # ``python -m`` puts the working directory first on sys.path: run each in its own tree
     cwds = {'old': str(old), 'new': str(ROOT)}
@@ -54,7 +58,8 @@ def main(old, repeats=3):
     def add(key, value):
         res.setdefault(key, []).append(value)
     for k in range(repeats):
-        add('basilisk', timed(bsk))
+        if bsk:
+            add('basilisk', timed(bsk))
         for rate in (1.0, 10.0):
             for which in ('old', 'new'):
                 bag = os.path.join(tmp, f'{which}_{rate:g}_{k}')
@@ -64,23 +69,24 @@ def main(old, repeats=3):
     out = {}
     for key, vals in res.items():
         out[key] = {'wall': [w for w, _ in vals], 'cpu': [c for _, c in vals]}
-    b_wall = statistics.median(out['basilisk']['wall'])
-    b_cpu = statistics.median(out['basilisk']['cpu'])
-    for key in out:
-        out[key]['ratio_wall'] = statistics.median(out[key]['wall']) / b_wall
-        out[key]['ratio_cpu'] = statistics.median(out[key]['cpu']) / b_cpu
+    if bsk:
+        b_wall = statistics.median(out['basilisk']['wall'])
+        b_cpu = statistics.median(out['basilisk']['cpu'])
+        for key in out:
+            out[key]['ratio_wall'] = statistics.median(out[key]['wall']) / b_wall
+            out[key]['ratio_cpu'] = statistics.median(out[key]['cpu']) / b_cpu
     stages = {}
-    for which in ('old', 'new'):
-        src = old if which == 'old' else ROOT
-        if which == 'old':
-            continue  # the old tree's per_sample.py measures only the former path
-        for _ in range(repeats):
+    for _ in range(repeats):
+        for which in ('old', 'new'):
+            src = old if which == 'old' else ROOT
+            # each tree's own per_sample.py, on its own package
             stages.setdefault(which, []).append(json.loads(subprocess.run(
-                [sys.executable, str(ROOT / 'bench' / 'per_sample.py'),
+                [sys.executable, str(src / 'bench' / 'per_sample.py'),
                  str(src / 'config' / 'scenarios' / 'leo_gyrostat.yaml'), '20000'],
-                check=True, capture_output=True, text=True, env=envs[which]).stdout))
-    out['stages'] = {k: statistics.median(s[k] for s in stages['new'])
-                     for k in stages['new'][0]}
+                check=True, capture_output=True, text=True, env=envs[which],
+                cwd=cwds[which]).stdout))
+    out['stages'] = {which: {k: statistics.median(s[k] for s in runs) for k in runs[0]}
+                     for which, runs in stages.items()}
     ls = {}
     for which in ('old', 'new', 'old', 'new'):
         os.environ['PYTHONPATH'] = envs[which].get('PYTHONPATH', '')
