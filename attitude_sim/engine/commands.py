@@ -16,14 +16,21 @@ recording (:class:`attitude_sim.check.laws.Inputs`) and :mod:`attitude_sim.testi
 :func:`take_due`.
 """
 
+from __future__ import annotations
+
 from collections import deque
 from dataclasses import dataclass
 import math
-from typing import Any, Optional, Sequence
+from typing import Any, Optional, Sequence, TypeVar
 
 WHEEL = 'wheel_torque_cmd'
 BODY = 'body_torque_cmd'
 """The names of the two commands (their topics)."""
+
+Pending = tuple[int, str, tuple[float, ...]]
+"""A delayed command: ``(due step, name, value)`` (:meth:`Schedule.due`, WHEEL or BODY)."""
+
+_Entry = TypeVar('_Entry', bound=tuple[Any, ...])
 
 SLACK = 1e-9
 """s: a command times out at ``t - t_act >= T - SLACK``, so that the step at ``t_act + T``
@@ -90,7 +97,8 @@ class Schedule:
         timeout = self.timeout
         return not (timeout > 0.0 and t - since >= timeout - SLACK)
 
-    def held(self, value: tuple, since: Optional[float], t: float, zero: tuple) -> tuple:
+    def held(self, value: tuple[float, ...], since: Optional[float], t: float,
+             zero: tuple[float, ...]) -> tuple[float, ...]:
         """Return ``value`` if the command acting from ``since`` is in force at t, else zero."""
         return value if self.in_force(t, since) else zero
 
@@ -107,7 +115,7 @@ class Schedule:
                 and end - since >= timeout)
 
 
-def take_due(pending: deque, step: int) -> list:
+def take_due(pending: deque[_Entry], step: int) -> list[_Entry]:
     """
     Remove and return the entries of ``pending`` due at ``step``, in order of receipt.
 
@@ -120,7 +128,7 @@ def take_due(pending: deque, step: int) -> list:
     return out
 
 
-def finite(values: Sequence[float], n: int, what: str) -> tuple:
+def finite(values: Sequence[float], n: int, what: str) -> tuple[float, ...]:
     """Return ``values`` as n floats; CommandRejected if the length or a value is bad."""
     vals = list(values)
     if len(vals) != n:
@@ -131,7 +139,8 @@ def finite(values: Sequence[float], n: int, what: str) -> tuple:
     return tuple(float(x) for x in vals)
 
 
-def wheel_command(values: Sequence[float], wheels: Sequence[Any], limit: float) -> tuple:
+def wheel_command(values: Sequence[float], wheels: Sequence[Any],
+                  limit: float) -> tuple[float, ...]:
     """
     Return a valid ``wheel_torque_cmd`` (N m per wheel) as floats, or raise CommandRejected.
 
@@ -147,7 +156,7 @@ def wheel_command(values: Sequence[float], wheels: Sequence[Any], limit: float) 
     return u
 
 
-def body_torque_command(values: Sequence[float], limit: float) -> tuple:
+def body_torque_command(values: Sequence[float], limit: float) -> tuple[float, ...]:
     """Return a valid ``body_torque_cmd`` (N m, body axes), or raise CommandRejected."""
     tau = finite(values, 3, 'body_torque_cmd')
     if math.hypot(*tau) > limit:

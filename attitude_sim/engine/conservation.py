@@ -10,22 +10,27 @@ are idle and no wheel has friction. The laws themselves are
 :mod:`attitude_sim.dynamics.invariants`.
 """
 
+from __future__ import annotations
+
 import math
-from typing import Any
+from typing import Any, TYPE_CHECKING
 
 from attitude_sim.dynamics import invariants
+
+if TYPE_CHECKING:
+    from attitude_sim.engine.plant import Plant
 
 JACOBI = 'jacobi_energy'
 MOMENTUM = 'angular_momentum'
 NONE = 'none'
 
 
-def quantity(plant: Any) -> str:
+def quantity(plant: Plant) -> str:
     """Return the quantity the plant conserves when no torque drives it (JACOBI or MOMENTUM)."""
     return JACOBI if plant.gravity_gradient else MOMENTUM
 
 
-def conserved(plant: Any, externally_driven: bool, wheels_driven: bool) -> str:
+def conserved(plant: Plant, externally_driven: bool, wheels_driven: bool) -> str:
     """
     Return the name of the quantity conserved so far: JACOBI, MOMENTUM or NONE.
 
@@ -41,14 +46,14 @@ def conserved(plant: Any, externally_driven: bool, wheels_driven: bool) -> str:
     return name
 
 
-def value(plant: Any, t: float, y: list) -> Any:
+def value(plant: Plant, t: float, y: list[float]) -> Any:
     """Return the conserved quantity's value at (t, y): H_N (N m s, a 3-tuple) or E (J)."""
     if quantity(plant) == JACOBI:
         return invariants.jacobi_energy(plant.model, plant.orbit, t, y)
     return invariants.angular_momentum_N(plant.model, y)
 
 
-def scale(plant: Any, t: float, y: list, v0: Any) -> float:
+def scale(plant: Plant, t: float, y: list[float], v0: Any) -> float:
     """Return the scale of the relative drift: that of the Jacobi energy at (t, y), or |H_N|."""
     if quantity(plant) == JACOBI:
         return invariants.jacobi_energy_scale(plant.model, plant.orbit, t, y)

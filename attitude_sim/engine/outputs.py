@@ -15,21 +15,21 @@ class Sample:
     """Everything published at one instant (SI units; quaternions canonical, w >= 0)."""
 
     t: float
-    q_NB: tuple
-    q_AB: tuple
-    rpy: tuple
-    omega_BN_B: tuple
-    h: tuple
-    wheel_angle: tuple
-    wheel_speed: tuple
-    u_applied: tuple
-    H_N: tuple
-    saturated: tuple
+    q_NB: tuple[float, ...]
+    q_AB: tuple[float, ...]
+    rpy: tuple[float, ...]
+    omega_BN_B: tuple[float, ...]
+    h: tuple[float, ...]
+    wheel_angle: tuple[float, ...]
+    wheel_speed: tuple[float, ...]
+    u_applied: tuple[float, ...]
+    H_N: tuple[float, ...]
+    saturated: tuple[bool, ...]
     # omega^{B/A}, body axes: omega^{B/N} - R(q_AB)^T omega^{A/N}_A (rad/s)
-    omega_BA_B: tuple = (0.0, 0.0, 0.0)
+    omega_BA_B: tuple[float, ...] = (0.0, 0.0, 0.0)
 
 
-def published(model: Any, orbit: Any, t: Any, y: Sequence[Any]) -> dict:
+def published(model: Any, orbit: Any, t: Any, y: Sequence[Any]) -> dict[str, tuple[Any, ...]]:
     """
     Return the published quantities of the state ``y`` at time t (s): the Sample's fields.
 

@@ -13,17 +13,27 @@ kind is a new subclass registered with :func:`register`. Building a plant genera
 (:meth:`Plant.make_step` does), so the checker reads a recording's plant without a Simulator.
 """
 
+from __future__ import annotations
+
 import abc
-from typing import Any, Callable, ClassVar, Optional
+from typing import Any, Callable, ClassVar, Optional, Sequence, TypeVar
 
 from attitude_sim.dynamics import codegen, models, torques
 from attitude_sim.kinematics import quaternion as quat
 
-PLANTS: dict = {}
+Inputs = tuple[float | tuple[float, ...], ...]
+"""The inputs of ``model.rhs`` after ``(t, y)``: torques, a tuple per vector (N m)."""
+
+Step = Callable[..., list[float]]
+"""A fused RK4 step ``step(t, y, dt, *inputs) -> y`` (:meth:`Plant.make_step`)."""
+
+PLANTS: dict[str, type[Plant]] = {}
 """``{config.model_kind: Plant subclass}``: the registry :func:`plant_of` reads."""
 
+_P = TypeVar('_P', bound='type[Plant]')
 
-def register(cls: type) -> type:
+
+def register(cls: _P) -> _P:
     """Class decorator: enter a :class:`Plant` subclass in :data:`PLANTS` under its ``kind``."""
     if cls.kind in PLANTS:
         raise ValueError(f'model kind {cls.kind!r} is registered twice')
@@ -31,7 +41,7 @@ def register(cls: type) -> type:
     return cls
 
 
-def plant_of(config: Any) -> 'Plant':
+def plant_of(config: Any) -> Plant:
     """Return the plant of a configuration: the class registered for ``config.model_kind``."""
     try:
         cls = PLANTS[config.model_kind]
@@ -73,11 +83,11 @@ class Plant(abc.ABC):
         """Return the dynamics model of the configuration."""
 
     @abc.abstractmethod
-    def internal_state(self, config: Any) -> tuple:
+    def internal_state(self, config: Any) -> tuple[float | Sequence[float], ...]:
         """Return the initial values of the model's own state after q_NB and omega_BN_B."""
 
     @abc.abstractmethod
-    def arguments(self, u: tuple, tau_B: tuple) -> tuple:
+    def arguments(self, u: tuple[float, ...], tau_B: tuple[float, ...]) -> Inputs:
         """Return the inputs of ``model.rhs`` for applied wheel torques u and body torque tau_B."""
 
     @property
@@ -90,11 +100,12 @@ class Plant(abc.ABC):
         """Tell whether any wheel has Coulomb or viscous friction."""
         return False
 
-    def make_step(self) -> Optional[Callable]:
+    def make_step(self) -> Optional[Step]:
         """Return a fused RK4 step ``step(t, y, dt, *inputs)``, or None: the generic RK4."""
         return None
 
-    def apply(self, u_cmd: tuple, tau_B: tuple, y: list, dt: float) -> tuple:
+    def apply(self, u_cmd: tuple[float, ...], tau_B: tuple[float, ...], y: list[float],
+              dt: float) -> tuple[Inputs, tuple[float, ...], tuple[bool, ...]]:
         """
         Return ``(inputs, u_applied, saturated)`` for the held commands over a step dt (s).
 
@@ -105,7 +116,7 @@ class Plant(abc.ABC):
         """
         return self.arguments(self.zero_u, tau_B), self.zero_u, self.no_sat
 
-    def initial_state(self, t: float, config: Any = None) -> list:
+    def initial_state(self, t: float, config: Any = None) -> list[float]:
         """
         Return the state from the ``initial.*`` parameters, with LVLH evaluated at time t (s).
 
@@ -124,7 +135,7 @@ class Plant(abc.ABC):
         return self.model.initial_state(q_NB, w, *self.internal_state(c))
 
 
-def _matrix(flat):
+def _matrix(flat: Sequence[float]) -> list[list[float]]:
     return [list(flat[0:3]), list(flat[3:6]), list(flat[6:9])]
 
 
@@ -155,11 +166,12 @@ class GyrostatPlant(Plant):
         return models.Gyrostat(_matrix(config.inertia), wheels, orbit=config.orbit,
                                gravity_gradient=config.gravity_gradient)
 
-    def internal_state(self, config: Any) -> tuple:
+    def internal_state(self, config: Any) -> tuple[list[float]]:
         """Return the initial wheel momenta (wheel angles start at zero)."""
         return ([wh.initial_momentum for wh in config.wheels],)
 
-    def arguments(self, u: tuple, tau_B: tuple) -> tuple:
+    def arguments(self, u: tuple[float, ...],
+                  tau_B: tuple[float, ...]) -> tuple[tuple[float, ...], tuple[float, ...]]:
         """Return ``(u, tau_B)``: the motor torques and the external body torque."""
         return (u, tau_B)
 
@@ -173,7 +185,8 @@ class GyrostatPlant(Plant):
         """Tell whether any wheel has Coulomb or viscous friction."""
         return self.model.has_friction
 
-    def make_step(self) -> Callable:
+    def make_step(self) -> Callable[[float, list[float], float, tuple[float, ...],
+                                     tuple[float, ...]], list[float]]:
         """
         Return the RK4 step generated from :func:`attitude_sim.dynamics.equations.gyrostat`.
 
@@ -182,7 +195,8 @@ class GyrostatPlant(Plant):
         """
         return codegen.make_rk4_step(self.model)
 
-    def apply(self, u_cmd: tuple, tau_B: tuple, y: list, dt: float) -> tuple:
+    def apply(self, u_cmd: tuple[float, ...], tau_B: tuple[float, ...], y: list[float],
+              dt: float) -> tuple[Inputs, tuple[float, ...], tuple[bool, ...]]:
         """
         Return ``((u, tau_B), u, saturated)``: the command through each wheel's limits.
 
@@ -220,11 +234,12 @@ class FuelSlugPlant(Plant):
         s = config.fuel_slug
         return models.FuelSlug(_matrix(config.inertia), s.inertia, s.damping)
 
-    def internal_state(self, config: Any) -> tuple:
+    def internal_state(self, config: Any) -> tuple[tuple[float, ...]]:
         """Return the slug's initial rate relative to the body."""
         return (config.fuel_slug.initial_rate,)
 
-    def arguments(self, u: tuple, tau_B: tuple) -> tuple:
+    def arguments(self, u: tuple[float, ...],
+                  tau_B: tuple[float, ...]) -> tuple[tuple[float, ...]]:
         """Return ``(tau_B,)``: the external body torque."""
         return (tau_B,)
 
@@ -244,11 +259,12 @@ class DualSpinPlant(Plant):
                                   d.total_mass, d.damper_arm, d.damper_stiffness,
                                   d.damper_damping)
 
-    def internal_state(self, config: Any) -> tuple:
+    def internal_state(self, config: Any) -> tuple[float, float, float]:
         """Return the initial rotor rate, damper position and damper rate."""
         d = config.dual_spin
         return (d.rotor_rate, d.initial_z, d.initial_zdot)
 
-    def arguments(self, u: tuple, tau_B: tuple) -> tuple:
+    def arguments(self, u: tuple[float, ...],
+                  tau_B: tuple[float, ...]) -> tuple[float, tuple[float, ...]]:
         """Return ``(T, tau_B)``: the configured rotor torque (6.188) and the body torque."""
         return (self.config.dual_spin.rotor_torque, tau_B)

@@ -9,24 +9,33 @@ sample does not draw again). The error models are :mod:`attitude_sim.dynamics.se
 with its own random stream of ``sensors.seed``.
 """
 
-from typing import Any, Optional
+from __future__ import annotations
+
+from typing import Any, Callable, cast, Optional, Sequence, TYPE_CHECKING
 
 from attitude_sim.dynamics import sensors
 
+if TYPE_CHECKING:
+    from attitude_sim.engine.plant import Plant
 
-def _rate(plant, y):
+Sensor = sensors.Gyro | sensors.StarTracker | sensors.WheelSpeedSensor
+"""An error model of :mod:`attitude_sim.dynamics.sensors`."""
+
+
+def _rate(plant: Plant, y: list[float]) -> tuple[float, ...]:
     return tuple(y[plant.layout.omega_BN_B])
 
 
-def _attitude(plant, y):
+def _attitude(plant: Plant, y: list[float]) -> tuple[float, ...]:
     return tuple(y[plant.layout.q_NB])
 
 
-def _wheel_speeds(plant, y):
+def _wheel_speeds(plant: Plant, y: list[float]) -> list[float]:
     return plant.model.wheel_speeds(y)
 
 
-_TRUTH = {'gyro': _rate, 'star_tracker': _attitude, 'wheel_speed': _wheel_speeds}
+_TRUTH: dict[str, Callable[[Plant, list[float]], Sequence[float]]] = {
+    'gyro': _rate, 'star_tracker': _attitude, 'wheel_speed': _wheel_speeds}
 """What each sensor measures: the true value from the plant's state."""
 
 
@@ -38,9 +47,9 @@ class Sensors:
     """
 
     def __init__(self, config: Any, n_wheels: int) -> None:
-        self.models = {}
-        self._every = {}
-        self._last = {}
+        self.models: dict[str, Sensor] = {}
+        self._every: dict[str, int] = {}
+        self._last: dict[str, int] = {}
         sc = config.sensors
         if sc is None:
             return
@@ -65,11 +74,11 @@ class Sensors:
             self._every['wheel_speed'] = k * int(round(ws.period * config.publish_rate))
 
     @property
-    def names(self) -> tuple:
+    def names(self) -> tuple[str, ...]:
         """Names of the enabled sensors ('gyro', 'star_tracker', 'wheel_speed')."""
         return tuple(self.models)
 
-    def read(self, step: int, plant: Any, y: list) -> dict:
+    def read(self, step: int, plant: Plant, y: list[float]) -> dict[str, tuple[float, ...]]:
         """
         Measurements due at integrator step ``step`` of the state y, once per step.
 
@@ -92,5 +101,6 @@ class Sensors:
 
     def gyro_variance(self) -> Optional[float]:
         """Per-axis variance of one gyro sample's white error (rad^2/s^2), or None."""
-        g = self.models.get('gyro')
+        # the entry 'gyro' is the Gyro (__init__)
+        g = cast(Optional[sensors.Gyro], self.models.get('gyro'))
         return None if g is None else g.variance

@@ -9,6 +9,8 @@ It composes the plant (:mod:`.plant`: model, layout, how commands act), the comm
 (:mod:`.outputs`). Simulated time advances only in integrator steps (``t = k dt``).
 """
 
+from __future__ import annotations
+
 import collections
 import math
 from typing import Any, Optional, Sequence
@@ -16,9 +18,9 @@ from typing import Any, Optional, Sequence
 from attitude_sim.dynamics import integrators, sensors
 from attitude_sim.dynamics.integrators import IntegrationError
 from attitude_sim.engine import commands, conservation, undo
-from attitude_sim.engine.commands import BODY, MAX_ROTATION_PER_STEP, WHEEL
+from attitude_sim.engine.commands import BODY, MAX_ROTATION_PER_STEP, Pending, WHEEL
 from attitude_sim.engine.outputs import published, Sample
-from attitude_sim.engine.plant import plant_of
+from attitude_sim.engine.plant import Inputs, plant_of
 from attitude_sim.engine.sensing import Sensors
 import numpy as np
 
@@ -50,11 +52,12 @@ class Simulator:
         self.steps = 0
         self.resets = 0
         self.schedule = commands.Schedule.of(config)
-        self._pending = collections.deque()   # delayed commands (due step, name, value)
+        # delayed commands (due step, name, value)
+        self._pending: collections.deque[Pending] = collections.deque()
         self.u_cmd = (0.0,) * self.n_wheels
-        self.u_cmd_time = None
-        self.tau_cmd = _ZERO3
-        self.tau_cmd_time = None
+        self.u_cmd_time: Optional[float] = None
+        self.tau_cmd: tuple[float, ...] = _ZERO3
+        self.tau_cmd_time: Optional[float] = None
         self._zero_u = self.plant.zero_u
         self.u_applied = self._zero_u
         self.saturated = self.plant.no_sat
@@ -83,7 +86,7 @@ class Simulator:
 
     # --- state ---------------------------------------------------------------------------
 
-    def initial_state(self, t: float) -> list:
+    def initial_state(self, t: float) -> list[float]:
         """State from the initial.* parameters, with LVLH evaluated at time t."""
         return self.plant.initial_state(t, self.config)
 
@@ -128,29 +131,29 @@ class Simulator:
         tau = commands.body_torque_command(values, self.command_torque_limit)
         self._receive(BODY, tau)
 
-    def _receive(self, name, value):
+    def _receive(self, name: str, value: tuple[float, ...]) -> None:
         if self.schedule.latency_steps:
             self._pending.append((self.schedule.due(self.steps), name, value))
         else:
             self._hold(name, value, self.steps)
 
-    def _hold(self, name, value, received):
+    def _hold(self, name: str, value: tuple[float, ...], received: int) -> None:
         since = self.schedule.since(received, self.steps)
         if name == WHEEL:
             self.u_cmd, self.u_cmd_time = value, since
         else:
             self.tau_cmd, self.tau_cmd_time = value, since
 
-    def _activate(self):
+    def _activate(self) -> None:
         """Make the delayed commands that are due at the current step the held ones."""
         for due, name, value in commands.take_due(self._pending, self.steps):
             self._hold(name, value, due - self.schedule.latency_steps)
 
-    def held_wheel_command(self) -> tuple:
+    def held_wheel_command(self) -> tuple[float, ...]:
         """Return the wheel command in force now (N m per wheel; zeros if none)."""
         return self.schedule.held(self.u_cmd, self.u_cmd_time, self.t, self._zero_u)
 
-    def _commands_in_force(self):
+    def _commands_in_force(self) -> list[str]:
         out = []
         t = self.t
         if any(self.schedule.held(self.u_cmd, self.u_cmd_time, t, self._zero_u)):
@@ -162,11 +165,11 @@ class Simulator:
     # --- sensors -------------------------------------------------------------------------
 
     @property
-    def sensor_names(self) -> tuple:
+    def sensor_names(self) -> tuple[str, ...]:
         """Names of the enabled sensors ('gyro', 'star_tracker', 'wheel_speed')."""
         return self.sensors.names
 
-    def read_sensors(self) -> dict:
+    def read_sensors(self) -> dict[str, tuple[float, ...]]:
         """
         Measurements due at the current time, once per instant: ``{name: value}``.
 
@@ -183,7 +186,7 @@ class Simulator:
 
     # --- stepping ------------------------------------------------------------------------
 
-    def _inputs(self, dt):
+    def _inputs(self, dt: float) -> Inputs:
         t = self.t
         schedule = self.schedule
         tau = schedule.held(self.tau_cmd, self.tau_cmd_time, t, _ZERO3)
@@ -212,7 +215,7 @@ class Simulator:
             self.y = integrators.rk4_step(self.model.rhs, self.t, self.y, dt, args)
         self.steps += 1
 
-    def advance_period(self) -> tuple:
+    def advance_period(self) -> tuple[str, ...]:
         """
         Advance one publish period; return the names of the held commands it had to reject.
 
@@ -225,8 +228,9 @@ class Simulator:
         the model itself failed: IntegrationError.
         """
         before = undo.Snapshot.take(self)
-        held = (self._commands_in_force()
-                if self.u_cmd_time is not None or self.tau_cmd_time is not None else [])
+        held: list[str] = (self._commands_in_force()
+                           if self.u_cmd_time is not None or self.tau_cmd_time is not None
+                           else [])
         end = self.steps + self.config.steps_per_publish
         culprits = undo.culprits(held, before.pending, end)
         try:
@@ -253,12 +257,12 @@ class Simulator:
             raise IntegrationError(f'state is no longer finite without commands: {self.y[:7]}')
         return tuple(culprits)
 
-    def momentum_rate(self, y: Optional[list] = None) -> float:
+    def momentum_rate(self, y: Optional[list[float]] = None) -> float:
         """``|H| / J_min``, rad/s: the fastest nutation the total angular momentum can drive."""
         h = self.model.angular_momentum_B(self.y if y is None else y)
         return math.hypot(h[0], h[1], h[2]) / self._j_min
 
-    def _advance_period(self):
+    def _advance_period(self) -> None:
         k = self.config.steps_per_publish
         if self.config.method == 'dop853':
             period = k * self.config.dt
@@ -293,7 +297,7 @@ class Simulator:
         for _ in range(k):
             self.step()
 
-    def _inputs_constant_over(self, k):
+    def _inputs_constant_over(self, k: int) -> bool:
         if self._torque_rng is not None or self._pending:
             return False
         if any(self.held_wheel_command()):
@@ -305,7 +309,7 @@ class Simulator:
 
     # --- outputs -------------------------------------------------------------------------
 
-    def _restart_invariant(self):
+    def _restart_invariant(self) -> None:
         self._inv0 = conservation.value(self.plant, self.t, self.y)
         self._inv_scale = conservation.scale(self.plant, self.t, self.y, self._inv0)
 
@@ -327,5 +331,5 @@ class Simulator:
                       **published(self.model, self.orbit, self.t, self.y))
 
 
-def _smallest_principal_moment(flat):
+def _smallest_principal_moment(flat: Sequence[float]) -> float:
     return float(np.linalg.eigvalsh(np.array(flat, dtype=float).reshape(3, 3))[0])

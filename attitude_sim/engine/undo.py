@@ -9,12 +9,14 @@ period, names the commands in force over it (:func:`culprits`), and after it ask
 back from the snapshot and run again without the culprits (:func:`without`).
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass
 import math
 from typing import Any, Callable, Optional
 
 from attitude_sim.dynamics.integrators import IntegrationError
-from attitude_sim.engine.commands import BODY
+from attitude_sim.engine.commands import BODY, Pending
 
 STEP_FAILURES = (IntegrationError, OverflowError, ValueError, ZeroDivisionError)
 """What a step of a state driven out of range raises."""
@@ -30,21 +32,21 @@ class Snapshot:
     stream's state (None without one), so that a rerun draws the same noise.
     """
 
-    y: list
+    y: list[float]
     steps: int
-    u_applied: tuple
-    saturated: tuple
+    u_applied: tuple[float, ...]
+    saturated: tuple[bool, ...]
     externally_driven: bool
     wheels_driven: bool
-    u_cmd: tuple
+    u_cmd: tuple[float, ...]
     u_cmd_time: Optional[float]
-    tau_cmd: tuple
+    tau_cmd: tuple[float, ...]
     tau_cmd_time: Optional[float]
-    pending: tuple
+    pending: tuple[Pending, ...]
     rng_state: Any
 
     @classmethod
-    def take(cls, sim: Any) -> 'Snapshot':
+    def take(cls, sim: Any) -> Snapshot:
         """Return the snapshot of a :class:`~attitude_sim.engine.Simulator` now."""
         rng = sim._torque_rng
         return cls(sim.y, sim.steps, sim.u_applied, sim.saturated, sim._externally_driven,
@@ -65,7 +67,7 @@ class Snapshot:
             sim._torque_rng.bit_generator.state = self.rng_state
 
 
-def culprits(held: list, pending: tuple, end: int) -> list:
+def culprits(held: list[str], pending: tuple[Pending, ...], end: int) -> list[str]:
     """
     Return the names of the commands in force over a period that ends at step ``end``.
 
@@ -80,13 +82,13 @@ def culprits(held: list, pending: tuple, end: int) -> list:
     return out
 
 
-def without(pending: tuple, culprits: list, end: int) -> list:
+def without(pending: tuple[Pending, ...], culprits: list[str], end: int) -> list[Pending]:
     """Return the delayed commands less those of the culprits due before step ``end``."""
     return [p for p in pending if not (p[0] < end and p[1] in culprits)]
 
 
-def plausible(y: list, y0: list, culprits: list, omega_max: float, rate: slice,
-              momentum_rate: Callable) -> bool:
+def plausible(y: list[float], y0: list[float], culprits: list[str], omega_max: float,
+              rate: slice, momentum_rate: Callable[[list[float]], float]) -> bool:
     """
     Tell whether a period from y0 to y is acceptable.
 
