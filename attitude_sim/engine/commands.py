@@ -100,7 +100,11 @@ class Schedule:
     def held(self, value: tuple[float, ...], since: Optional[float], t: float,
              zero: tuple[float, ...]) -> tuple[float, ...]:
         """Return ``value`` if the command acting from ``since`` is in force at t, else zero."""
-        return value if self.in_force(t, since) else zero
+        # :meth:`in_force` written out: called for each command at every step
+        if since is None:
+            return zero
+        timeout = self.timeout
+        return zero if timeout > 0.0 and t - since >= timeout - SLACK else value
 
     def may_time_out(self, since: Optional[float], t: float, end: float) -> bool:
         """

@@ -199,7 +199,7 @@ class Simulator:
             e = self._torque_rng.standard_normal(self.n_wheels)
             u_cmd = tuple(u + s * float(x) for u, s, x in zip(u_cmd, self._torque_noise, e))
         args, self.u_applied, self.saturated = self.plant.apply(u_cmd, tau_B, self.y, dt)
-        if not self._wheels_driven and any(self.u_applied):
+        if not self._wheels_driven and self.u_applied is not self._zero_u and any(self.u_applied):
             self._wheels_driven = True
         return args
 
@@ -232,7 +232,7 @@ class Simulator:
                            if self.u_cmd_time is not None or self.tau_cmd_time is not None
                            else [])
         end = self.steps + self.config.steps_per_publish
-        culprits = undo.culprits(held, before.pending, end)
+        culprits = undo.culprits(held, before.pending, end) if held or before.pending else held
         try:
             self._advance_period()
             if undo.plausible(self.y, before.y, culprits, self.omega_max,
@@ -300,12 +300,15 @@ class Simulator:
     def _inputs_constant_over(self, k: int) -> bool:
         if self._torque_rng is not None or self._pending:
             return False
-        if any(self.held_wheel_command()):
-            return False
         t = self.t
+        schedule = self.schedule
+        if any(schedule.held(self.u_cmd, self.u_cmd_time, t, self._zero_u)):
+            return False
+        if schedule.timeout <= 0.0:   # held until the next one: nothing expires
+            return True
         end = t + k * self.config.dt
-        return not any(self.schedule.may_time_out(since, t, end)
-                       for since in (self.u_cmd_time, self.tau_cmd_time))
+        return not (schedule.may_time_out(self.u_cmd_time, t, end)
+                    or schedule.may_time_out(self.tau_cmd_time, t, end))
 
     # --- outputs -------------------------------------------------------------------------
 

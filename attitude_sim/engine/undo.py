@@ -11,9 +11,8 @@ back from the snapshot and run again without the culprits (:func:`without`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 import math
-from typing import Any, Callable, Optional
+from typing import Any, Callable, NamedTuple, Optional
 
 from attitude_sim.dynamics.integrators import IntegrationError
 from attitude_sim.engine.commands import BODY, Pending
@@ -22,14 +21,14 @@ STEP_FAILURES = (IntegrationError, OverflowError, ValueError, ZeroDivisionError)
 """What a step of a state driven out of range raises."""
 
 
-@dataclass(frozen=True)
-class Snapshot:
+class Snapshot(NamedTuple):
     """
     What a publish period may change, taken before it: state, time, commands, outputs, noise.
 
     The steppers return new state lists (the old one is never modified), so ``y`` is kept
     as is. ``pending``: the delayed commands as a tuple; ``rng_state``: the torque-noise
-    stream's state (None without one), so that a rerun draws the same noise.
+    stream's state (None without one), so that a rerun draws the same noise. A named tuple:
+    taken every period, it is built at the cost of a tuple (a frozen dataclass costs 3 us).
     """
 
     y: list[float]
@@ -49,10 +48,11 @@ class Snapshot:
     def take(cls, sim: Any) -> Snapshot:
         """Return the snapshot of a :class:`~attitude_sim.engine.Simulator` now."""
         rng = sim._torque_rng
-        return cls(sim.y, sim.steps, sim.u_applied, sim.saturated, sim._externally_driven,
-                   sim._wheels_driven, sim.u_cmd, sim.u_cmd_time, sim.tau_cmd,
-                   sim.tau_cmd_time, tuple(sim._pending) if sim._pending else (),
-                   rng.bit_generator.state if rng is not None else None)
+        return tuple.__new__(cls, (  # the fields in order, without the keyword constructor
+            sim.y, sim.steps, sim.u_applied, sim.saturated, sim._externally_driven,
+            sim._wheels_driven, sim.u_cmd, sim.u_cmd_time, sim.tau_cmd, sim.tau_cmd_time,
+            tuple(sim._pending) if sim._pending else (),
+            rng.bit_generator.state if rng is not None else None))
 
     def restore(self, sim: Any) -> None:
         """Put the simulator back as it was when the snapshot was taken."""
