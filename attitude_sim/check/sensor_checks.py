@@ -51,7 +51,7 @@ SAMPLED = 't = 0, T, 2T, ... (T = 1 / rate)'
 
 class SessionContext(Protocol):
     """
-    What the sensor checks and the report read of a session (a :class:`checker.Context`).
+    What the sensor checks and the report read of a session (a :class:`.context.Context`).
 
     The recording, its configuration, the plant and model built from it, the state arrays and
     the inertia matrix (kg m^2, body axes).

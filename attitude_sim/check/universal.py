@@ -1,11 +1,11 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-The universal checks, held by every recording (family ``universal``).
+The universal checks, which every recording is held to (family ``universal``).
 
-Unit quaternions with w >= 0, monotonic log times equal to the header stamps, ``attitude``
-consistent with ``attitude_inertial`` and the orbit, the active model's invariant, and the
-counts of a finished bag's ``metadata.yaml``.
+Unit quaternions with w >= 0, monotonic log times, header stamps equal to them (but the
+commands'), ``attitude`` consistent with ``attitude_inertial`` and the orbit, the active model's
+invariant, and the message counts of a finished bag's ``metadata.yaml``.
 """
 
 from __future__ import annotations

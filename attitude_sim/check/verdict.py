@@ -3,8 +3,9 @@
 """
 The checker's verdict record: one row of the table (:class:`Check`) and its constructors.
 
-Imports nothing of :mod:`attitude_sim.check`: the checks of :mod:`.checker`, :mod:`.laws` and
-:mod:`.sensor_checks` and the report build their rows from here.
+Imports nothing of :mod:`attitude_sim.check`: the checks of :mod:`.universal`, :mod:`.laws`,
+:mod:`.book`, :mod:`.sensor_checks` and :mod:`.reference` and the report build their rows from
+here.
 """
 
 from __future__ import annotations
