@@ -23,7 +23,7 @@ from attitude_sim.dynamics import inertia as inertia_mod
 from attitude_sim.orbit.circular import CircularOrbit
 
 if TYPE_CHECKING:
-    from typing_extensions import TypeIs
+    from typing import TypeGuard
 
 
 class ConfigError(ValueError):
@@ -404,7 +404,7 @@ class _Sequence(Protocol):
     def __iter__(self) -> Iterator[object]: ...
 
 
-def _is_sequence(v: object) -> TypeIs[_Sequence]:
+def _is_sequence(v: object) -> TypeGuard[_Sequence]:
     return hasattr(v, '__len__') and hasattr(v, '__iter__') and not isinstance(v, (str, bytes))
 
 

@@ -12,6 +12,7 @@ import time
 
 from attitude_sim.kinematics import quaternion as quat
 from geometry_msgs.msg import QuaternionStamped
+from node_cmd import node_cmd
 import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -23,18 +24,6 @@ pytestmark = pytest.mark.ros
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / 'config' / 'scenarios'
-DEFAULTS = ROOT / 'config' / 'attitude_sim.yaml'
-
-
-def node_cmd(*params, params_file=DEFAULTS, ns=None):
-    """Command line of attitude_sim_node with a params file and -p overrides."""
-    cmd = [sys.executable, '-m', 'attitude_sim.node.sim_node', '--ros-args',
-           '--params-file', str(params_file)]
-    for p in params:
-        cmd += ['-p', p]
-    if ns:
-        cmd += ['-r', f'__ns:={ns}']
-    return cmd
 
 
 def start(cmd):

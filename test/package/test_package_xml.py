@@ -74,7 +74,9 @@ def imported_modules(*dirs):
     """
     mods, local = set(), set()
     for d in dirs:
-        local |= {f.stem for f in (ROOT / d).glob('*.py')}
+        # the helper modules and folders of the tree (test/tamper.py, test/fixtures/...)
+        local |= {f.stem for f in (ROOT / d).rglob('*.py')}
+        local |= {p.name for p in (ROOT / d).rglob('*') if p.is_dir()}
         for f in sorted((ROOT / d).rglob('*.py')):
             for node in ast.walk(ast.parse(f.read_text(), str(f))):
                 if isinstance(node, ast.Import):

@@ -22,11 +22,11 @@ from attitude_sim.node import messages as msgs
 from attitude_sim.node.sim_node import AttitudeSimNode
 from attitude_sim.recording.writer_process import AsyncRecorder
 from mcap.reader import make_reader
+from node_cmd import node_cmd
 import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rosbags.highlevel import AnyReader
-from test_node_processes import node_cmd
 from writer import writer_pid
 import yaml
 
