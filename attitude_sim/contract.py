@@ -13,6 +13,14 @@ derives its offered-QoS entries from them (:func:`attitude_sim.recording.bag.off
 
 NS_PER_S = 1_000_000_000
 
+LOCKSTEP_HEARTBEAT = 1.0
+"""
+Wall seconds without an answer after which a lockstep driver publishes again.
+
+The node and the replay republish the sample awaiting its command (to a timer FSW, only the
+/clock of its tick); the fleet republishes its /clock (docs/lockstep.md).
+"""
+
 # header frame_id of every stamped topic the node publishes (relative topic names):
 # lvlh = Wie's frame A, eci = the inertial frame N, body = B
 FRAMES = {

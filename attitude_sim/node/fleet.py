@@ -17,10 +17,10 @@ import sys
 import time
 
 from attitude_sim import config as cfg
+from attitude_sim.contract import LOCKSTEP_HEARTBEAT
 from attitude_sim.node import cli
 from attitude_sim.node import fastdds
 from attitude_sim.node import messages as msgs
-from attitude_sim.node.pacing import LOCKSTEP_HEARTBEAT
 import rclpy
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor

@@ -15,12 +15,11 @@ import math
 import time
 from typing import Optional
 
+from attitude_sim.contract import LOCKSTEP_HEARTBEAT
 from attitude_sim.node import messages as msgs
 from attitude_sim.node import rclpy_private
 from rclpy.duration import Duration
 
-LOCKSTEP_HEARTBEAT = 1.0
-"""Wall seconds without a command after which a lockstep node republishes its last sample."""
 FSW_READY_POLL = 0.01
 """Wall seconds between checks, in lockstep, whether an FSW has joined (graph queries)."""
 FSW_READY_SETTLE = 0.25

@@ -32,6 +32,7 @@ import sys
 import time
 
 from attitude_sim.check import reader
+from attitude_sim.contract import LOCKSTEP_HEARTBEAT
 from attitude_sim.node import cli
 from attitude_sim.node.fastdds import use_lockstep_profile
 from attitude_sim.node.messages import clock_message, message_class
@@ -46,8 +47,6 @@ from rosgraph_msgs.msg import Clock
 
 
 FINAL_ACK_TIMEOUT = Duration(seconds=10.0)  # waited at most for the readers at the end
-LOCKSTEP_HEARTBEAT = 1.0
-"""Wall seconds without an answer after which --lockstep republishes the current sample."""
 FINAL_ANSWER_WAIT = 1.0
 """Wall seconds --lockstep waits for the answer to the last sample (recorded if it comes)."""
 COMMANDS = ('wheel_torque_cmd', 'body_torque_cmd')
