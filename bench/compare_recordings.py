@@ -4,21 +4,21 @@
 Recordings before/after a change of the node's hot path, compared message by message.
 
 ``python bench/compare_recordings.py record OUT [--source DIR] [--all]`` records the scenarios
-below (``--all``: every one that runs by itself; as fast as possible, ``stop_after`` each) with
-the attitude_sim package found in
-``DIR`` (a checkout of another commit; default: this one). ``python
-bench/compare_recordings.py compare A B`` compares every MCAP message of each scenario's two
-recordings: topic, log time, publish time and payload bytes, in order. ``/diagnostics`` is
-left out: it carries wall-clock measurements (real-time factor) that differ between any two
-runs. Prints one line per scenario; exit 1 if any differs.
+below (``--all``: every one that runs by itself; as fast as possible, ``stop_after`` each)
+with the attitude_sim package found in ``DIR`` (a checkout of another commit; default: this
+one). ``python bench/compare_recordings.py compare A B`` compares every MCAP message of
+each scenario's two recordings (:mod:`attitude_sim.check.identical`: topic, log time,
+publish time and payload bytes, in order; ``/diagnostics`` left out). Prints one line per
+scenario; exit 1 if any differs.
 """
 
 import argparse
-import glob
 import os
 import pathlib
 import subprocess
 import sys
+
+from attitude_sim.check import identical
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 SCENARIOS = {
@@ -33,7 +33,6 @@ SCENARIOS = {
 # for an FSW), the ones above for their time, the others for 120 s
 ALL = {f.stem: SCENARIOS.get(f.stem, 120.0)
        for f in sorted((ROOT / 'config' / 'scenarios').glob('*.yaml')) if f.stem != 'leo_slew'}
-EXCLUDED = ('/diagnostics',)
 
 
 def record(out, source, scenarios=None):
@@ -50,29 +49,17 @@ def record(out, source, scenarios=None):
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
 
-def messages(bag):
-    """Return [(topic, log_time, publish_time, data)] of a recording, in file order."""
-    from mcap.reader import make_reader
-    out = []
-    for path in sorted(glob.glob(os.path.join(bag, '*.mcap'))):
-        with open(path, 'rb') as f:
-            for _, channel, m in make_reader(f).iter_messages(log_time_order=False):
-                if channel.topic not in EXCLUDED:
-                    out.append((channel.topic, m.log_time, m.publish_time, bytes(m.data)))
-    return out
-
-
 def compare(a, b):
     """Print the comparison of each scenario recorded in ``a``; return the number that differ."""
     bad = 0
     for name in sorted(n for n in ALL if os.path.isdir(os.path.join(a, n))):
-        ma, mb = messages(os.path.join(a, name)), messages(os.path.join(b, name))
-        first = next((i for i, (x, y) in enumerate(zip(ma, mb)) if x != y), None)
-        if first is None and len(ma) == len(mb):
+        ma = identical.messages(os.path.join(a, name))
+        mb = identical.messages(os.path.join(b, name))
+        where = identical.first_difference(ma, mb)
+        if where is None:
             print(f'{name}: {len(ma)} messages, bit-identical')
         else:
             bad += 1
-            where = first if first is not None else min(len(ma), len(mb))
             print(f'{name}: DIFFERENT ({len(ma)} vs {len(mb)} messages, first at {where}: '
                   f'{ma[where][0] if where < len(ma) else "-"})')
     return bad

@@ -10,6 +10,7 @@ import threading
 
 from attitude_sim import config as cfg
 from attitude_sim import testing
+from attitude_sim.check import identical
 from attitude_sim.testing import Simulation, SimulationError, SimulationTimeout
 import numpy as np
 import pytest
@@ -217,7 +218,6 @@ def test_an_fsw_test_receives_the_bytes_of_a_plain_node_run(tmp_path):
     sys.path.insert(0, os.path.dirname(__file__))
     import tap_fsw
     from attitude_sim.node.example_controller import parameters_for
-    from fixtures import compare_recordings
 
     end = {'stop_after': BYTES_SECONDS}
     with Simulation(BYTES_SCENARIO, overrides=end, record=tmp_path / 'in_test') as sim:
@@ -261,4 +261,5 @@ def test_an_fsw_test_receives_the_bytes_of_a_plain_node_run(tmp_path):
         assert len(plain[topic][last]) == 1
     assert len(plain['attitude']) == round(BYTES_SECONDS * sim.config.publish_rate) + 1
     assert len(plain['sensors/star_tracker']) == round(BYTES_SECONDS * 5.0) + 1  # at 5 Hz
-    assert compare_recordings.main(tmp_path / 'in_test', tmp_path / 'plain') == 0
+    recorded = [identical.messages(tmp_path / run) for run in ('in_test', 'plain')]
+    assert identical.first_difference(*recorded) is None, [len(r) for r in recorded]
