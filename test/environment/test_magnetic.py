@@ -15,27 +15,27 @@ POINTS = 200
 
 
 def positions(seed, count=POINTS):
-    """Seeded geocentric positions 300-1000 km up, uniform over the sphere: r, theta, phi."""
+    """Return seeded positions 300-1000 km up, uniform over the sphere: r, theta, phi."""
     rng = np.random.default_rng(seed)
     r = mg.A_REF + rng.uniform(300e3, 1000e3, count)
     return r, np.arccos(rng.uniform(-1.0, 1.0, count)), rng.uniform(-math.pi, math.pi, count)
 
 
 def ppigrf_ned_nt(r, theta, phi, when):
-    """B_NED (nT) of ppigrf.igrf_gc (geocentric: km, degrees in; r, theta, phi out)."""
+    """Return B_NED (nT) of ppigrf.igrf_gc (geocentric: km, degrees in; r, theta, phi out)."""
     b_r, b_theta, b_phi = (b[0] for b in ppigrf.igrf_gc(r / 1e3, np.degrees(theta),
                                                         np.degrees(phi), when))
     return np.stack((-b_theta, b_phi, -b_r), axis=-1)
 
 
 def ours_ned_nt(r, theta, phi, year, max_degree=mg.MAX_DEGREE):
-    """B_NED (nT) of the plain-float igrf, point by point."""
+    """Return B_NED (nT) of the plain-float igrf, point by point."""
     return np.array([mg.igrf(*p, year, max_degree) for p in zip(r, theta, phi)]) / mg.NT
 
 
 def ppigrf_equivalent_year(when):
     """
-    The decimal year at which linear-in-year interpolation equals ppigrf's at ``when``.
+    Return the decimal year at which linear-in-year interpolation equals ppigrf's at ``when``.
 
     ppigrf interpolates the coefficients linearly in calendar time between the epochs' dates
     (pandas), IGRF linearly in the decimal year; the two differ by up to about a day.

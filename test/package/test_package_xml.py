@@ -42,6 +42,9 @@ NO_ROSDEP_KEY = {
     'dask': 'Monte Carlo campaigns on Dask (docs/campaigns.md#on-a-cluster, pip install)',
     'distributed': 'Monte Carlo campaigns on Dask (docs/campaigns.md#on-a-cluster, pip install)',
     'pyarrow': 'results.parquet of campaigns (docs/campaigns.md#on-a-cluster, pip install)',
+    # no ppigrf entry either: the tests' reference IGRF and the generator of the shipped
+    # coefficient table (the runtime does not import it), from requirements-test.txt (pip)
+    'ppigrf': 'the reference IGRF of test/environment/test_magnetic.py (pip install .[test])',
 }
 
 
