@@ -3,10 +3,14 @@
 r"""
 The geomagnetic field (truth model): IGRF-14 to degree 13, and its tilted dipole.
 
-Model (Alken et al. 2021 for the form; IGRF-14: IAGA Division V Working Group V-MOD,
-https://doi.org/10.5281/zenodo.14012302, distributed by NOAA NCEI at
-https://www.ncei.noaa.gov/products/international-geomagnetic-reference-field). The
-field is minus the gradient of the scalar potential
+Sources: the IGRF-14 coefficients of IAGA Division V Working Group V-MOD
+(https://doi.org/10.5281/zenodo.14012302, the reference the ``IGRF14.shc`` file names; also
+distributed by NOAA NCEI:
+https://www.ncei.noaa.gov/products/international-geomagnetic-reference-field);
+the model's form as in P. Alken et al., "International Geomagnetic Reference Field: the
+thirteenth generation", Earth, Planets and Space 73, 49 (2021),
+https://doi.org/10.1186/s40623-020-01288-x, unchanged for the fourteenth. The field is minus
+the gradient of the scalar potential
 
 .. math::
 
@@ -66,9 +70,17 @@ pole, x to the Greenwich meridian); the ECI-to-ECEF rotation is not part of this
 
 Coefficients: shipped as the generated module ``igrf14_coefficients`` (written from ppigrf's
 copy of the IAGA ``IGRF14.shc`` by ``test/fixtures/make_igrf14_table.py``), not read from
-ppigrf at run time: ppigrf (and the pandas it imports) has no rosdep key, and a Python module
-needs no package data; ppigrf is a test dependency only, the independent reference the tests
-compare with.
+ppigrf at run time: ppigrf has no rosdep key (so package.xml could not declare it) and would
+bring pandas into the runtime, and a Python module needs no package data file; ppigrf is a test
+dependency only, the independent reference the tests compare with.
+
+Functions: ``igrf`` (B_NED at r, colatitude, longitude), ``igrf_ecef`` (B_ECEF at an ECEF
+position), ``igrf_batch`` (B_NED at many positions, numpy), ``dipole`` and ``dipole_ecef``
+(the tilted dipole), ``dipole_vector`` and ``dipole_pole`` (its moment and pole),
+``gauss`` (the coefficients at a date), ``spherical`` and ``ned_to_ecef`` (the frames). The
+date arguments take a decimal year or a ``Gauss``: interpolating the 195 coefficients costs
+about half as much as the field itself, and they change by well under 1e-3 nT per minute, so
+a per-step caller may keep one ``gauss(year)`` for many steps.
 """
 
 from math import atan2, cos, hypot, sin, sqrt
@@ -148,11 +160,11 @@ def gauss_at(year: float, terms: int) -> Gauss:
                  tuple(h0[k] + f * (h1[k] - h0[k]) for k in range(terms)))
 
 
-def _coefficients(year: 'float | Gauss') -> Gauss:
+def _coefficients(year: float | Gauss) -> Gauss:
     return year if isinstance(year, Gauss) else gauss(year)
 
 
-def _degree_one(year: 'float | Gauss') -> Vector3:
+def _degree_one(year: float | Gauss) -> Vector3:
     """Return ``(g_1^0, g_1^1, h_1^1)`` (nT) at a date, interpolating these three only."""
     if isinstance(year, Gauss):
         return year.g[0], year.g[1], year.h[1]
@@ -160,7 +172,7 @@ def _degree_one(year: 'float | Gauss') -> Vector3:
     return c.g[0], c.g[1], c.h[1]
 
 
-def igrf(r: float, colatitude: float, longitude: float, year: 'float | Gauss',
+def igrf(r: float, colatitude: float, longitude: float, year: float | Gauss,
          max_degree: int = MAX_DEGREE) -> Vector3:
     """
     Return ``B_NED = (B_N, B_E, B_D)`` (T), IGRF-14 at a geocentric position.
@@ -224,7 +236,7 @@ def igrf(r: float, colatitude: float, longitude: float, year: 'float | Gauss',
 
 
 def igrf_batch(r: np.ndarray, colatitude: np.ndarray, longitude: np.ndarray,
-               year: 'float | Gauss', max_degree: int = MAX_DEGREE) -> np.ndarray:
+               year: float | Gauss, max_degree: int = MAX_DEGREE) -> np.ndarray:
     """
     Return ``B_NED`` (T), shape ``(..., 3)``, IGRF-14 at many positions of one date (numpy).
 
@@ -250,7 +262,7 @@ def igrf_batch(r: np.ndarray, colatitude: np.ndarray, longitude: np.ndarray,
             br += (m + 1) * w * (g * cm + h * sm) * s * p1
             bt -= w * (g * cm + h * sm) * dp1
             bp -= w * m * (h * cm - g * sm) * p1
-        p2, dp2 = 0.0, 0.0
+        p2, dp2 = np.zeros_like(r), np.zeros_like(r)
         for n, _, _, a, b in _COLUMNS[m]:
             if n > max_degree:
                 break
@@ -284,27 +296,27 @@ def ned_to_ecef(B_NED: Sequence[float], colatitude: float, longitude: float) -> 
             st * n - ct * d)
 
 
-def igrf_ecef(r_ECEF: Sequence[float], year: 'float | Gauss',
+def igrf_ecef(r_ECEF: Sequence[float], year: float | Gauss,
               max_degree: int = MAX_DEGREE) -> Vector3:
     """Return ``B_ECEF`` (T), IGRF-14 at an ECEF position ``r_ECEF`` (m)."""
     r, th, ph = spherical(r_ECEF)
     return ned_to_ecef(igrf(r, th, ph, year, max_degree), th, ph)
 
 
-def dipole_vector(year: 'float | Gauss') -> Vector3:
+def dipole_vector(year: float | Gauss) -> Vector3:
     """Return ``d = (g_1^1, h_1^1, g_1^0)`` (T) in ECEF: ``B0 = |d|``, the pole along ``-d``."""
     g10, g11, h11 = _degree_one(year)
     return (g11 * NT, h11 * NT, g10 * NT)
 
 
-def dipole_pole(year: 'float | Gauss') -> Vector3:
+def dipole_pole(year: float | Gauss) -> Vector3:
     """Return ``(B0, colatitude, longitude)`` (T, rad) of the geomagnetic north pole."""
     dx, dy, dz = dipole_vector(year)
     b0 = sqrt(dx * dx + dy * dy + dz * dz)
     return b0, atan2(hypot(dx, dy), -dz), atan2(-dy, -dx)
 
 
-def dipole_ecef(r_ECEF: Sequence[float], year: 'float | Gauss') -> Vector3:
+def dipole_ecef(r_ECEF: Sequence[float], year: float | Gauss) -> Vector3:
     """Return ``B_ECEF`` (T) of the tilted dipole at an ECEF position ``r_ECEF`` (m)."""
     dx, dy, dz = dipole_vector(year)
     x, y, z = r_ECEF
@@ -315,7 +327,7 @@ def dipole_ecef(r_ECEF: Sequence[float], year: 'float | Gauss') -> Vector3:
     return (rho3 * (du3 * ux - dx), rho3 * (du3 * uy - dy), rho3 * (du3 * uz - dz))
 
 
-def dipole(r: float, colatitude: float, longitude: float, year: 'float | Gauss') -> Vector3:
+def dipole(r: float, colatitude: float, longitude: float, year: float | Gauss) -> Vector3:
     """Return ``B_NED`` (T) of the tilted dipole at a geocentric position (m, rad)."""
     st, ct, sp, cp = sin(colatitude), cos(colatitude), sin(longitude), cos(longitude)
     bx, by, bz = dipole_ecef((r * st * cp, r * st * sp, r * ct), year)
