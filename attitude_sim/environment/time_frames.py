@@ -130,8 +130,10 @@ def geodetic(r_E: tuple) -> tuple:
     from the surface solution ``atan2(z, (1 - e^2) p)``; each step shrinks the error by about
     e^2 (0.0067), and the loop stops when a step changes lat by < 1e-14 rad (at most 10 steps).
     The altitude ``h = p cos(lat) + z sin(lat) - a sqrt(1 - e^2 sin^2(lat))`` holds at the poles.
-    Accuracy: < 1e-12 rad in latitude and < 1e-5 m in altitude from the surface to beyond GEO
-    (tested against ERFA's closed form). The Earth's centre is a ValueError.
+    Accuracy: the position rebuilt by :func:`ecef_from_geodetic` is within 1e-7 m, from the
+    surface to beyond GEO (tested, and against ERFA's closed form ``gc2gd``, which is itself
+    less accurate far from the surface: 0.7 mm at 28000 km). The Earth's centre is a
+    ValueError.
     """
     x, y, z = r_E
     p = math.hypot(x, y)
