@@ -15,9 +15,14 @@ Applications*, Algorithm 29), stated to 0.01 deg in right ascension and declinat
     R = 1.00014 - 0.01671 cos g - 0.00014 cos 2g   AU
     u_N = (cos lambda, cos eps sin lambda, sin eps sin lambda)
 
-The frame is the mean equator and equinox of date, the ECI of
-:mod:`attitude_sim.environment.time_frames`. n is strictly of TT; UTC is used (TT - UTC =
-69.184 s since 2017: the Sun moves 7.9e-4 deg in that time, well inside 0.01 deg).
+The formula gives apparent coordinates (true equator and equinox of date, aberration
+included); they are taken as the ECI of :mod:`attitude_sim.environment.time_frames`, the mean
+equator and equinox of date, which differs by the nutation (up to 17 arcsec, 0.005 deg). n is
+strictly of TT; UTC is used (TT - UTC = 69.184 s since 2017: the Sun moves 7.9e-4 deg in that
+time, well inside 0.01 deg). Measured against astropy's ``get_sun`` (test/environment/):
+right ascension within 0.0096 deg, declination within 0.0041 deg of true-of-date coordinates,
+the direction within 0.0103 deg of the mean of date, and the distance within 8.7e-5 AU, from
+1950 to 2050.
 
 Shadow: Montenbruck and Gill, *Satellite Orbits* (2000), Section 3.4.2, the conical model: the
 Sun and the Earth seen from the spacecraft as discs of apparent radii ``a = asin(R_sun / |s -
