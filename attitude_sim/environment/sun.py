@@ -20,9 +20,9 @@ included); they are taken as the ECI of :mod:`attitude_sim.environment.time_fram
 equator and equinox of date, which differs by the nutation (up to 17 arcsec, 0.005 deg). n is
 strictly of TT; UTC is used (TT - UTC = 69.184 s since 2017: the Sun moves 7.9e-4 deg in that
 time, well inside 0.01 deg). Measured against astropy's ``get_sun`` (test/environment/):
-right ascension within 0.0096 deg, declination within 0.0041 deg of true-of-date coordinates,
-the direction within 0.0103 deg of the mean of date, and the distance within 8.7e-5 AU, from
-1950 to 2050.
+right ascension within 0.0093 deg, declination within 0.0041 deg of true-of-date coordinates,
+the direction within 0.0102 deg of the mean of date, and the distance within 8.6e-5 AU, over
+a year of 100 dates each in 1950, 2026 and 2049.
 
 Shadow: Montenbruck and Gill, *Satellite Orbits* (2000), Section 3.4.2, the conical model: the
 Sun and the Earth seen from the spacecraft as discs of apparent radii ``a = asin(R_sun / |s -

@@ -23,6 +23,12 @@ from astropy.coordinates import CartesianRepresentation, EarthLocation  # noqa: 
 from astropy.coordinates import ITRS, PrecessedGeocentric, TEME  # noqa: E402
 from astropy.time import Time  # noqa: E402
 
+
+@pytest.fixture(scope='module', autouse=True)
+def _iers_tables():
+    """Load astropy's bundled IERS tables once (1.5 s), not inside the first test."""
+    iers.earth_orientation_table.get()
+
 ARCSEC = math.pi / (180.0 * 3600.0)
 # 2020..2026 (the bundled IERS tables cover it), 40 dates at varied times of day
 DAYS = np.linspace(tf.epoch_days('2020-01-01T00:00:00Z'),
