@@ -60,8 +60,8 @@ def test_sun_against_get_sun(year):
     True of date: right ascension and declination each within 0.01 deg (measured: 0.0093 and
     0.0041 deg). Mean of date (our ECI): the direction within 0.015 deg, the formula's 0.01 deg
     plus the nutation it neglects (0.005 deg) (measured: 0.0102 deg). Distance: 1.2e-4 AU
-    (measured: 8.6e-5 AU; the formula follows the Earth-Moon barycentre, 4700 km = 3e-5 AU off).
-    The GCRS is not our frame: the precession since 2000 separates them (0.38 deg in 2026).
+    (measured: 8.6e-5 AU; no lunar term: the Earth moves 4700 km = 3e-5 AU about the barycentre).
+    The GCRS is not our frame: the precession since 2000 separates them (0.36 deg in 2026).
     """
     days, tod, mod, gcrs, u_N, dist = _reference(year)
     assert np.allclose(np.linalg.norm(u_N, axis=1), 1.0, atol=1e-15)
