@@ -90,6 +90,9 @@ def test_shadow_on_the_sun_side_behind_the_earth_and_in_the_penumbra():
     assert sun.shadow_fraction((0.0, R, 0.0), S_N) == 0.0  # above the terminator, lit
     assert sun.shadow_fraction((-R, 0.0, 0.0), S_N) == 1.0
     assert sun.shadow_fraction((0.0, 0.0, 0.0), S_N) == 1.0
+    assert sun.shadow_fraction((0.5 * R_EARTH, 0.0, 0.0), S_N) == 1.0  # inside the Earth
+    # the Sun's apparent radius at 1 AU, 959.63 arcsec (IAU 2015 nominal radius 695700 km)
+    assert math.degrees(math.asin(sun.R_SUN / sun.AU)) * 3600.0 == pytest.approx(959.63, abs=1.0)
     # behind the Earth at R_EARTH from the Sun line: the Sun's centre on the Earth's limb
     edge = sun.shadow_fraction((-2.0e6, R_EARTH, 0.0), S_N)
     assert 0.45 < edge < 0.55
@@ -101,9 +104,15 @@ def test_shadow_on_the_sun_side_behind_the_earth_and_in_the_penumbra():
     assert sum(0.0 < x < 1.0 for x in f) > 10
 
 
-def test_partial_occultation_is_the_overlap_of_two_discs():
-    """The lens area (M&G eq. 3.87) against counting a grid over the Sun's disc: 2e-3."""
-    r_N = (-2.0e6, R_EARTH + 5e3, 0.0)
+@pytest.mark.parametrize('dy', [-8e3, -4e3, 0.0, 4e3, 8e3])
+def test_partial_occultation_is_the_overlap_of_two_discs(dy):
+    """
+    The lens area (M&G eq. 3.87) against counting a grid over the Sun's disc: 2e-3.
+
+    2000 km behind the Earth the penumbra is about 2 * 2000 km * 4.65e-3 = 19 km wide: the
+    points dy from the cylinder's edge span it from near the umbra to near full Sun.
+    """
+    r_N = (-2.0e6, R_EARTH + dy, 0.0)
     d = np.subtract(S_N, r_N)
     a = math.asin(sun.R_SUN / np.linalg.norm(d))
     b = math.asin(R_EARTH / np.linalg.norm(r_N))
@@ -115,7 +124,8 @@ def test_partial_occultation_is_the_overlap_of_two_discs():
     dist = np.arccos(np.clip(np.cos(c - x) * np.cos(y), -1.0, 1.0))
     counted = np.sum(in_sun & (dist <= b)) / np.sum(in_sun)
     f = sun.shadow_fraction(r_N, S_N)
-    assert 0.05 < f < 0.95
+    assert 0.0 < f < 1.0
+    assert counted not in (0.0, 1.0)
     assert f == pytest.approx(counted, abs=2e-3)
     # a small occulter inside the Sun's disc (antumbra): (b / a)^2
     far = (-1.0e9, 0.0, 0.0)

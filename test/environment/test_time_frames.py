@@ -57,7 +57,7 @@ def test_epoch_to_julian_date(epoch, jd):
 @pytest.mark.parametrize('epoch', [
     '2026-03-20 12:00:00Z', '2026-03-20T12:00:00', '2026-03-20T12:00:00+01:00',
     '2026-02-30T00:00:00Z', '2026-03-20T24:00:00Z', '2016-12-31T23:59:60Z', '26-03-20T12:00Z',
-    '', 2026,
+    '2026-03-20T12:00:00Z ', '', 2026,
 ])
 def test_a_bad_epoch_is_a_value_error_naming_the_rule(epoch):
     """Not UTC, no time zone, a date that does not exist, a leap second: the rule is named."""
