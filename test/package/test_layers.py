@@ -33,17 +33,27 @@ def _imports(path):
     return out
 
 
+def _all_but(*allowed):
+    """Every module and package of attitude_sim but ``allowed``: an allow-list as a RULES entry."""
+    names = {f.stem for f in PKG.iterdir() if (f.suffix == '.py' and f.stem != '__init__')
+             or (f.is_dir() and (f / '__init__.py').exists())}
+    assert set(allowed) <= names, set(allowed) - names
+    return tuple(sorted(names - set(allowed)))
+
+
 # package -> attitude_sim subpackages it must not import; whether ROS Python packages are refused
 RULES = {
-    'contract.py': (('node', 'recording', 'check', 'cdr'), True),
+    'contract.py': (('node', 'recording', 'check', 'cdr', 'environment'), True),
     'cdr': (('node', 'recording', 'check'), False),
     'recording': (('node', 'check'), False),
     'check': (('node', 'recording', 'cdr'), True),
     'engine': (('node', 'recording', 'check', 'cdr', 'campaign', 'testing', 'sweep', 'demo',
                 'analysis', 'pytest_plugin'), True),
     'dynamics': (('node', 'recording', 'check', 'cdr'), True),
-    'kinematics': (('node', 'recording', 'check', 'cdr'), True),
-    'orbit': (('node', 'recording', 'check', 'cdr'), True),
+    'kinematics': (('node', 'recording', 'check', 'cdr', 'environment'), True),
+    'orbit': (('node', 'recording', 'check', 'cdr', 'environment'), True),
+    # the space environment's truth models: time and frames, field, Sun; below the engine
+    'environment': (_all_but('environment', 'kinematics', 'orbit', 'contract'), True),
 }
 
 
