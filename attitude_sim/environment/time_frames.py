@@ -138,7 +138,7 @@ def geodetic(r_E: tuple) -> tuple:
     x, y, z = r_E
     p = math.hypot(x, y)
     if p == 0.0 and z == 0.0:
-        raise ValueError('geodetic coordinates of the Earth\'s centre are undefined')
+        raise ValueError("geodetic coordinates of the Earth's centre are undefined")
     lat = math.atan2(z, (1.0 - WGS84_E2) * p)
     for _ in range(10):
         s = math.sin(lat)

@@ -15,20 +15,19 @@ of date (PrecessedGeocentric), our ECI, for the direction we use (0.01 deg plus 
 import math
 import warnings
 
+from astropy import units as u
+from astropy.coordinates import get_sun, PrecessedGeocentric
+from astropy.time import Time
+from astropy.utils import iers
 from attitude_sim.environment import sun
 from attitude_sim.environment import time_frames as tf
 from attitude_sim.orbit.circular import R_EARTH
+import erfa  # astropy's ERFA (pyerfa)
 import numpy as np
 import pytest
 
-iers = pytest.importorskip('astropy.utils.iers')
-iers.conf.auto_download = False
+iers.conf.auto_download = False  # offline: the bundled tables only (none needed here)
 iers.conf.iers_degraded_accuracy = 'warn'
-
-from astropy import units as u  # noqa: E402 - after the offline settings
-from astropy.coordinates import get_sun, PrecessedGeocentric  # noqa: E402
-from astropy.time import Time  # noqa: E402
-import erfa  # noqa: E402 - astropy's ERFA
 
 
 def _reference(year):

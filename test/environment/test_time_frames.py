@@ -10,30 +10,28 @@ UTC, polar motion) are the neglected terms this module bounds.
 import math
 import warnings
 
+from astropy import units as u
+from astropy.coordinates import CartesianRepresentation, EarthLocation
+from astropy.coordinates import ITRS, PrecessedGeocentric, TEME
+from astropy.time import Time
+from astropy.utils import iers
 from attitude_sim.environment import time_frames as tf
 import numpy as np
 import pytest
 
-iers = pytest.importorskip('astropy.utils.iers')
-iers.conf.auto_download = False
+iers.conf.auto_download = False  # offline: the bundled tables only
 iers.conf.iers_degraded_accuracy = 'warn'
-
-from astropy import units as u  # noqa: E402 - after the offline settings
-from astropy.coordinates import CartesianRepresentation, EarthLocation  # noqa: E402
-from astropy.coordinates import ITRS, PrecessedGeocentric, TEME  # noqa: E402
-from astropy.time import Time  # noqa: E402
+ARCSEC = math.pi / (180.0 * 3600.0)
+# 2020..2026 (the bundled IERS tables cover it), 40 dates at varied times of day
+DAYS = np.linspace(tf.epoch_days('2020-01-01T00:00:00Z'),
+                   tf.epoch_days('2026-11-30T00:00:00Z'), 40) + np.linspace(0.0, 0.97, 40)
+V_N = (7000e3, 1000e3, 2000e3)
 
 
 @pytest.fixture(scope='module', autouse=True)
 def _iers_tables():
     """Load astropy's bundled IERS tables once (1.5 s), not inside the first test."""
     iers.earth_orientation_table.get()
-
-ARCSEC = math.pi / (180.0 * 3600.0)
-# 2020..2026 (the bundled IERS tables cover it), 40 dates at varied times of day
-DAYS = np.linspace(tf.epoch_days('2020-01-01T00:00:00Z'),
-                   tf.epoch_days('2026-11-30T00:00:00Z'), 40) + np.linspace(0.0, 0.97, 40)
-V_N = (7000e3, 1000e3, 2000e3)
 
 
 def _wrap(x):
@@ -66,7 +64,7 @@ def test_a_bad_epoch_is_a_value_error_naming_the_rule(epoch):
 
 
 def test_gmst_is_erfa_s_iau_1982():
-    """GMST against astropy's IAU 1982 sidereal time (ERFA gmst82) given the same UT1: 1e-12 rad."""
+    """GMST against astropy's IAU 1982 sidereal time (ERFA gmst82), the same UT1: 1e-12 rad."""
     days = np.linspace(-18000.0, 18000.0, 101) + 0.123
     t = Time(tf.J2000_JD, days, format='jd', scale='ut1')  # two parts: exact
     ref = t.sidereal_time('mean', 'greenwich', model='IAU1982').radian
