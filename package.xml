@@ -35,6 +35,8 @@
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
   <test_depend>python3-rosbags-pip</test_depend>
+  <!-- the reference of the environment models' tests (test/environment/); pyerfa comes with it -->
+  <test_depend>python3-astropy</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -32,6 +32,8 @@ PYTHON_KEYS = {
     'mcap_ros2': 'mcap-ros2-support',
     'pytest': 'python3-pytest',
     'rosbags': 'python3-rosbags-pip',
+    'astropy': 'python3-astropy',
+    'erfa': 'python3-astropy',          # pyerfa, a dependency of astropy (no key of its own)
 }
 # imported modules that have no rosdep key for Jazzy at all (checked against the fixture), with
 # the reason they may still be imported; rosdep cannot install them, so the docs must say how
