@@ -46,7 +46,7 @@ R_SUN = 6.96e8
 _DEG = math.pi / 180.0
 
 
-def sun_direction(days: float) -> tuple:
+def sun_direction(days: float) -> tuple[tuple[float, ...], float]:
     """
     Return the unit vector to the Sun in ECI and the Sun's distance (AU), ``(u_N, R)``.
 
@@ -62,13 +62,13 @@ def sun_direction(days: float) -> tuple:
     return (cl, math.cos(eps) * sl, math.sin(eps) * sl), dist
 
 
-def sun_position(days: float) -> tuple:
+def sun_position(days: float) -> tuple[float, ...]:
     """Return the Sun's position from the Earth's centre in ECI, ``s_N`` (m)."""
     u_N, dist = sun_direction(days)
     return tuple(dist * AU * ui for ui in u_N)
 
 
-def shadow_fraction(r_N: tuple, s_N: tuple, r_body: float = R_EARTH,
+def shadow_fraction(r_N: tuple[float, ...], s_N: tuple[float, ...], r_body: float = R_EARTH,
                     r_sun: float = R_SUN) -> float:
     """
     Return the fraction of the Sun's disc the Earth hides from position r_N: 0 lit, 1 umbra.

@@ -92,7 +92,7 @@ def gmst(days: float) -> float:
     return theta % (2.0 * math.pi)
 
 
-def C_EN(theta: float) -> tuple:
+def C_EN(theta: float) -> tuple[tuple[float, ...], ...]:
     """
     Return the rotation from ECI (N) to ECEF (E), ``v_E = C_EN v_N``: R3(theta), theta = GMST.
 
@@ -102,19 +102,19 @@ def C_EN(theta: float) -> tuple:
     return ((c, s, 0.0), (-s, c, 0.0), (0.0, 0.0, 1.0))
 
 
-def eci_to_ecef(v_N: tuple, theta: float) -> tuple:
+def eci_to_ecef(v_N: tuple[float, ...], theta: float) -> tuple[float, ...]:
     """Rotate a vector from ECI to ECEF, ``v_E = R3(theta) v_N`` (theta = GMST, rad)."""
     c, s = math.cos(theta), math.sin(theta)
     x, y, z = v_N
     return (c * x + s * y, -s * x + c * y, z)
 
 
-def ecef_to_eci(v_E: tuple, theta: float) -> tuple:
+def ecef_to_eci(v_E: tuple[float, ...], theta: float) -> tuple[float, ...]:
     """Rotate a vector from ECEF to ECI, ``v_N = R3(-theta) v_E`` (theta = GMST, rad)."""
     return eci_to_ecef(v_E, -theta)
 
 
-def ecef_from_geodetic(lat: float, lon: float, alt: float) -> tuple:
+def ecef_from_geodetic(lat: float, lon: float, alt: float) -> tuple[float, ...]:
     """ECEF position (m) of a geodetic latitude, longitude (rad) and altitude (m), WGS-84."""
     sl, cl = math.sin(lat), math.cos(lat)
     n = WGS84_A / math.sqrt(1.0 - WGS84_E2 * sl * sl)
@@ -122,7 +122,7 @@ def ecef_from_geodetic(lat: float, lon: float, alt: float) -> tuple:
             (n * (1.0 - WGS84_E2) + alt) * sl)
 
 
-def geodetic(r_E: tuple) -> tuple:
+def geodetic(r_E: tuple[float, ...]) -> tuple[float, ...]:
     """
     Return geodetic latitude, longitude (rad) and altitude (m) of an ECEF position, WGS-84.
 
