@@ -106,34 +106,59 @@ def test_sensor_topics_contents_and_rates(sensor_run):
     assert len(rec.topic('sensors/imu')) == 601
     assert len(rec.topic('sensors/star_tracker')) == 301
     assert len(rec.topic('sensors/wheel_speed')) == 121
-    imu = got['sensors/imu'][5]
+    # the contents from the recording: what was received is what was recorded (next test),
+    # and a reliable KEEP_LAST 10 writer may drop a slow reader's messages at rate_factor 0
+    imu = recorded(rec, 'sensors/imu')[6]
     assert imu.header.frame_id == 'body'
     assert imu.orientation_covariance[0] == -1.0
     var = 2e-5 ** 2 / 0.1 + 1e-6 ** 2 * 0.1 / 12.0
     assert list(imu.angular_velocity_covariance) == pytest.approx(
         [var, 0, 0, 0, var, 0, 0, 0, var], rel=1e-12)
-    st = got['sensors/star_tracker'][3]
+    st = recorded(rec, 'sensors/star_tracker')[4]
     assert st.header.frame_id == 'eci'
     assert st.header.stamp.sec + 1e-9 * st.header.stamp.nanosec == pytest.approx(0.8)  # 4th
     q = st.quaternion
     assert abs(math.sqrt(q.x ** 2 + q.y ** 2 + q.z ** 2 + q.w ** 2) - 1.0) < 1e-12 and q.w >= 0
-    ws = got['sensors/wheel_speed'][2]
+    ws = recorded(rec, 'sensors/wheel_speed')[3]
     assert list(ws.name) == ['wx', 'wy', 'wz'] and len(ws.velocity) == 3
     assert len(ws.position) == 0 and len(ws.effort) == 0
 
 
+def recorded(rec, name):
+    """The decoded messages of one topic of a recording, in order."""
+    return [m for _, m in rec.topic(name)]
+
+
+def values(name, m):
+    """The measured values of a sensor message (received or decoded from the recording)."""
+    if name == 'sensors/imu':
+        w = m.angular_velocity
+        return (w.x, w.y, w.z, tuple(m.angular_velocity_covariance))
+    if name == 'sensors/star_tracker':
+        q = m.quaternion
+        return (q.x, q.y, q.z, q.w)
+    return (tuple(m.name), tuple(m.velocity))
+
+
 def test_sensor_topics_recorded_as_published_and_checked(sensor_run):
     """
-    Recorded = received; the checker's sensor and friction checks all pass.
+    What was received was recorded, value for value; the checker's sensor checks all pass.
 
-    The t = 0 messages are published in the node's constructor, before the subscriber is
-    matched (volatile QoS): received are the recorded ones from t > 0.
+    The subscriber gets the messages from t > 0 (the t = 0 ones are published in the node's
+    constructor, before it is matched: volatile QoS), in order, each once, each equal to the
+    recorded one of its stamp. Not necessarily all of them: at rate_factor 0 the node
+    outpaces a reader in the same executor, and a reliable KEEP_LAST 10 writer may overwrite
+    what the reader has not acknowledged (DDS does not promise those); the recording's counts
+    are held in the test above.
     """
     out, got = sensor_run
     rec = reader.read(str(out))
     for name in TOPICS:
-        rec_stamps = [reader.stamp_s(m.header) for _, m in rec.topic(name)]
-        assert rec_stamps[1:] == [reader.stamp_s(m.header) for m in got[name]]
+        by_stamp = {reader.stamp_s(m.header): m for m in recorded(rec, name)}
+        stamps = [reader.stamp_s(m.header) for m in got[name]]
+        assert stamps and stamps[0] > 0.0 and stamps == sorted(set(stamps)), name
+        for m in got[name]:
+            assert values(name, m) == values(name, by_stamp[reader.stamp_s(m.header)]), name
     assert rec.parameters['sensors.seed'] == 17
     _, checks = checker.run_checks(rec)
     sensors = [c for c in checks if c.family == 'sensors']
