@@ -125,12 +125,12 @@ def test_sensor_topics_contents_and_rates(sensor_run):
 
 
 def recorded(rec, name):
-    """The decoded messages of one topic of a recording, in order."""
+    """Return the decoded messages of one topic of a recording, in order."""
     return [m for _, m in rec.topic(name)]
 
 
 def values(name, m):
-    """The measured values of a sensor message (received or decoded from the recording)."""
+    """Return the measured values of a sensor message (received or decoded from a recording)."""
     if name == 'sensors/imu':
         w = m.angular_velocity
         return (w.x, w.y, w.z, tuple(m.angular_velocity_covariance))
