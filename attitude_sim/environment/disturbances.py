@@ -6,9 +6,8 @@ Environmental disturbance laws: residual magnetic dipole, atmospheric density an
 Pure functions of plain floats (SI units; body axes B unless a name says otherwise), each law
 written once; they are not yet wired into the node or the engine (docs/environment.md).
 
-Residual dipole: ``tau_B = m_B x B_B`` (m in A m^2, B in tesla; Wie, *Space Vehicle Dynamics
-and Control*, Section 6.5 on magnetic torquing; Wertz, *Spacecraft Attitude Determination and
-Control*, Section 17.2).
+Residual dipole: ``tau_B = m_B x B_B`` (m in A m^2, B in tesla; Wertz (ed.), *Spacecraft
+Attitude Determination and Control*, 1978, Section 17.2, environmental torques).
 
 Density: the exponential atmosphere of Vallado, *Fundamentals of Astrodynamics and
 Applications*, 4th ed., Table 8-4 (CIRA-72 based): in the band of base altitude ``h0``,
@@ -23,12 +22,21 @@ coefficient Cd_i, with ``v`` the velocity of the spacecraft relative to the air 
 
     F_i = -1/2 rho |v|^2 Cd_i A_i max(0, n_i . v_hat) v_hat,   tau = sum r_i x F_i
 
-Facet SRP, as Basilisk's ``facetSRPDynamicEffector`` (and Montenbruck and Gill, *Satellite
-Orbits*, eq. 3.76, the flat-plate model): with ``s_hat`` the unit vector from the spacecraft to
-the Sun, ``cos theta = n . s_hat`` and ``P = P_1AU (1 AU / d)^2``::
+Facet SRP, as Basilisk's ``facetSRPDynamicEffector`` (the flat-plate model with absorbed,
+specular and Lambertian-diffuse fractions, Wertz Section 17.2): with ``s_hat`` the unit vector
+from the spacecraft to the Sun, ``cos theta = n . s_hat`` and ``P = P_1AU (1 AU / d)^2``::
 
     F = -P nu A cos(theta) [(1 - rho_s) s_hat + 2 (rho_s cos(theta) + rho_d / 3) n]
         for cos(theta) > 0, else 0;   tau = sum r x F
+
+Where these differ from Basilisk (src/simulation/dynamics/facetDragEffector and
+facetSRPDynamicEffector, AVSLab/basilisk at babdff7, bsk 2.12.1): the laws are the same term
+for term (test/environment/test_disturbances.py runs both on one case each: 1e-15 relative);
+Basilisk gives torques about its body point B and places the plates from B, here from the
+centre of mass; Basilisk's SRP pressure is 1368 W/m^2 / c = 4.563e-6 N/m^2, the default here
+4.56e-6 (``pressure_1au``); Basilisk takes the wind from a message, here
+:func:`air_relative_velocity_N` gives the co-rotating atmosphere; Basilisk's articulated
+facets have no counterpart (a caller passes the plates' current normals).
 
 Neglected: self-shadowing between plates, lift and the angle-dependence of Cd, thermal
 re-emission, Earth albedo and infrared, the winds and the variations of the atmosphere with
@@ -39,8 +47,8 @@ from dataclasses import dataclass
 import math
 from typing import Sequence
 
-AU = 149597870700.0
-"""Astronomical unit, m (IAU 2012; the value of :mod:`attitude_sim.environment.sun`)."""
+from attitude_sim.environment.sun import AU
+
 SOLAR_PRESSURE_1AU = 4.56e-6
 """Solar radiation pressure at 1 AU on an absorbing surface, N/m^2 (1367 W/m^2 over c)."""
 OMEGA_EARTH = 7.292115e-5

@@ -170,7 +170,7 @@ def srp_formula(area, n, s_hat, rho_s, rho_d, pressure):
     c = float(n @ s_hat)
     if c <= 0.0:
         return np.zeros(3)
-    # the incident light split three ways (Wertz, eq. 17-10): absorbed, it pushes along s_hat;
+    # the incident light split three ways (Wertz, Section 17.2): absorbed, it pushes along s_hat;
     # mirrored, incidence and reflection together push 2 c along n; diffused (Lambertian), it
     # pushes along s_hat and re-emits 2/3 along n
     absorbed = (1.0 - rho_s - rho_d) * s_hat
