@@ -35,7 +35,7 @@ def unit(v):
 # --- residual magnetic dipole -------------------------------------------------------------
 
 def test_dipole_torque_closed_forms():
-    """M = m x B: b3 dipole in a b1 field turns about b2; |M| = m B if perpendicular, 0 if parallel."""
+    """M = m x B: b3 dipole in a b1 field: M along b2; |M| = m B if perpendicular; parallel 0."""
     b0 = 3.0e-5
     assert dist.magnetic_dipole_torque((0.0, 0.0, 2.0), (b0, 0.0, 0.0)) == (0.0, 2.0 * b0, 0.0)
     m, b = (0.3, -0.4, 0.0), (0.0, 0.0, b0)  # perpendicular: |M| = |m| |B|
