@@ -112,7 +112,7 @@ def magnetic_dipole_torque(m_B: Sequence[float], B_B: Sequence[float]) -> Vector
 
 def density(alt_m: float) -> float:
     """
-    Return the atmospheric density (kg/m^3) at a geometric altitude (m), Vallado Table 8-4.
+    Return the mass density of the air (kg/m^3) at a geometric altitude (m), Vallado Table 8-4.
 
     ``rho0 exp(-(h - h0) / H)`` in the band whose base h0 is the highest at or below h; above
     1000 km the last band continues. A negative or non-finite altitude is a ``ValueError``.

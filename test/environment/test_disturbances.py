@@ -54,8 +54,8 @@ def test_density_at_the_bases_is_the_table():
         assert dist.density(h0 * 1e3) == rho0
     assert TABLE[0] == (0.0, 1.225, 7.249) and TABLE[-1] == (1000.0, 3.019e-15, 268.00)
     assert len(TABLE) == 28
-    assert dist.density(400e3 + 20e3) == pytest.approx(3.725e-12 * math.exp(-20.0 / 58.515),
-                                                     rel=1e-14)
+    rho_420 = 3.725e-12 * math.exp(-20.0 / 58.515)
+    assert dist.density(420e3) == pytest.approx(rho_420, rel=1e-14)
     assert dist.density(1500e3) == pytest.approx(3.019e-15 * math.exp(-500.0 / 268.0), rel=1e-14)
 
 
@@ -165,7 +165,7 @@ def test_plate_refuses_impossible_values():
 # --- facet SRP ----------------------------------------------------------------------------
 
 def srp_formula(area, n, s_hat, rho_s, rho_d, pressure):
-    """The plate model written out again: -P A c [(1 - rho_s) s + 2 (rho_s c + rho_d/3) n]."""
+    """Return the plate model's force written out again, from the three fractions of light."""
     n, s_hat = np.asarray(n), np.asarray(s_hat)
     c = float(n @ s_hat)
     if c <= 0.0:
@@ -219,7 +219,7 @@ def test_srp_inclined_plates_against_the_formula(rho_s, rho_d):
 
 
 def test_srp_shadow_and_distance():
-    """nu = 0: no force; nu scales linearly; the pressure falls as 1/d^2; unlit side: 0."""
+    """No force at nu = 0; nu scales linearly; the pressure falls as 1/d^2; unlit side: 0."""
     plates = cube(1.0, True, specular=0.4, diffuse=0.2)
     s_hat = unit((1.0, -2.0, 0.5))
 
