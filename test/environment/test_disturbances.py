@@ -259,7 +259,8 @@ def test_facets_match_basilisk():
     exe = basilisk_python()
     if exe is None:
         pytest.skip('Basilisk (bsk) is not importable here nor in $ATTITUDE_SIM_BSK_PYTHON '
-                    '(default /tmp/bsk-venv/bin/python): pip install --no-deps bsk==2.12.1')
+                    '(default /tmp/bsk-venv/bin/python): pip install --no-deps bsk==2.12.1 '
+                    'numpy matplotlib colorama tqdm')
     rng = np.random.default_rng(11)
     drag = [dist.Plate(float(rng.uniform(0.2, 3.0)), unit(rng.normal(size=3)),
                        tuple(rng.normal(size=3)), drag_coefficient=float(rng.uniform(2.0, 2.6)))
