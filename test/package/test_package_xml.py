@@ -47,6 +47,9 @@ NO_ROSDEP_KEY = {
     # no ppigrf entry either: the tests' reference IGRF and the generator of the shipped
     # coefficient table (the runtime does not import it), from requirements-test.txt (pip)
     'ppigrf': 'the reference IGRF of test/environment/test_magnetic.py (pip install .[test])',
+    # nor Basilisk: test/fixtures/basilisk_facets.py runs in a venv of its own (bsk from PyPI)
+    # for the tools test of test/environment/test_disturbances.py, which skips without it
+    'Basilisk': 'the facet drag and SRP reference of test/environment/test_disturbances.py',
 }
 
 
