@@ -21,6 +21,7 @@ from attitude_sim.campaign import case as case_mod
 from attitude_sim.campaign import spec
 from attitude_sim.check import reader
 from attitude_sim.node.sim_node import AttitudeSimNode
+from node_cmd import node_cmd
 import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -53,15 +54,6 @@ INTEGER_FILE = """\
 """
 
 
-def node_cmd(params_file, *rules):
-    """Command line of attitude_sim_node with a params file and ``-p`` rules."""
-    cmd = [sys.executable, '-m', 'attitude_sim.node.sim_node', '--ros-args', '--params-file',
-           str(params_file)]
-    for r in rules:
-        cmd += ['-p', r]
-    return cmd
-
-
 def one_line(p):
     """Return the non-empty lines of a process's stderr (a refusal is exactly one)."""
     return [ln for ln in p.stderr.splitlines() if ln.strip()]
@@ -91,7 +83,8 @@ def test_params_file_with_integers_runs_on_doubles(tmp_path):
     f.write_text(INTEGER_FILE)
     tmp = tmp_path / 'tmp'
     tmp.mkdir()
-    p = subprocess.run(node_cmd(f, f'record.path:={tmp_path / "bag"}'), capture_output=True,
+    p = subprocess.run(node_cmd(f'record.path:={tmp_path / "bag"}', params_file=f),
+                       capture_output=True,
                        text=True, timeout=120, env=dict(os.environ, TMPDIR=str(tmp)))
     assert p.returncode == 0, p.stderr
     rec = reader.read(str(tmp_path / 'bag'))
@@ -117,7 +110,7 @@ def test_params_file_integer_beyond_2_53_is_refused(tmp_path, text, name):
              for ln in INTEGER_FILE.splitlines()]
     f = tmp_path / 'beyond.yaml'
     f.write_text('\n'.join(lines) + '\n')
-    p = subprocess.run(node_cmd(f), capture_output=True, text=True, timeout=60)
+    p = subprocess.run(node_cmd(params_file=f), capture_output=True, text=True, timeout=60)
     assert p.returncode == 2
     assert one_line(p) == [f"attitude_sim: invalid parameters: parameter '{name}': the integer "
                            '9007199254740993 is not exactly a double (|n| > 2**53 = '
@@ -142,9 +135,9 @@ def test_command_line_and_run_time_integers_are_doubles(ros):
     does: an integer is accepted and reads back as a double, a string is refused with one
     line naming the parameter, and the value stays.
     """
-    proc = subprocess.Popen(node_cmd(PRINCIPAL, 'publish_rate:=5', 'rate_factor:=2',
-                                     'lockstep:=true',
-                                     'inertia:=[1500, 0, -1000, 0, 2700, 0, -1000, 0, 3000.0]'),
+    proc = subprocess.Popen(node_cmd('publish_rate:=5', 'rate_factor:=2', 'lockstep:=true',
+                                     'inertia:=[1500, 0, -1000, 0, 2700, 0, -1000, 0, 3000.0]',
+                                     params_file=PRINCIPAL),
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     node = rclpy.create_node('integer_probe')
     ex = SingleThreadedExecutor()
@@ -185,7 +178,8 @@ def test_command_line_and_run_time_integers_are_doubles(ros):
 @pytest.mark.ros
 def test_command_line_integer_beyond_2_53_is_refused():
     """``-p stop_after:=9007199254740993``: exit 2, one line naming stop_after."""
-    p = subprocess.run(node_cmd(PRINCIPAL, f'stop_after:={BEYOND}'), capture_output=True,
+    p = subprocess.run(node_cmd(f'stop_after:={BEYOND}', params_file=PRINCIPAL),
+                       capture_output=True,
                        text=True, timeout=60)
     assert p.returncode == 2
     assert len(one_line(p)) == 1 and "parameter 'stop_after': the integer" in p.stderr
