@@ -20,6 +20,8 @@ import os
 from typing import Any, Protocol, TYPE_CHECKING
 
 from attitude_sim.dynamics import inertia as inertia_mod
+from attitude_sim.environment import magnetic, time_frames
+from attitude_sim.environment.model import EnvironmentConfig, FIELD_MODELS, plates_of
 from attitude_sim.orbit.circular import CircularOrbit
 
 if TYPE_CHECKING:
@@ -176,6 +178,28 @@ PARAMETERS = (
        'drawn every integrator step (default 0)'),
     _P('command_latency', 'double', 0.0, 'simulated seconds from the reception of a command to '
        'the moment it acts; a multiple of integrator.dt', low=0.0, high=1e6),
+    # the space environment (all off by default)
+    _P('orbit.epoch', 'string', '', 'UTC of t = 0, ISO 8601 (e.g. 2026-03-20T12:00:00Z); '
+       'needed by every environment model; empty = none'),
+    _P('environment.magnetic_field', 'string', 'none', "geomagnetic field: 'none', 'dipole' "
+       "(IGRF-14's tilted dipole) or 'igrf' (IGRF-14 to degree 13)"),
+    _P('environment.interpolation_step', 'double', 10.0, 'simulated seconds between the '
+       'evaluations of the field, the Sun and the air density, linear in between; 0 = at '
+       'every publish period', low=0.0, high=86400.0),
+    _P('disturbances.residual_dipole', 'double[]', [0.0, 0.0, 0.0], 'residual magnetic dipole '
+       'of the spacecraft, A m^2, body axes: torque m x B'),
+    _P('disturbances.drag', 'bool', False, 'aerodynamic drag torque on the facets'),
+    _P('disturbances.srp', 'bool', False, 'solar radiation pressure torque on the facets'),
+    _P('facets.names', 'string[]', [], 'one name per flat plate of the surface model'),
+    _P('facets.area', 'double[]', [], 'plate areas, m^2, one per facet'),
+    _P('facets.normals', 'double[]', [], 'outward plate normals, body axes, 3 per facet '
+       '(normalised on load)'),
+    _P('facets.centers', 'double[]', [], 'centres of pressure from the centre of mass, m, body '
+       'axes, 3 per facet (default 0)'),
+    _P('facets.drag_coefficient', 'double[]', [], 'drag coefficients Cd per facet (default 2.2)'),
+    _P('facets.specular', 'double[]', [], 'specular reflectivity per facet, 0..1 (default 0)'),
+    _P('facets.diffuse', 'double[]', [], 'diffuse reflectivity per facet, 0..1, specular + '
+       'diffuse <= 1 (default 0)'),
 )
 SPECS = {p.name: p for p in PARAMETERS}
 
@@ -295,6 +319,8 @@ class SimConfig:
     lockstep_fsw: str = 'callback'
     lockstep_tick: int = 1
     """lockstep_fsw 'timer': publish periods per FSW tick."""
+    environment: EnvironmentConfig = EnvironmentConfig()
+    """The space environment (epoch, field, disturbance torques); all off by default."""
 
     @functools.cached_property
     def steps_per_publish(self) -> int:
@@ -449,13 +475,13 @@ def _array(v: object, name: str, length: int | None = None) -> tuple[float, ...]
     return tuple(vals)
 
 
-def _per_wheel(v: object, name: str, n: int, default: float) -> tuple[float, ...]:
+def _per_wheel(v: object, name: str, n: int, default: float,
+               each: str = 'wheel in wheels.names') -> tuple[float, ...]:
     vals = _array(v, name)
     if not vals:
         return (default,) * n
     if len(vals) != n:
-        raise ConfigError(name, f'must have one value per wheel in wheels.names ({n}), '
-                                f'got {len(vals)}')
+        raise ConfigError(name, f'must have one value per {each} ({n}), got {len(vals)}')
     return vals
 
 
@@ -614,7 +640,75 @@ def build_config(values: Mapping[str, object]) -> SimConfig:
         stop_after=v['stop_after'],
         publish_clock=v['publish_clock'], command_timeout=v['command_timeout'],
         record_path=v['record.path'], sensors=sensors, command_latency=latency,
-        lockstep_fsw=fsw, lockstep_tick=tick)
+        lockstep_fsw=fsw, lockstep_tick=tick, environment=_environment(v, v['stop_after']))
+
+
+def _environment(v: Mapping[str, Any], stop_after: float) -> EnvironmentConfig:
+    """Validate the epoch, the field model, the disturbances and the facets."""
+    epoch = v['orbit.epoch']
+    try:
+        days0 = time_frames.epoch_days(epoch) if epoch else 0.0
+    except ValueError:
+        raise ConfigError('orbit.epoch', 'must be ' + time_frames.EPOCH_RULE) from None
+    model = v['environment.magnetic_field']
+    if model not in FIELD_MODELS:
+        raise ConfigError('environment.magnetic_field',
+                          f"must be one of {', '.join(FIELD_MODELS)} (got {model!r})")
+    m = _array(v['disturbances.residual_dipole'], 'disturbances.residual_dipole', 3)
+    names = tuple(str(s) for s in (v['facets.names'] or []))
+    if len(set(names)) != len(names):
+        raise ConfigError('facets.names', 'names must be unique')
+    nf = len(names)
+    area = _array(v['facets.area'], 'facets.area')
+    if len(area) != nf:
+        raise ConfigError('facets.area', f'must have one value per facet in facets.names '
+                                         f'({nf}), got {len(area)}')
+    normals = _array(v['facets.normals'], 'facets.normals')
+    if len(normals) != 3 * nf:
+        raise ConfigError('facets.normals', f'must have 3 values per facet in facets.names '
+                                            f'({3 * nf}), got {len(normals)}')
+    centers = _array(v['facets.centers'], 'facets.centers') or (0.0,) * (3 * nf)
+    if len(centers) != 3 * nf:
+        raise ConfigError('facets.centers', f'must have 3 values per facet in facets.names '
+                                            f'({3 * nf}) or none, got {len(centers)}')
+    each = 'facet in facets.names'
+    cd = _per_wheel(v['facets.drag_coefficient'], 'facets.drag_coefficient', nf, 2.2, each)
+    spec = _per_wheel(v['facets.specular'], 'facets.specular', nf, 0.0, each)
+    diff = _per_wheel(v['facets.diffuse'], 'facets.diffuse', nf, 0.0, each)
+    for i, name in enumerate(names):
+        if not area[i] >= 0.0:
+            raise ConfigError('facets.area', f'must be >= 0 (facet {name!r})')
+        if not math.sqrt(sum(x * x for x in normals[3 * i: 3 * i + 3])) > 1e-12:
+            raise ConfigError('facets.normals', f'normal of facet {name!r} has zero length')
+        if not cd[i] >= 0.0:
+            raise ConfigError('facets.drag_coefficient', f'must be >= 0 (facet {name!r})')
+        if not (0.0 <= spec[i] <= 1.0 and 0.0 <= diff[i] <= 1.0 and spec[i] + diff[i] <= 1.0):
+            raise ConfigError('facets.specular', f'specular and diffuse must each be in [0, 1] '
+                                                 f'with a sum <= 1 (facet {name!r})')
+    drag, srp = v['disturbances.drag'], v['disturbances.srp']
+    needs = [n for n, on in (('environment.magnetic_field', model != 'none'),
+                             ('disturbances.drag', drag), ('disturbances.srp', srp)) if on]
+    if needs and not epoch:
+        raise ConfigError(needs[0], 'needs orbit.epoch (the Earth\'s rotation, the field and '
+                                    'the Sun depend on the date)')
+    if any(m) and model == 'none':
+        raise ConfigError('disturbances.residual_dipole', 'needs environment.magnetic_field '
+                                                          "'dipole' or 'igrf'")
+    if (drag or srp) and not nf:
+        raise ConfigError('disturbances.drag' if drag else 'disturbances.srp',
+                          'needs the surface: facets.names, facets.area, facets.normals')
+    if model != 'none':
+        first = time_frames.decimal_year(days0)
+        last = time_frames.decimal_year(days0 + stop_after / time_frames.SECONDS_PER_DAY)
+        if not (magnetic.YEAR_MIN <= first and last <= magnetic.YEAR_MAX):
+            raise ConfigError('orbit.epoch', f'IGRF-14 covers {magnetic.YEAR_MIN:g}-'
+                                             f'{magnetic.YEAR_MAX:g}: the run spans '
+                                             f'{first:.3f}-{last:.3f}')
+    plates = plates_of(names, area, normals, centers, cd, spec, diff)
+    return EnvironmentConfig(epoch=epoch, magnetic_field=model,
+                             interpolation_step=v['environment.interpolation_step'],
+                             residual_dipole=m, drag=drag, srp=srp, plates=plates,
+                             plate_names=names)
 
 
 def _wheel_errors(v: Mapping[str, Any], names: Sequence[str]) -> list[tuple[float, ...]]:

@@ -22,6 +22,7 @@ from attitude_sim.engine.commands import BODY, MAX_ROTATION_PER_STEP, Pending, W
 from attitude_sim.engine.outputs import published, Sample
 from attitude_sim.engine.plant import Inputs, plant_of
 from attitude_sim.engine.sensing import Sensors
+from attitude_sim.engine.surroundings import Effects, EnvironmentState
 import numpy as np
 
 _ZERO3 = (0.0, 0.0, 0.0)
@@ -63,6 +64,11 @@ class Simulator:
         self.saturated = self.plant.no_sat
         self._externally_driven = any(config.body_torque)
         self._wheels_driven = False
+        # the space environment (with an epoch) and its disturbance torques, held per period
+        env = config.environment
+        self.effects = Effects(config, self.layout.q_NB) if env.enabled else None
+        self._disturbed = self.effects is not None and self.effects.has_torques
+        self.tau_env: tuple[float, ...] = _ZERO3
         self.sensors = Sensors(config, self.n_wheels)
         self._sensor_models = self.sensors.models
         sc = config.sensors
@@ -192,6 +198,9 @@ class Simulator:
         tau = schedule.held(self.tau_cmd, self.tau_cmd_time, t, _ZERO3)
         bt = self.config.body_torque
         tau_B = (bt[0] + tau[0], bt[1] + tau[1], bt[2] + tau[2])
+        if self._disturbed:
+            d = self.tau_env
+            tau_B = (tau_B[0] + d[0], tau_B[1] + d[1], tau_B[2] + d[2])
         if tau_B != _ZERO3:
             self._externally_driven = True
         u_cmd = schedule.held(self.u_cmd, self.u_cmd_time, t, self._zero_u)
@@ -262,8 +271,23 @@ class Simulator:
         h = self.model.angular_momentum_B(self.y if y is None else y)
         return math.hypot(h[0], h[1], h[2]) / self._j_min
 
+    def environment(self) -> Optional[EnvironmentState]:
+        """
+        Return the environment at the current time and state, or None without an epoch.
+
+        Its ``tau_B`` is the disturbance torque held over the publish period starting now.
+        """
+        if self.effects is None:
+            return None
+        return self.effects.state(self.t, self.y)
+
     def _advance_period(self) -> None:
         k = self.config.steps_per_publish
+        if self._disturbed:
+            # the disturbance torques of the state at the period's start, held over it
+            self.tau_env = self.effects.state(self.t, self.y).tau_B  # type: ignore[union-attr]
+            if any(self.tau_env):
+                self._externally_driven = True
         if self.config.method == 'dop853':
             period = k * self.config.dt
             if self._pending:

@@ -207,10 +207,11 @@ def facet_drag(plates: Sequence[Plate], rho: float,
         if cos_a <= 0.0:
             continue
         k = -q * p.drag_coefficient * p.area * cos_a
-        f = (k * ux, k * uy, k * uz)
-        t = _cross(p.r_B, f)
-        fx, fy, fz = fx + f[0], fy + f[1], fz + f[2]
-        tx, ty, tz = tx + t[0], ty + t[1], tz + t[2]
+        f0, f1, f2 = k * ux, k * uy, k * uz
+        r0, r1, r2 = p.r_B
+        fx, fy, fz = fx + f0, fy + f1, fz + f2
+        # r x F, written out (the hot loop)
+        tx, ty, tz = tx + (r1 * f2 - r2 * f1), ty + (r2 * f0 - r0 * f2), tz + (r0 * f1 - r1 * f0)
     return (fx, fy, fz), (tx, ty, tz)
 
 
@@ -243,8 +244,8 @@ def facet_srp(plates: Sequence[Plate], s_B: Sequence[float], nu: float = 1.0,
         k = -pressure * p.area * cos_t
         a = k * (1.0 - p.specular)
         b = k * 2.0 * (p.specular * cos_t + p.diffuse / 3.0)
-        f = (a * ux + b * n[0], a * uy + b * n[1], a * uz + b * n[2])
-        t = _cross(p.r_B, f)
-        fx, fy, fz = fx + f[0], fy + f[1], fz + f[2]
-        tx, ty, tz = tx + t[0], ty + t[1], tz + t[2]
+        f0, f1, f2 = a * ux + b * n[0], a * uy + b * n[1], a * uz + b * n[2]
+        r0, r1, r2 = p.r_B
+        fx, fy, fz = fx + f0, fy + f1, fz + f2
+        tx, ty, tz = tx + (r1 * f2 - r2 * f1), ty + (r2 * f0 - r0 * f2), tz + (r0 * f1 - r1 * f0)
     return (fx, fy, fz), (tx, ty, tz)

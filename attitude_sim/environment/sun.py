@@ -77,14 +77,20 @@ def shadow_fraction(r_N: tuple[float, ...], s_N: tuple[float, ...], r_body: floa
     Montenbruck and Gill Section 3.4.2 (module docstring); ``1 - nu`` of their eq. (3.87). Inside
     the body (|r| <= r_body) the result is 1.
     """
-    d = tuple(si - ri for si, ri in zip(s_N, r_N))  # spacecraft to Sun
-    rn = math.sqrt(sum(x * x for x in r_N))
-    dn = math.sqrt(sum(x * x for x in d))
+    rx, ry, rz = r_N
+    dx, dy, dz = s_N[0] - rx, s_N[1] - ry, s_N[2] - rz  # spacecraft to Sun
+    rn = math.sqrt(rx * rx + ry * ry + rz * rz)
     if rn <= r_body:
         return 1.0
+    r_dot_d = rx * dx + ry * dy + rz * dz
+    if r_dot_d >= 0.0:
+        # the Sun is above the spacecraft's horizon plane through the Earth's centre: the
+        # angle between the discs' centres is >= 90 deg > a + b (the Earth hides nothing)
+        return 0.0
+    dn = math.sqrt(dx * dx + dy * dy + dz * dz)
     a = math.asin(r_sun / dn)
     b = math.asin(r_body / rn)
-    cos_c = -sum(ri * di for ri, di in zip(r_N, d)) / (rn * dn)
+    cos_c = -r_dot_d / (rn * dn)
     c = math.acos(max(-1.0, min(1.0, cos_c)))
     if c >= a + b:
         return 0.0

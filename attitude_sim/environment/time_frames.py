@@ -28,7 +28,7 @@ Neglected, with their size:
 - Leap seconds within a run: the simulated time is added to the epoch as uniform seconds.
 """
 
-from datetime import datetime, timezone
+from datetime import datetime, timedelta, timezone
 import math
 import re
 
@@ -68,6 +68,19 @@ def epoch_days(epoch: str) -> float:
     delta = whole - _J2000  # exact integers: days and seconds
     fraction = float(m.group(7)) if m.group(7) else 0.0
     return delta.days + (delta.seconds + fraction) / SECONDS_PER_DAY
+
+
+def decimal_year(days: float) -> float:
+    """
+    Return the decimal year of an instant given in days since J2000.0 (UTC).
+
+    The calendar year plus the fraction of that year elapsed (365 or 366 days), as IGRF's
+    dates are counted: 2026.0 is 2026-01-01T00:00:00Z.
+    """
+    when = _J2000 + timedelta(days=days)
+    start = datetime(when.year, 1, 1, tzinfo=timezone.utc)
+    end = datetime(when.year + 1, 1, 1, tzinfo=timezone.utc)
+    return when.year + (when - start).total_seconds() / (end - start).total_seconds()
 
 
 def julian_date(epoch: str) -> float:
