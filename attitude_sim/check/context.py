@@ -46,6 +46,7 @@ class Context:
 
     @property
     def externally_driven(self) -> bool | int | np.bool_:
-        """Tell whether a body torque (parameter or command) or a wheel torque ever acted."""
+        """Tell whether a body torque (parameter, command, disturbance) or a wheel torque acted."""
         return (any(self.config.body_torque) or bool(self.rec.topic('body_torque_cmd'))
+                or self.config.environment.has_torques
                 or (self.s.effort.size and np.any(self.s.effort != 0.0)))

@@ -38,7 +38,7 @@ import dataclasses
 import math
 
 from attitude_sim import contract
-from attitude_sim.check import sensor_checks
+from attitude_sim.check import environment_checks, sensor_checks
 from attitude_sim.check.verdict import at_most, Check, holds, not_judged
 from attitude_sim.dynamics import batch, equations, torques
 from attitude_sim.dynamics.state import OMEGA_BN_B as W, Q_NB as Q, StateLayout
@@ -91,7 +91,9 @@ class Inputs:
                                     lambda m: (m.vector.x, m.vector.y, m.vector.z), c)
         self.body_steps = body
         self.cmd_body, self.frac_body, self.mixed_body = self._prefix_form(body)
-        self.tau_B = np.mean(body, axis=1) + np.array(c.body_torque)
+        # the disturbance torques, recomputed at each period's start and held over it
+        self.tau_env = environment_checks.disturbance_rows(ctx)[:-1]
+        self.tau_B = np.mean(body, axis=1) + np.array(c.body_torque) + self.tau_env
         nw = ctx.plant.n_wheels
         self.nw = nw
         k = self.k
@@ -451,7 +453,7 @@ def _roundoff(scale, ctx, inputs):
 
 def _interval_inputs(ctx, inputs, m=None):
     """Rows of (u, tau) over the intervals: at step m, or their means over the steps."""
-    tau0 = np.array(ctx.config.body_torque, dtype=float)
+    tau0 = np.array(ctx.config.body_torque, dtype=float) + inputs.tau_env
     if m is None:
         tau = tau0 + np.mean(inputs.body_steps, axis=1)
         u = np.mean(inputs.u_acting, axis=1) if inputs.nw else np.zeros((inputs.n - 1, 0))
@@ -515,7 +517,7 @@ def momentum_balance(ctx, inputs):
     tau0 = np.array(ctx.config.body_torque, dtype=float)
 
     def value(t, y, rows):
-        return rotate(y[:, Q], b.gravity_gradient(t, y[:, Q]) + tau0)
+        return rotate(y[:, Q], b.gravity_gradient(t, y[:, Q]) + tau0 + inputs.tau_env[rows])
 
     def partial(t, y, rows, cmd=None):
         return rotate(y[:, Q], inputs.cmd_body[rows] if cmd is None else cmd)
@@ -534,7 +536,8 @@ def momentum_balance(ctx, inputs):
     floor = _roundoff(scale, ctx, inputs)
     integ = _integrator_part(ctx, inputs, 0, scale)
     tol = QUADRATURE_SAFETY * (quad + integ) + floor
-    what = 'int R(q)(M_gg + M_body) dt' if mag > 0.0 else '0 (only internal torques)'
+    env = ' + M_env' if ctx.config.environment.has_torques else ''
+    what = f'int R(q)(M_gg + M_body{env}) dt' if mag > 0.0 else '0 (only internal torques)'
     out = [Check('angular momentum balance: H_N(t) - H_N(0) - int M_N dt (N m s)',
                  '(6.7), (6.169)-(6.170)',
                  f'{what}; quadrature err {quad:.2e}, integrator err {integ:.2e}',
@@ -571,7 +574,8 @@ def work_energy(ctx, inputs):
     u_mean, tau_mean = _interval_inputs(ctx, inputs)
 
     def value(t, y, rows):
-        p = np.sum(y[:, W] * (b.gravity_gradient(t, y[:, Q]) + tau0), axis=1)
+        p = np.sum(y[:, W] * (b.gravity_gradient(t, y[:, Q]) + tau0 + inputs.tau_env[rows]),
+                   axis=1)
         if nw:
             # motor power u Omega less the friction's dissipation f Omega (net torque u - f)
             p = p + np.sum((u[rows] - b.friction(y)) * b.speeds(y), axis=1)
@@ -837,8 +841,10 @@ def law_checks(ctx):
         ctx.law_figures = {}
         ctx.states = _states(ctx)
         ctx.laws = RowLaws(ctx.model.parameters if ctx.plant.state_recorded else None)
-        return momentum_balance(ctx, inputs) + work_energy(ctx, inputs) + applied_torque(
+        out = momentum_balance(ctx, inputs) + work_energy(ctx, inputs) + applied_torque(
             ctx, inputs)
     finally:
         ctx.law_series = ctx.s
         ctx.s = full
+    # the environment's truth holds at every sample, resets included
+    return out + environment_checks.environment_checks(ctx)

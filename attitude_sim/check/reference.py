@@ -29,7 +29,7 @@ def reference_checks(ctx: Context) -> list[Check]:
             # step's inputs (with torque noise: the replayed steps shifted to the recorded
             # period mean, laws.Inputs.u_acting)
             for m in range(inputs.k):
-                tau = tuple(tau0 + inputs.body_steps[i, m])
+                tau = tuple(tau0 + inputs.body_steps[i, m] + inputs.tau_env[i])
                 u = tuple(inputs.u_acting[i, m]) if inputs.nw else ()
                 y = integrators.dop853_step(model.rhs, s.t[i] + m * inputs.step_dt, y,
                                             inputs.step_dt, (u, tau), rtol=1e-12, atol=1e-13)

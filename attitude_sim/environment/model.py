@@ -14,10 +14,12 @@ the configuration, everything in ECI that depends on the time only (:class:`Surr
   nodes: the geomagnetic field ``B_N`` (IGRF-14 or its tilted dipole at the node's ECEF position
   and date, rotated into ECI), the Sun's position ``sun_N`` (the Almanac's formula) and the air
   density ``rho`` (Vallado's exponential table at the node's WGS-84 altitude). These vary on
-  the orbit's time scale (the field's direction turns at about twice the orbital rate): the
-  interpolation error is ``h^2/8 max|f''|``, for the field about ``h^2/8 (2n)^2 |B|``, 2.4e-5
-  relative (1.2 nT at 50 000 nT) at h = 10 s in a 500 km orbit (measured:
-  ``test/environment/test_model.py``). ``interpolation_step`` 0 evaluates them at every call.
+  the orbit's time scale (the dipole's direction turns at about twice the orbital rate, the
+  higher degrees faster): the interpolation error is ``h^2/8 max|f''|``; measured over a
+  500 km sun-synchronous orbit at h = 10 s (``test/environment/test_model.py``): 4.0 nT for
+  IGRF (1e-4 of the field), 2.2 nT for the dipole, 1e-5 relative in density, 0.1 m in the
+  Sun's position; the error grows as h^2. ``interpolation_step`` 0 evaluates them at every
+  call.
 
 Everything is a pure function of t: the engine and the checker evaluate the same numbers.
 Dates: t = 0 is the epoch (UTC), simulated seconds are added as uniform seconds; IGRF's date
@@ -175,10 +177,9 @@ class Environment:
         return time_frames.ecef_to_eci(b_E, theta)  # type: ignore[return-value]
 
     def _coefficients(self, year: float) -> magnetic.Gauss:
-        # the coefficients are linear in the year: recomputed when the date moves by more
-        # than 1e-6 year (32 s; the secular variation, < 200 nT/year, then changes B < 2e-4 nT)
+        # the coefficients at the node's own date (the secular variation applied exactly)
         cached = self._gauss
-        if cached is None or abs(cached[0] - year) > 1e-6:
+        if cached is None or cached[0] != year:
             cached = self._gauss = (year, magnetic.gauss(year))
         return cached[1]
 

@@ -1,0 +1,109 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The environment recomputed from a recording (checker family ``law``).
+
+:func:`disturbance_rows` gives, at every recorded sample, the disturbance torque the engine held
+over the publish period starting there: the one definition
+(:func:`attitude_sim.engine.surroundings.evaluate`: the surroundings of
+:mod:`attitude_sim.environment.model` and the terms of
+:mod:`attitude_sim.environment.torque_terms`) called with the recorded time and attitude and the
+recorded parameters. The balance laws (:mod:`.laws`) integrate it; :func:`environment_checks`
+holds the published truth topics (field, Sun, eclipse, each torque and their sum) to the same
+recomputation, so a recording whose field or torques were altered fails.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable
+
+from attitude_sim import contract
+from attitude_sim.check.verdict import at_most, Check
+from attitude_sim.engine.surroundings import evaluate, EnvironmentState
+from attitude_sim.environment.model import Environment
+from attitude_sim.environment.torque_terms import terms_of
+import numpy as np
+
+REL = 1e-12
+"""Tolerance of a published truth value against its recomputation, relative to its scale:
+the same operations on the same numbers but for the recorded attitude, canonicalised and
+normalised (a few ulps), through the rotation into body axes."""
+
+MAGNETIC_FIELD = 'environment/magnetic_field'
+SUN_DIRECTION = 'environment/sun_direction'
+ECLIPSE = 'environment/eclipse'
+TORQUES = 'environment/torques/'
+
+
+def states(ctx: Any) -> list[EnvironmentState]:
+    """Return the environment at every recorded sample (empty without an epoch); cached."""
+    cached = getattr(ctx, '_environment_states', None)
+    if cached is not None and cached[0] is ctx.s:
+        return cached[1]
+    env = ctx.config.environment
+    out: list[EnvironmentState] = []
+    if env.enabled:
+        environment = Environment(env, ctx.config.orbit)
+        terms = terms_of(env)
+        s = ctx.s
+        out = [evaluate(environment, terms, float(t), tuple(q)) for t, q in zip(s.t, s.q_NB)]
+    ctx._environment_states = (ctx.s, out)
+    return out
+
+
+def disturbance_rows(ctx: Any) -> np.ndarray:
+    """Rows (n, 3) of the disturbance torque held from each sample on (N m, body axes)."""
+    n = len(ctx.s.t)
+    if not ctx.config.environment.has_torques:
+        return np.zeros((n, 3))
+    return np.array([e.tau_B for e in states(ctx)], dtype=float).reshape(n, 3)
+
+
+def _vector(m: Any) -> tuple[float, float, float]:
+    v = m.vector if hasattr(m, 'vector') else m.magnetic_field
+    return (v.x, v.y, v.z)
+
+
+def _compare(ctx: Any, topic: str, what: str, expected: Callable[[EnvironmentState], Any],
+             get: Callable[[Any], Any], unit: str) -> Check:
+    """The largest difference of a recorded truth topic from its recomputation."""
+    by_time = {round(float(t) * 1e9): e for t, e in zip(ctx.s.t, states(ctx))}
+    msgs = ctx.rec.topic(topic)
+    worst, scale, matched = 0.0, 0.0, 0
+    for ns, m in msgs:
+        if hasattr(m, 'header'):
+            ns = contract.stamp_ns(m.header.stamp.sec, m.header.stamp.nanosec)
+        e = by_time.get(int(ns))
+        if e is None:
+            continue
+        a = np.atleast_1d(np.asarray(get(m), dtype=float))
+        b = np.atleast_1d(np.asarray(expected(e), dtype=float))
+        worst = max(worst, float(np.max(np.abs(a - b))))
+        scale = max(scale, float(np.max(np.abs(b))))
+        matched += 1
+    name = f'{topic} = {what} recomputed from the recorded state ({unit})'
+    if not matched:
+        return at_most(name, 'docs/environment.md', float('inf'), 0.0, 'law')
+    return at_most(name, 'docs/environment.md', worst, REL * max(scale, 1e-300), 'law')
+
+
+def environment_checks(ctx: Any) -> list[Check]:
+    """Hold the recorded environment topics to the model (none without an epoch)."""
+    env = ctx.config.environment
+    if not env.enabled:
+        return []
+    out = []
+    if env.magnetic_field != 'none':
+        out.append(_compare(ctx, MAGNETIC_FIELD, f'{env.magnetic_field} field R(q)^T B_N',
+                            lambda e: e.B_B, _vector, 'T'))
+    out.append(_compare(ctx, SUN_DIRECTION, 'unit Sun vector', lambda e: e.sun_B, _vector, '1'))
+    out.append(_compare(ctx, ECLIPSE, 'shadow fraction', lambda e: e.s.shadow,
+                        lambda m: m.data, '1'))
+    if env.has_torques:
+        names = states(ctx)[0].names if states(ctx) else ()
+        for i, name in enumerate(names):
+            out.append(_compare(ctx, TORQUES + name, f'{name} torque',
+                                lambda e, i=i: e.terms[i], _vector, 'N m'))
+        out.append(_compare(ctx, TORQUES + 'total', 'sum of the torques', lambda e: e.tau_B,
+                            _vector, 'N m'))
+    return out
