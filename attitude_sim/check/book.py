@@ -14,7 +14,7 @@ from collections.abc import Callable
 import math
 
 from attitude_sim import analysis
-from attitude_sim.check import sensor_checks
+from attitude_sim.check import environment_checks, sensor_checks
 from attitude_sim.check.context import Context
 from attitude_sim.check.verdict import at_most, Check, close, holds, not_judged
 from attitude_sim.dynamics import closed_forms as cf
@@ -324,4 +324,5 @@ SCENARIOS: dict[str, tuple[Callable[[Context], list[Check]], float]] = {
     'dual_spinner_damper': (check_dual_spinner, 1e-10),
     'leo_gyrostat': (check_leo_gyrostat, 1e-9),
     'leo_sensors': (sensor_checks.scenario_checks, 1e-9),
+    'leo_environment': (environment_checks.scenario_checks, 1e-9),
 }

@@ -18,7 +18,7 @@ from __future__ import annotations
 from typing import Any, Callable
 
 from attitude_sim import contract
-from attitude_sim.check.verdict import at_most, Check
+from attitude_sim.check.verdict import at_most, Check, holds, not_judged
 from attitude_sim.engine.surroundings import evaluate, EnvironmentState
 from attitude_sim.environment.model import Environment
 from attitude_sim.environment.torque_terms import terms_of
@@ -106,4 +106,46 @@ def environment_checks(ctx: Any) -> list[Check]:
                                 lambda e, i=i: e.terms[i], _vector, 'N m'))
         out.append(_compare(ctx, TORQUES + 'total', 'sum of the torques', lambda e: e.tau_B,
                             _vector, 'N m'))
+    return out
+
+
+def _topics(ctx: Any) -> list[str]:
+    env = ctx.config.environment
+    out = [SUN_DIRECTION, ECLIPSE]
+    if env.magnetic_field != 'none':
+        out.insert(0, MAGNETIC_FIELD)
+    if env.has_torques and states(ctx):
+        out += [TORQUES + name for name in states(ctx)[0].names] + [TORQUES + 'total']
+    return out
+
+
+def scenario_checks(ctx: Any) -> list[Check]:
+    """
+    ``leo_environment``: the truth published at every sample; the disturbances' effect is seen.
+
+    The second row is what makes the momentum balance a test of the environment: the momentum
+    the disturbance torques add over the run, ``|sum R(q_i) M_env,i P_i|`` (the engine's held
+    torques), must exceed the balance's tolerance a hundredfold, so that a recording whose
+    disturbances were left out (or changed by 1 %) fails it.
+    """
+    n = len(ctx.s.t)
+    counts = {topic: len(ctx.rec.topic(topic)) for topic in _topics(ctx)}
+    short = {k: v for k, v in counts.items() if v != n}
+    out = [holds('every environment topic at every sample', 'docs/environment.md',
+                 f'{n} each', 'yes' if not short else f'{short}', not short, 'environment')]
+    tau = disturbance_rows(ctx)[:-1]
+    q = np.asarray(ctx.s.q_NB, dtype=float)[:-1]
+    dt = np.diff(ctx.s.t)
+    from attitude_sim.check.laws import rotate
+    dH = np.linalg.norm(np.sum(rotate(q, tau) * dt[:, None], axis=0))
+    tol = getattr(ctx, 'law_figures', {}).get('momentum', {}).get('tolerance')
+    name = 'disturbance momentum |int R(q) M_env dt| / momentum-balance tolerance'
+    if tol is None:
+        return out + [not_judged(holds(name, '(6.7)', '>= 100', 'n/a', True, 'environment'),
+                                 'the momentum balance was not computed')]
+    ratio = dH / tol if tol > 0.0 else float('inf')
+    # as error <= tolerance: the balance's tolerance over the disturbance momentum <= 1/100
+    out.append(Check(name, '(6.7)', '>= 100', f'{ratio:.3g} ({dH:.3e} N m s)',
+                     1.0 / ratio if ratio > 0.0 else float('inf'), 0.01, bool(ratio >= 100.0),
+                     'environment'))
     return out

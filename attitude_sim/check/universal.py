@@ -64,7 +64,8 @@ def invariant_checks(ctx: Context, tol: float) -> list[Check]:
     """Check the conserved quantity of the active model, if one holds in the run."""
     s = ctx.s
     if ctx.externally_driven or sensor_checks.friction_breaks_invariant(ctx):
-        why = ('torques acted (a body torque or the wheels)' if ctx.externally_driven else
+        why = ('torques acted (a body torque, a disturbance or the wheels)'
+               if ctx.externally_driven else
                'wheel friction dissipates energy under gravity gradient')
         return [not_judged(holds('invariant', 'H_N (6.7) or Jacobi', 'none (torques acted): see '
                                  'the law checks', 'n/a', True, 'universal'),
