@@ -22,6 +22,7 @@ from attitude_sim.check.verdict import at_most, Check, holds, not_judged
 from attitude_sim.engine.surroundings import evaluate, EnvironmentState
 from attitude_sim.environment.model import Environment
 from attitude_sim.environment.torque_terms import terms_of
+from attitude_sim.kinematics import quaternion as quat
 import numpy as np
 
 REL = 1e-12
@@ -136,8 +137,8 @@ def scenario_checks(ctx: Any) -> list[Check]:
     tau = disturbance_rows(ctx)[:-1]
     q = np.asarray(ctx.s.q_NB, dtype=float)[:-1]
     dt = np.diff(ctx.s.t)
-    from attitude_sim.check.laws import rotate
-    dH = np.linalg.norm(np.sum(rotate(q, tau) * dt[:, None], axis=0))
+    tau_N = np.array(quat.rotate(tuple(q.T), tuple(tau.T))).T
+    dH = np.linalg.norm(np.sum(tau_N * dt[:, None], axis=0))
     tol = getattr(ctx, 'law_figures', {}).get('momentum', {}).get('tolerance')
     name = 'disturbance momentum |int R(q) M_env dt| / momentum-balance tolerance'
     if tol is None:
