@@ -32,17 +32,19 @@ CLOSED_LOOP = ['leo_slew']
 # scenarios beyond the book's (the sensor and actuator models): checked by the sensor and
 # friction checks
 MODEL_FILES = ['leo_sensors']
+# the space environment (docs/environment.md): checked by the environment's checks
+ENVIRONMENT_FILES = ['leo_environment']
 
 
 def test_catalogue_matches_the_files():
     """The book's files, the closed loop and the model files, each with scenario, stop_after."""
     assert sorted(p.stem for p in DIR.glob('*.yaml')) == sorted(
-        BOOK_FILES + CLOSED_LOOP + MODEL_FILES)
-    assert sorted(CHECKS) == sorted(BOOK_FILES + MODEL_FILES)
+        BOOK_FILES + CLOSED_LOOP + MODEL_FILES + ENVIRONMENT_FILES)
+    assert sorted(CHECKS) == sorted(BOOK_FILES + MODEL_FILES + ENVIRONMENT_FILES)
     for name in CLOSED_LOOP:
         params = yaml.safe_load((DIR / f'{name}.yaml').read_text())['/**']['ros__parameters']
         assert params['lockstep'] is True and params['wheels']['names']
-    for name in BOOK_FILES + CLOSED_LOOP + MODEL_FILES:
+    for name in BOOK_FILES + CLOSED_LOOP + MODEL_FILES + ENVIRONMENT_FILES:
         text = (DIR / f'{name}.yaml').read_text()
         params = yaml.safe_load(text)['/**']['ros__parameters']
         assert params['scenario'] == name
@@ -51,7 +53,7 @@ def test_catalogue_matches_the_files():
         assert 'Wie' in text.splitlines()[0]
 
 
-@pytest.mark.parametrize('name', BOOK_FILES + MODEL_FILES)
+@pytest.mark.parametrize('name', BOOK_FILES + MODEL_FILES + ENVIRONMENT_FILES)
 def test_scenario_passes_the_checker(name, tmp_path):
     """Run the scenario as fast as possible with recording; attitude_sim_check exits 0."""
     out = tmp_path / name
@@ -64,7 +66,8 @@ def test_scenario_passes_the_checker(name, tmp_path):
                         '--json', str(res)], capture_output=True, text=True, timeout=600)
     assert c.returncode == 0, c.stdout + c.stderr
     result = json.loads(res.read_text())
-    family = 'sensors' if name in MODEL_FILES else 'book'
+    family = ('sensors' if name in MODEL_FILES else
+              'environment' if name in ENVIRONMENT_FILES else 'book')
     book = [x for x in result['checks'] if x['family'] == family]
     assert book and all(x['result'] != 'FAIL' for x in result['checks'])
     assert all(x['passed'] for x in book)  # the book checks are judged

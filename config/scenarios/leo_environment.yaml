@@ -1,8 +1,10 @@
-# A 6U CubeSat in a 500 km sun-synchronous orbit under the whole space environment: IGRF-14,
-# a residual magnetic dipole, aerodynamic drag and solar radiation pressure on its six faces,
-# gravity gradient; three small wheels idle (no command). Not a book case: the checker holds the
-# momentum and energy balances with every disturbance torque recomputed from the recording,
-# and the published field, Sun, eclipse and torques to their models. Values and their sources:
+# Wie (6.7) and (6.146) under the whole space environment: a 6U CubeSat in a 500 km
+# sun-synchronous orbit with IGRF-14, a residual magnetic dipole, aerodynamic drag and solar
+# radiation pressure on its six faces, gravity gradient; three small wheels idle (no command),
+# so the disturbances build the body's momentum over the 10 orbits. Not a book case: the checker
+# holds the momentum and energy balances with every disturbance torque recomputed from the
+# recording, and the published field, Sun, eclipse and torques to their models. Values and their
+# sources:
 # - body: 10 x 22.6 x 34.05 cm (the CubeSat Design Specification rev. 14's 6U envelope), 12 kg
 #   (the specification's 6U limit); inertia of a uniform box of those sides and mass about its
 #   centre (assumed; the parallel-axis terms of the offset below, < 5e-3 kg m^2, neglected:
@@ -60,4 +62,5 @@
       method: rk4
       dt: 0.1
     publish_rate: 1.0
+    rate_factor: 0.0
     stop_after: 56770.0
