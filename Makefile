@@ -54,6 +54,7 @@ $(BENCH_STAMP): requirements.txt requirements-campaign.txt bench/requirements.tx
 bench: $(BENCH_STAMP)
 	$(BENCH_VENV)/bin/python bench/run.py
 	$(BENCH_VENV)/bin/python bench/campaign.py
+	$(BENCH_VENV)/bin/python bench/environment.py
 	$(BENCH_VENV)/bin/python bench/lockstep_shapes.py --markdown bench/RESULTS-lockstep.md
 
 clean:

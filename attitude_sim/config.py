@@ -689,7 +689,7 @@ def _environment(v: Mapping[str, Any], stop_after: float) -> EnvironmentConfig:
     needs = [n for n, on in (('environment.magnetic_field', model != 'none'),
                              ('disturbances.drag', drag), ('disturbances.srp', srp)) if on]
     if needs and not epoch:
-        raise ConfigError(needs[0], 'needs orbit.epoch (the Earth\'s rotation, the field and '
+        raise ConfigError(needs[0], "needs orbit.epoch (the Earth's rotation, the field and "
                                     'the Sun depend on the date)')
     if any(m) and model == 'none':
         raise ConfigError('disturbances.residual_dipole', 'needs environment.magnetic_field '
@@ -707,7 +707,7 @@ def _environment(v: Mapping[str, Any], stop_after: float) -> EnvironmentConfig:
     plates = plates_of(names, area, normals, centers, cd, spec, diff)
     return EnvironmentConfig(epoch=epoch, magnetic_field=model,
                              interpolation_step=v['environment.interpolation_step'],
-                             residual_dipole=m, drag=drag, srp=srp, plates=plates,
+                             residual_dipole=(m[0], m[1], m[2]), drag=drag, srp=srp, plates=plates,
                              plate_names=names)
 
 

@@ -111,15 +111,15 @@ def fmt(values, digits=1):
             f'{max(values):.{digits}f})')
 
 
-def write_section(path, lines):
-    """Replace (or append) this benchmark's section of RESULTS.md, leaving the others alone."""
+def write_section(path, lines, header=HEADER):
+    """Replace (or append) a benchmark's section of RESULTS.md, leaving the others alone."""
     text = pathlib.Path(path).read_text() if pathlib.Path(path).exists() else ''
     block = '\n'.join(lines).rstrip() + '\n'
-    start = text.find(HEADER)
+    start = text.find(header)
     if start < 0:
         text = text.rstrip() + '\n\n' + block
     else:
-        nxt = text.find('\n## ', start + len(HEADER))
+        nxt = text.find('\n## ', start + len(header))
         text = text[:start] + block + ('' if nxt < 0 else '\n' + text[nxt + 1:])
     pathlib.Path(path).write_text(text)
 

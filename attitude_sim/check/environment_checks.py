@@ -19,7 +19,7 @@ from typing import Any, Callable
 
 from attitude_sim import contract
 from attitude_sim.check.verdict import at_most, Check, holds, not_judged
-from attitude_sim.engine.surroundings import evaluate, EnvironmentState
+from attitude_sim.engine.surroundings import EnvironmentState, evaluate
 from attitude_sim.environment.model import Environment
 from attitude_sim.environment.torque_terms import terms_of
 from attitude_sim.kinematics import quaternion as quat
@@ -67,7 +67,7 @@ def _vector(m: Any) -> tuple[float, float, float]:
 
 def _compare(ctx: Any, topic: str, what: str, expected: Callable[[EnvironmentState], Any],
              get: Callable[[Any], Any], unit: str) -> Check:
-    """The largest difference of a recorded truth topic from its recomputation."""
+    """Return the row of a recorded truth topic's largest difference from its recomputation."""
     by_time = {round(float(t) * 1e9): e for t, e in zip(ctx.s.t, states(ctx))}
     msgs = ctx.rec.topic(topic)
     worst, scale, matched = 0.0, 0.0, 0
@@ -88,6 +88,10 @@ def _compare(ctx: Any, topic: str, what: str, expected: Callable[[EnvironmentSta
     return at_most(name, 'docs/environment.md', worst, REL * max(scale, 1e-300), 'law')
 
 
+def _term(i: int) -> Callable[[EnvironmentState], Any]:
+    return lambda e: e.terms[i]
+
+
 def environment_checks(ctx: Any) -> list[Check]:
     """Hold the recorded environment topics to the model (none without an epoch)."""
     env = ctx.config.environment
@@ -103,8 +107,8 @@ def environment_checks(ctx: Any) -> list[Check]:
     if env.has_torques:
         names = states(ctx)[0].names if states(ctx) else ()
         for i, name in enumerate(names):
-            out.append(_compare(ctx, TORQUES + name, f'{name} torque',
-                                lambda e, i=i: e.terms[i], _vector, 'N m'))
+            out.append(_compare(ctx, TORQUES + name, f'{name} torque', _term(i), _vector,
+                                'N m'))
         out.append(_compare(ctx, TORQUES + 'total', 'sum of the torques', lambda e: e.tau_B,
                             _vector, 'N m'))
     return out

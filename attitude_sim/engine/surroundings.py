@@ -18,7 +18,7 @@ import math
 from typing import Any, NamedTuple, Optional, Sequence
 
 from attitude_sim.environment.model import Environment, Surroundings, Vector3
-from attitude_sim.environment.torque_terms import TorqueTerm, terms_of, torques_B
+from attitude_sim.environment.torque_terms import terms_of, torques_B, TorqueTerm
 from attitude_sim.kinematics import quaternion as quat
 
 
@@ -40,7 +40,7 @@ class EnvironmentState(NamedTuple):
     @property
     def B_B(self) -> Vector3:
         """Return the geomagnetic field in body axes (T)."""
-        return quat.rotate_inverse(self.q_NB, self.s.B_N)  # type: ignore[return-value]
+        return quat.rotate_inverse(self.q_NB, self.s.B_N)
 
     @property
     def sun_B(self) -> Vector3:

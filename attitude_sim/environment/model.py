@@ -184,7 +184,7 @@ class Environment:
         return cached[1]
 
     def density(self, t: float, r_N: Vector3) -> float:
-        """Return the air density (kg/m^3) at t, r_N: Vallado's table at the WGS-84 altitude."""
+        """Return the air's mass density, kg/m^3, at t and r_N: Vallado's table, WGS-84 height."""
         alt = time_frames.geodetic(time_frames.eci_to_ecef(r_N, self.theta(t)))[2]
         return disturbances.density(max(alt, 0.0))
 
