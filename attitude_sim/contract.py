@@ -22,7 +22,9 @@ The node and the replay republish the sample awaiting its command (to a timer FS
 """
 
 # header frame_id of every stamped topic the node publishes (relative topic names):
-# lvlh = Wie's frame A, eci = the inertial frame N, body = B
+# lvlh = Wie's frame A, eci = the inertial frame N, body = B, earth = ECEF (REP 105's name;
+# ECEF = R3(GMST) ECI, the orbit description's earth_rotation); 'environment/torques/' is the
+# frame of every topic under it (one per disturbance term, and their total)
 FRAMES = {
     'attitude': 'lvlh',
     'attitude_inertial': 'eci',
@@ -37,6 +39,11 @@ FRAMES = {
     'sensors/imu': 'body',
     'sensors/star_tracker': 'eci',
     'sensors/wheel_speed': 'body',
+    'environment/magnetic_field': 'body',
+    'environment/sun_direction': 'body',
+    'environment/position': 'eci',
+    'environment/position_ecef': 'earth',
+    'environment/torques/': 'body',
 }
 
 

@@ -28,8 +28,9 @@ def test_time_ns_rounds_to_the_nearest_ns(t, ns):
 
 
 def test_frames_are_the_topic_table_s():
-    """The frame ids of docs/interfaces.md#topics (lvlh = A, eci = N, body = B)."""
+    """The frame ids of docs/interfaces.md#topics (lvlh = A, eci = N, body = B, earth = ECEF)."""
     spec = {'attitude': 'lvlh', 'attitude_inertial': 'eci', 'attitude_rpy': 'lvlh',
             'body_rate': 'body', 'angular_momentum': 'eci'}
     assert {k: contract.FRAMES[k] for k in spec} == spec
-    assert set(contract.FRAMES.values()) == {'lvlh', 'eci', 'body'}
+    assert set(contract.FRAMES.values()) == {'lvlh', 'eci', 'body', 'earth'}
+    assert contract.FRAMES['environment/position_ecef'] == 'earth'

@@ -6,14 +6,16 @@ Conversions between engine samples and rclpy ROS messages.
 The state topics and their types (:data:`STATE_TOPICS`; the node publishes the bytes of
 :mod:`attitude_sim.cdr.fastcdr`), ``/clock``, ``diagnostics`` and the latched ``orbit`` and
 ``wheel_set``; the QoS of the node's topics (:data:`STATE_QOS`, :data:`COMMAND_QOS`,
-:data:`LATCHED_QOS`). The sensor topics are built in :mod:`.sensor_messages`. Frame ids and
-time conversion come from :mod:`attitude_sim.contract`.
+:data:`LATCHED_QOS`). The sensor topics are built in :mod:`.sensor_messages`, the environment
+topics in :mod:`.environment_messages`. Frame ids and time conversion come from
+:mod:`attitude_sim.contract`.
 """
 
 import importlib
 
 from attitude_sim.contract import FRAMES, stamp_of
 from attitude_sim.contract import time_ns as stamp_ns  # noqa: F401 (the node calls it so)
+from attitude_sim.environment import time_frames
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
@@ -58,6 +60,10 @@ LVLH_DEFINITION = (
     'body_rate_lvlh = omega^{B/A} in body axes')
 
 
+EARTH_ROTATION = 'GMST IAU 1982 (Vallado eq. 3-47), ECEF = R3(gmst) ECI'
+"""The Earth's rotation of the environment (``orbit`` key ``earth_rotation``)."""
+
+
 def stamp(t):
     """builtin_interfaces/Time of simulated time t (s, >= 0)."""
     sec, nanosec = stamp_of(t)
@@ -86,7 +92,7 @@ def _number(x):
     return repr(float(x))
 
 
-def orbit_message(orbit, node_name, r_earth, mu):
+def orbit_message(orbit, node_name, r_earth, mu, environment=None):
     """
     Latched description of the circular orbit and of LVLH (topic ``orbit``).
 
@@ -95,14 +101,26 @@ def orbit_message(orbit, node_name, r_earth, mu):
     (s), ``inclination``, ``raan``, ``arg_latitude`` (u at t = 0) in rad, ``r_earth`` (m),
     ``mu`` (m^3/s^2), each as the shortest text that parses back to the same double. Header:
     stamp 0 (the epoch of ``arg_latitude``), frame_id ``eci``.
+
+    With an epoch (``environment``: an EnvironmentConfig whose ``enabled``), then: ``epoch``
+    (the UTC string of t = 0, as given), ``epoch_days_j2000`` (days since J2000.0),
+    ``earth_rotation`` (:data:`EARTH_ROTATION`), ``gmst_at_epoch`` (rad) and
+    ``magnetic_field`` (the field model: none, dipole or igrf).
     """
     values = [('rate', orbit.rate), ('radius', orbit.radius),
               ('altitude', orbit.radius - r_earth), ('period', orbit.period),
               ('inclination', orbit.inclination), ('raan', orbit.raan),
               ('arg_latitude', orbit.arg_latitude), ('r_earth', r_earth), ('mu', mu)]
+    texts = [(k, _number(v)) for k, v in values]
+    if environment is not None and environment.enabled:
+        days0 = environment.days0
+        texts += [('epoch', environment.epoch), ('epoch_days_j2000', _number(days0)),
+                  ('earth_rotation', EARTH_ROTATION),
+                  ('gmst_at_epoch', _number(time_frames.gmst(days0))),
+                  ('magnetic_field', environment.magnetic_field)]
     status = DiagnosticStatus(level=DiagnosticStatus.OK, name='orbit',
                               message=LVLH_DEFINITION, hardware_id=node_name)
-    status.values = [KeyValue(key=k, value=_number(v)) for k, v in values]
+    status.values = [KeyValue(key=k, value=v) for k, v in texts]
     arr = DiagnosticArray(status=[status])
     arr.header.stamp = stamp(0.0)
     arr.header.frame_id = FRAMES['orbit']

@@ -9,6 +9,7 @@ wires its parts together: its parameters (:mod:`attitude_sim.node.parameters`), 
 (real time, k-times, as fast as possible, lockstep, pause: :mod:`attitude_sim.node.pacing`),
 the run loop that drives the pacing (:mod:`attitude_sim.node.run_loop`), its ``/diagnostics``
 (:mod:`attitude_sim.node.diagnostics`) and its recording (:mod:`attitude_sim.node.recorder`).
+With an epoch it also publishes the environment's truth (:mod:`.environment_messages`).
 :func:`main` is the console script ``attitude_sim_node``.
 """
 
@@ -22,6 +23,7 @@ from attitude_sim.cdr import exact as cdr
 from attitude_sim.cdr.fastcdr import StatePacker
 from attitude_sim.engine import CommandRejected, Sample, Simulator
 from attitude_sim.node import cli
+from attitude_sim.node import environment_messages
 from attitude_sim.node import fastdds
 from attitude_sim.node import messages as msgs
 from attitude_sim.node import parameters
@@ -86,6 +88,14 @@ class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
                                                            STATE_QOS)
         for name, t in msgs.LATCHED_TOPICS.items():
             self._pubs[name] = self.create_publisher(t, name, LATCHED_QOS)
+        # the environment's truth (with an epoch): packed to CDR like the state topics, in the
+        # order of the engine's disturbance terms
+        effects = self.sim.effects
+        self._env_msgs = environment_messages.EnvironmentMessages(
+            self.config.environment, () if effects is None else [t.name for t in effects.terms])
+        self._env_topics = tuple(self._env_msgs.topics)
+        for topic, cls in self._env_msgs.topics.items():
+            self._pubs[topic] = self.create_publisher(cls, topic, STATE_QOS)
         # measured sensors (when enabled): published and recorded through _emit
         self._sensor_msgs = sensor_messages.SensorMessages(
             self.sim.sensor_names, self.sim.wheel_names, self.sim.gyro_variance())
@@ -115,7 +125,15 @@ class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
             ('/clock',) if '/clock' in self._pubs else ())
         self._state_publish = tuple(
             rclpy_private.raw_publisher(self._pubs[k]) for k in self._state_topics)
+        self._env_publish = tuple(
+            rclpy_private.raw_publisher(self._pubs[k]) for k in self._env_topics)
+        # recorded together, one group a sample: the state topics, the environment, /clock
+        # (which a timer FSW's lockstep records at its ticks only)
+        clock = '/clock' in self._pubs
+        self._record_topics = (tuple(msgs.STATE_TOPICS) + self._env_topics
+                               + (('/clock',) if clock and not self._timer_fsw else ()))
         self._data_pubs = tuple(self._pubs[k] for k in msgs.STATE_TOPICS) + tuple(
+            self._pubs[k] for k in self._env_topics) + tuple(
             self._pubs[topic] for topic, _ in self._sensor_msgs.topics.values())
         self._publish = self._publish_state
         self._anchor()
@@ -187,6 +205,11 @@ class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
         path as without observers; ``node.sim.sample()`` gives its quantities.
         """
         self._sample_observers.append(observer)
+
+    @property
+    def environment_topics(self) -> tuple:
+        """Return the environment topics published at each sample, in order (none: no epoch)."""
+        return self._env_topics
 
     def add_command_observer(self, observer: Callable[[str, tuple, float], None]) -> None:
         """Call ``observer(topic, values, t)`` for each valid command taken (t: simulated s)."""
@@ -262,6 +285,8 @@ class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
         """
         Publish (and record, unless a repeat) every state topic, and /clock, now.
 
+        The environment and sensor topics too, as at every sample.
+
         Returns the :class:`attitude_sim.engine.Sample` published (built for the caller: the
         node's own per-sample path, :meth:`_publish_state`, does not build one).
         """
@@ -270,9 +295,11 @@ class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
 
     def _publish_state(self, record=True, to_topics=True):
         """
-        Publish (and record, unless a repeat) the state topics, the sensors, then /clock.
+        Publish (and record, unless a repeat) the state topics, environment, sensors, /clock.
 
         /clock comes last, so that it never announces a time whose samples were not sent.
+        The environment is a function of the time and state (a heartbeat or a reset publishes
+        it again as it is).
         With ``lockstep_fsw`` 'timer' it is published at the ticks only, and held back until
         every reader has acknowledged what was published since the last tick
         (:meth:`_publish_clock_when_acked`). ``to_topics`` False: recorded only.
@@ -288,16 +315,21 @@ class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
             out = fast[2](t, sim.y, sim.u_applied)
         else:
             out = tuple(self._packer.pack(sim.sample(), clock=clock).values())
+        # the engine's environment of this state (cached: the next period's torque is it)
+        env = self._env_msgs.pack(t, sim.environment()) if self._env_topics else ()
         publishers = self._state_publish
         if to_topics:
             for publish, data in zip(publishers[:-1] if clock else publishers, out):
                 publish(data)
+            for publish, data in zip(self._env_publish, env):
+                publish(data)
         if record and self.recorder is not None:
-            if self._timer_fsw and clock:
-                # /clock is recorded when it is published (at the ticks only)
-                self.recorder.write_sample(self._state_topics[:-1], out[:-1], msgs.stamp_ns(t))
+            if clock:
+                # with a timer FSW, /clock is recorded when it is published (at the ticks)
+                datas = out[:-1] + env if self._timer_fsw else out[:-1] + env + out[-1:]
             else:
-                self.recorder.write_sample(self._state_topics, out, msgs.stamp_ns(t))
+                datas = out + env
+            self.recorder.write_sample(self._record_topics, datas, msgs.stamp_ns(t))
         self.published += 1
         self._last_publish = time.monotonic()
         if self._sensor_msgs.topics:
@@ -320,7 +352,8 @@ class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
     def publish_descriptions(self) -> None:
         """Publish (and record) the latched orbit and wheel-set descriptions, stamp 0."""
         name = self.get_fully_qualified_name()
-        self._emit({'orbit': msgs.orbit_message(self.config.orbit, name, R_EARTH, MU_EARTH),
+        self._emit({'orbit': msgs.orbit_message(self.config.orbit, name, R_EARTH, MU_EARTH,
+                                                self.config.environment),
                     'wheel_set': msgs.wheel_set_message(self.config.wheels, name)}, 0.0)
 
     def _publish_sensors(self, t, record=True, to_topics=True):
