@@ -3,6 +3,7 @@
 """Command-line plumbing shared by the executables: the ``--ros-args`` part, checked once."""
 
 import contextlib
+import datetime
 import os
 import pathlib
 import re
@@ -88,6 +89,10 @@ def dropped_string_rules(argv, node):
             parsed = yaml.safe_load(text)
         except yaml.YAMLError:
             continue  # rcl refused the rule itself (non_ros_args)
+        except ValueError:
+            parsed = text  # a date PyYAML cannot build (month 13): to rcl, a string
+        if isinstance(parsed, datetime.date):
+            parsed = text  # rcl has no date type: a timestamp is a string to it
         if given is not None and isinstance(parsed, str) and not isinstance(given.value, str):
             out.append((name, text, given.value))
     return out
