@@ -53,6 +53,7 @@ if TYPE_CHECKING:
     from attitude_sim.check.verdict import Check
     from attitude_sim.config import SimConfig
     from attitude_sim.engine import Sample, Simulator
+    from attitude_sim.engine.surroundings import EnvironmentState
     from attitude_sim.node.sim_node import AttitudeSimNode
     from rclpy.context import Context
     from rclpy.executors import Executor, SingleThreadedExecutor
@@ -116,6 +117,26 @@ _FIELDS: dict[str, tuple[tuple[str, str], ...]] = {
               ('h', 'h'), ('wheel_angle', 'wheel_angle'), ('wheel_speed', 'wheel_speed'),
               ('u_applied', 'u_applied'), ('H', 'H_N'), ('saturated', 'saturated')),
 }
+
+
+_Getter = Callable[['EnvironmentState'], Sequence[float]]
+_ENVIRONMENT: dict[str, tuple[tuple[str, _Getter | None], ...]] = {
+    # environment topic -> (field, its value of an EnvironmentState; None: the shadow, a scalar)
+    'environment/magnetic_field': (('B', lambda e: e.B_B),),
+    'environment/sun_direction': (('sun', lambda e: e.sun_B),),
+    'environment/eclipse': (('shadow', None),),
+    'environment/position': (('r', lambda e: e.s.r_N),),
+    'environment/position_ecef': (('r', lambda e: e.s.r_E),),
+    'environment/torques/total': (('torque', lambda e: e.tau_B),),
+    'environment': (('B', lambda e: e.B_B), ('sun', lambda e: e.sun_B), ('shadow', None),
+                    ('r_N', lambda e: e.s.r_N), ('r_E', lambda e: e.s.r_E),
+                    ('torque', lambda e: e.tau_B)),
+}
+
+
+def _term(i: int) -> _Getter:
+    """Return the getter of the torque of the i-th disturbance term."""
+    return lambda e: e.terms[i]
 
 
 class CheckResult:
@@ -211,6 +232,7 @@ class Simulation:
         self._threads: list[tuple[threading.Event, threading.Thread, Executor, Node]] = []
         self._pred: Callable[[Simulation], bool] | None = None
         self._samples: list[Sample] = []
+        self._environments: list[EnvironmentState | None] = []   # beside each sample
         self._commands: dict[str, list[Command]] = {'wheel_torque_cmd': [],
                                                     'body_torque_cmd': []}
         self._events: list[SaturationEvent] = []
@@ -522,10 +544,13 @@ class Simulation:
             node.horizon = node.sim.t   # the first sample where the predicate holds: stop here
 
     def _observe(self, sample: Sample, sim: Simulator) -> None:
+        env = sim.environment()   # what the node published (cached by the engine)
         if self._samples and self._samples[-1].t == sample.t:
             self._samples[-1] = sample   # a republished sample (heartbeat, reset)
+            self._environments[-1] = env
         else:
             self._samples.append(sample)
+            self._environments.append(env)
         wheels = self.config.wheels if hasattr(self, 'config') else sim.config.wheels
         if not wheels:
             return
@@ -553,15 +578,28 @@ class Simulation:
         ``saturated``). Commands received (valid ones): ``wheel_torque_cmd``: ``u``;
         ``body_torque_cmd``: ``torque``, stamped with the simulated time of receipt. One row
         per simulated instant (a republished sample replaces the earlier one).
+
+        The environment topics (with ``orbit.epoch``; only those the node publishes):
+        ``environment/magnetic_field``: ``B`` (T, body axes); ``environment/sun_direction``:
+        ``sun`` (unit, body axes); ``environment/eclipse``: ``shadow`` (0 lit .. 1 umbra, a
+        scalar column); ``environment/position``, ``environment/position_ecef``: ``r`` (m,
+        ECI, ECEF); ``environment/torques/<name>`` and ``environment/torques/total``:
+        ``torque`` (N m, body axes, held over the period from ``t``); ``environment``: all of
+        them (``B``, ``sun``, ``shadow``, ``r_N``, ``r_E``, ``torque`` the total). The values
+        are the published ones, bit for bit.
         """
-        return self._table(topic, self._samples, self._commands)
+        return self._table(topic, self._samples, self._commands, self._environments)
 
     def _table(self, topic: str, samples: Sequence[Sample],
-               commands: Mapping[str, Sequence[Command]]) -> NDArray[np.void]:
+               commands: Mapping[str, Sequence[Command]],
+               environments: Sequence[EnvironmentState | None]) -> NDArray[np.void]:
         name = topic
         ns = self.node.get_namespace().rstrip('/')
         if name.startswith(ns + '/'):
             name = name[len(ns) + 1:]   # a fully qualified name in this namespace
+        env_fields = self._environment_fields()
+        if name in env_fields:
+            return self._environment_table(env_fields[name], samples, environments)
         if name in commands:
             width = 3 if name == 'body_torque_cmd' else len(self.config.wheels)
             field = 'torque' if name == 'body_torque_cmd' else 'u'
@@ -571,8 +609,9 @@ class Simulation:
                 out[i] = (t, v)
             return out
         if name not in _FIELDS:
+            available = list(_FIELDS) + list(self._commands) + list(env_fields)
             raise KeyError(f'no history of {topic!r}; available: '
-                           f'{", ".join(sorted(list(_FIELDS) + list(self._commands)))}')
+                           f'{", ".join(sorted(available))}')
         fields = _FIELDS[name]
         dtype: list[tuple[str, str] | tuple[str, str, tuple[int]]] = [('t', 'f8')]
         for field, attr in fields:
@@ -585,10 +624,39 @@ class Simulation:
                 out[field].shape)
         return out
 
+    def _environment_fields(self) -> dict[str, tuple[tuple[str, _Getter | None], ...]]:
+        """Return the environment tables of the topics the node publishes, by name."""
+        published = set(self.node.environment_topics)
+        if not published:
+            return {}
+        out = {k: v for k, v in _ENVIRONMENT.items() if k in published or k == 'environment'}
+        prefix = 'environment/torques/'
+        terms = [k for k in self.node.environment_topics
+                 if k.startswith(prefix) and k != prefix + 'total']
+        for i, k in enumerate(terms):
+            out[k] = (('torque', _term(i)),)
+        return out
+
+    @staticmethod
+    def _environment_table(fields: tuple[tuple[str, _Getter | None], ...],
+                           samples: Sequence[Sample],
+                           environments: Sequence[EnvironmentState | None]) -> NDArray[np.void]:
+        dtype: list[tuple[str, str] | tuple[str, str, tuple[int]]] = [('t', 'f8')]
+        for field, get in fields:
+            dtype.append((field, 'f8') if get is None else (field, 'f8', (3,)))
+        out = np.zeros(len(samples), dtype=dtype)
+        out['t'] = [s.t for s in samples]
+        for i, e in enumerate(environments):
+            if e is None:
+                continue
+            for field, get in fields:
+                out[field][i] = e.s.shadow if get is None else tuple(get(e))
+        return out
+
     def latest(self, topic: str) -> np.void | None:
         """Return the last row of :meth:`history` (a numpy record), or None before any."""
         last = {k: v[-1:] for k, v in self._commands.items()}
-        h = self._table(topic, self._samples[-1:], last)
+        h = self._table(topic, self._samples[-1:], last, self._environments[-1:])
         return h[-1] if len(h) else None
 
     def saturation_events(self) -> list[SaturationEvent]:

@@ -8,7 +8,9 @@ writes what it received as JSON; :class:`TappedController` is the same node for
 ``Simulation.add_node``. Each topic's messages are kept by header stamp (CDR: a 4-byte
 encapsulation header, then ``int32 sec``, ``uint32 nanosec``) with every distinct payload seen
 at that stamp: a sample republished when the FSW joins must arrive as the same bytes.
-``wheel_momentum`` carries no stamp and is left out (the recordings compare it).
+``wheel_momentum`` and ``environment/eclipse`` carry no stamp and are left out (the
+recordings compare them). The stamped environment topics (:data:`ENVIRONMENT_TAPPED`, published
+with an epoch) are tapped too.
 """
 
 import argparse
@@ -17,11 +19,11 @@ import struct
 import sys
 
 from attitude_sim.node.example_controller import ExampleController
-from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
+from geometry_msgs.msg import PointStamped, QuaternionStamped, Vector3Stamped
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.qos import QoSProfile, ReliabilityPolicy
-from sensor_msgs.msg import Imu, JointState
+from sensor_msgs.msg import Imu, JointState, MagneticField
 
 TAPPED = {
     'attitude': QuaternionStamped, 'attitude_inertial': QuaternionStamped,
@@ -30,7 +32,16 @@ TAPPED = {
     'angular_momentum': Vector3Stamped, 'imu': Imu, 'sensors/imu': Imu,
     'sensors/star_tracker': QuaternionStamped, 'sensors/wheel_speed': JointState,
 }
-"""Every stamped per-sample topic of the simulator, with its type."""
+"""Every stamped per-sample topic of the simulator without an epoch, with its type."""
+
+ENVIRONMENT_TAPPED = {
+    'environment/magnetic_field': MagneticField, 'environment/sun_direction': Vector3Stamped,
+    'environment/position': PointStamped, 'environment/position_ecef': PointStamped,
+    'environment/torques/residual_dipole': Vector3Stamped,
+    'environment/torques/drag': Vector3Stamped, 'environment/torques/srp': Vector3Stamped,
+    'environment/torques/total': Vector3Stamped,
+}
+"""The stamped environment topics (with an epoch, the field and every disturbance term)."""
 
 
 class TappedController(ExampleController):
@@ -38,9 +49,10 @@ class TappedController(ExampleController):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        self.received = {topic: {} for topic in TAPPED}
+        tapped = dict(TAPPED, **ENVIRONMENT_TAPPED)
+        self.received = {topic: {} for topic in tapped}
         qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-        for topic, msg_type in TAPPED.items():
+        for topic, msg_type in tapped.items():
             self.create_subscription(msg_type, topic, self._tap(topic), qos, raw=True)
 
     def _tap(self, topic):
