@@ -264,12 +264,17 @@ def _type_name(cls):
 
 @pytest.fixture(scope='module')
 def node():
-    """Build a simulator node with every topic it can have: wheels, sensors, /clock."""
+    """Build a simulator node with every topic it can have: wheels, sensors, environment, clock."""
     import rclpy
     from rclpy.parameter import Parameter
     from attitude_sim.node.sim_node import AttitudeSimNode
     params = cfg.read_params_file(ROOT / 'config' / 'scenarios' / 'leo_sensors.yaml')
     params['publish_clock'] = True
+    # the environment with the field and every disturbance term (one plate suffices)
+    params.update({'orbit.epoch': '2026-03-20T12:00:00Z', 'environment.magnetic_field': 'igrf',
+                   'disturbances.residual_dipole': [0.0, 0.0, 0.1], 'disturbances.drag': True,
+                   'disturbances.srp': True, 'facets.names': ['plate'], 'facets.area': [1.0],
+                   'facets.normals': [1.0, 0.0, 0.0], 'facets.centers': [0.1, 0.0, 0.0]})
     context = rclpy.Context()
     rclpy.init(context=context)
     n = AttitudeSimNode(context=context, parameter_overrides=[
