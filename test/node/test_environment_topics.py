@@ -171,7 +171,7 @@ def test_packed_bytes_are_rclpy_s_serialization():
 
 @pytest.fixture(scope='module')
 def session(tmp_path_factory):
-    """Run and record a lockstep session (example controller, raw tap); return what it kept."""
+    """Run and record a lockstep run of the example controller with a raw tap; keep its output."""
     from attitude_sim.node.example_controller import parameters_for
     bag = tmp_path_factory.mktemp('environment') / 'bag'
     overrides = dict(ENV, stop_after=0.0)
