@@ -44,6 +44,7 @@ solar and geomagnetic activity, time of day and latitude.
 """
 
 from dataclasses import dataclass
+import functools
 import math
 from typing import Sequence
 
@@ -155,6 +156,13 @@ class Plate:
     specular: float = 0.0
     diffuse: float = 0.0
 
+    @functools.cached_property
+    def row(self) -> tuple[float, ...]:
+        """Return ``(nx, ny, nz, rx, ry, rz, Cd, A, rho_s, rho_d)``: the loops' flat form."""
+        n, r = self.normal_B, self.r_B
+        return (n[0], n[1], n[2], r[0], r[1], r[2], self.drag_coefficient, self.area,
+                self.specular, self.diffuse)
+
     def __post_init__(self) -> None:
         """Refuse a negative area, a normal that is not a unit vector, impossible optics."""
         if not (self.area >= 0.0 and math.isfinite(self.area)):
@@ -202,13 +210,12 @@ def facet_drag(plates: Sequence[Plate], rho: float,
     ux, uy, uz = vx / speed, vy / speed, vz / speed
     q = 0.5 * rho * speed * speed
     for p in plates:
-        n = p.normal_B
-        cos_a = n[0] * ux + n[1] * uy + n[2] * uz
+        n0, n1, n2, r0, r1, r2, cd, area, _, _ = p.row
+        cos_a = n0 * ux + n1 * uy + n2 * uz
         if cos_a <= 0.0:
             continue
-        k = -q * p.drag_coefficient * p.area * cos_a
+        k = -q * cd * area * cos_a
         f0, f1, f2 = k * ux, k * uy, k * uz
-        r0, r1, r2 = p.r_B
         fx, fy, fz = fx + f0, fy + f1, fz + f2
         # r x F, written out (the hot loop)
         tx, ty, tz = tx + (r1 * f2 - r2 * f1), ty + (r2 * f0 - r0 * f2), tz + (r0 * f1 - r1 * f0)
@@ -237,15 +244,14 @@ def facet_srp(plates: Sequence[Plate], s_B: Sequence[float], nu: float = 1.0,
     pressure = pressure_1au * ratio * ratio * nu
     fx = fy = fz = tx = ty = tz = 0.0
     for p in plates:
-        n = p.normal_B
-        cos_t = n[0] * ux + n[1] * uy + n[2] * uz
+        n0, n1, n2, r0, r1, r2, _, area, spec, diff = p.row
+        cos_t = n0 * ux + n1 * uy + n2 * uz
         if cos_t <= 0.0:
             continue
-        k = -pressure * p.area * cos_t
-        a = k * (1.0 - p.specular)
-        b = k * 2.0 * (p.specular * cos_t + p.diffuse / 3.0)
-        f0, f1, f2 = a * ux + b * n[0], a * uy + b * n[1], a * uz + b * n[2]
-        r0, r1, r2 = p.r_B
+        k = -pressure * area * cos_t
+        a = k * (1.0 - spec)
+        b = k * 2.0 * (spec * cos_t + diff / 3.0)
+        f0, f1, f2 = a * ux + b * n0, a * uy + b * n1, a * uz + b * n2
         fx, fy, fz = fx + f0, fy + f1, fz + f2
         tx, ty, tz = tx + (r1 * f2 - r2 * f1), ty + (r2 * f0 - r0 * f2), tz + (r0 * f1 - r1 * f0)
     return (fx, fy, fz), (tx, ty, tz)
