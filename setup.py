@@ -50,6 +50,7 @@ setup(
         'console_scripts': [
             'attitude_sim_node = attitude_sim.node.sim_node:main',
             'attitude_sim_example_controller = attitude_sim.node.example_controller:main',
+            'attitude_sim_adcs = attitude_sim.node.adcs_node:main',
             'attitude_sim_check = attitude_sim.check.checker:main',
             'attitude_sim_replay = attitude_sim.node.replay:main',
             'attitude_sim_fleet = attitude_sim.node.fleet:main',

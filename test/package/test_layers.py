@@ -54,6 +54,8 @@ RULES = {
     'orbit': (('node', 'recording', 'check', 'cdr', 'environment'), True),
     # the space environment's truth models: time and frames, field, Sun; below the engine
     'environment': (_all_but('environment', 'kinematics', 'orbit', 'contract'), True),
+    # the reference ADCS's laws and modes: flight software, which knows no simulator
+    'adcs': (_all_but('adcs', 'kinematics', 'orbit'), True),
 }
 
 

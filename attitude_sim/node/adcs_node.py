@@ -1,0 +1,154 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The reference ADCS as a ROS 2 node: detumble, Sun acquisition, fine pointing, on sensors only.
+
+Subscribes the measured sensor topics only (no truth): ``sensors/imu`` (the gyro: one control
+tick per gyro sample, so in lockstep set the gyro rate to the publish rate), the latest
+``sensors/magnetometer``, ``sensors/sun``, ``sensors/star_tracker`` and ``sensors/wheel_speed``
+(those of a tick's stamp arrive before its gyro sample). Publishes per tick
+``magnetorquer_cmd`` (A m^2 per rod), then ``wheel_torque_cmd`` (N m per wheel; when there are
+wheels: it drives the lockstep period), and ``fsw/mode`` (std_msgs/String, the mode's name).
+The modes, their entry and exit conditions and the laws: :mod:`attitude_sim.adcs.controller`;
+the parameters: ``--help``. ``mode_log`` (a file path) receives the mode transitions as JSON
+lines ``{"t": s, "mode": name}``, for a report.
+"""
+
+import json
+import sys
+import textwrap
+import time
+
+from attitude_sim.adcs.controller import Adcs, AdcsConfig, Measurements, PARAMETERS
+from attitude_sim.contract import stamp_s
+from attitude_sim.node import cli, fastdds
+from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
+from rcl_interfaces.msg import ParameterDescriptor
+import rclpy
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import QoSProfile
+from sensor_msgs.msg import Imu, JointState, MagneticField
+from std_msgs.msg import Float64MultiArray, String
+
+NODE_PARAMETERS = PARAMETERS + (
+    ('mode_log', '', 'file receiving the mode transitions as JSON lines; empty = none'),
+)
+
+
+class AdcsNode(Node):
+    """The reference ADCS on the attitude_sim sensor topics."""
+
+    def __init__(self, **kwargs):
+        super().__init__('adcs', **kwargs)
+        values = {name: self.declare_parameter(name, default,
+                                               ParameterDescriptor(description=desc)).value
+                  for name, default, desc in NODE_PARAMETERS}
+        cli.refuse_undeclared(self)
+        self.mode_log = values.pop('mode_log')
+        self.adcs = Adcs(AdcsConfig.of(values))
+        qos = QoSProfile(depth=10)
+        self._pub_m = self.create_publisher(Float64MultiArray, 'magnetorquer_cmd', qos)
+        self._pub_u = (self.create_publisher(Float64MultiArray, 'wheel_torque_cmd', qos)
+                       if self.adcs.c.n_wheels else None)
+        self._pub_mode = self.create_publisher(String, 'fsw/mode', qos)
+        self._B = None          # (stamp, B_B) of the latest magnetometer reading
+        self._s = None
+        self._q = None          # (t, q_NB)
+        self._speeds = None
+        self._done = (None, 0.0)
+        self.ticks = 0
+        self._logged = 0
+        self.create_subscription(MagneticField, 'sensors/magnetometer', self._on_mag, qos)
+        self.create_subscription(Vector3Stamped, 'sensors/sun', self._on_sun, qos)
+        self.create_subscription(QuaternionStamped, 'sensors/star_tracker', self._on_star, qos)
+        self.create_subscription(JointState, 'sensors/wheel_speed', self._on_speed, qos)
+        self.create_subscription(Imu, 'sensors/imu', self._on_imu, qos)
+        self._log_transitions()
+
+    def _on_mag(self, msg):
+        b = msg.magnetic_field
+        self._B = ((msg.header.stamp.sec, msg.header.stamp.nanosec), (b.x, b.y, b.z))
+
+    def _on_sun(self, msg):
+        v = msg.vector
+        self._s = (v.x, v.y, v.z)
+
+    def _on_star(self, msg):
+        q = msg.quaternion
+        self._q = (stamp_s(msg.header.stamp.sec, msg.header.stamp.nanosec),
+                   (q.x, q.y, q.z, q.w))
+
+    def _on_speed(self, msg):
+        if len(msg.velocity) == self.adcs.c.n_wheels:
+            self._speeds = tuple(msg.velocity)
+
+    def _on_imu(self, msg):
+        stamp = (msg.header.stamp.sec, msg.header.stamp.nanosec)
+        now = time.monotonic()
+        if stamp == self._done[0] and now - self._done[1] < 0.5:
+            return   # answered already; a repeat after 0.5 s is a lockstep heartbeat
+        self._done = (stamp, now)
+        w = msg.angular_velocity
+        t = stamp_s(*stamp)
+        B = self._B[1] if self._B is not None and self._B[0] == stamp else None
+        q_t, q = self._q if self._q is not None else (float('-inf'), None)
+        cmd = self.adcs.update(Measurements(t, (w.x, w.y, w.z), B, self._s, q, q_t,
+                                            self._speeds))
+        out = Float64MultiArray()
+        out.data = [float(x) for x in cmd.dipoles]
+        self._pub_m.publish(out)
+        if self._pub_u is not None:
+            out = Float64MultiArray()
+            out.data = [float(x) for x in cmd.wheel_torques]
+            self._pub_u.publish(out)
+        self._pub_mode.publish(String(data=cmd.mode))
+        self.ticks += 1
+        self._log_transitions()
+
+    def _log_transitions(self):
+        new = self.adcs.transitions[self._logged:]
+        if not new:
+            return
+        for t, mode in new:
+            self.get_logger().info(f'mode {mode} at t = {t:g} s')
+        self._logged = len(self.adcs.transitions)
+        if self.mode_log:
+            with open(self.mode_log, 'a') as f:
+                for t, mode in new:
+                    f.write(json.dumps({'t': t, 'mode': mode}) + '\n')
+
+
+def main(args=None):
+    """Console script ``attitude_sim_adcs``; ``--help`` starts nothing."""
+    argv = sys.argv if args is None else args
+    prog = 'attitude_sim_adcs'
+    if any(a in ('-h', '--help') for a in cli.non_ros_args(argv, prog)[1:]):
+        print(f'usage: {prog} [-h] [--ros-args [-p NAME:=VALUE ...] [-r __ns:=/NAMESPACE]]\n\n'
+              + __doc__.strip() + '\n\nparameters (set them with -p NAME:=VALUE; the types are '
+              'those of the defaults):')
+        for name, default, desc in NODE_PARAMETERS:
+            print(f'  {name} (default {default!r})')
+            print(textwrap.fill(desc, 95, initial_indent=' ' * 6, subsequent_indent=' ' * 6))
+        return 0
+    fastdds.use_lockstep_profile()
+    rclpy.init(args=args)
+    try:
+        node = AdcsNode()
+    except (ValueError, InvalidParameterTypeException, InvalidParameterValueException) as e:
+        print(f'{prog}: invalid parameters: {" ".join(str(e).split())}', file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
