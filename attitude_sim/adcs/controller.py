@@ -43,9 +43,9 @@ PARAMETERS: tuple[tuple[str, Any, str], ...] = (
      'spacecraft inertia model, kg m^2, row-major'),
     ('wheel_axes', [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
      'wheel spin axes, body, 3 per wheel; [] = no wheels (detumble only)'),
-    ('wheel_spin_inertia', [1.5e-5, 1.5e-5, 1.5e-5],
+    ('wheel_spin_inertia', [8.0e-5, 8.0e-5, 8.0e-5],
      'wheel spin inertias, kg m^2 (momentum h = Js (Omega + g . omega) from sensors/wheel_speed)'),
-    ('wheel_max_torque', 0.002, 'wheel command limit, N m'),
+    ('wheel_max_torque', 0.007, 'wheel command limit, N m'),
     ('rod_axes', [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
      'magnetorquer axes, body, 3 per rod'),
     ('rod_max_dipole', [0.2, 0.2, 0.2], 'magnetorquer limits, A m^2 per rod'),
@@ -69,7 +69,7 @@ PARAMETERS: tuple[tuple[str, Any, str], ...] = (
     ('orbit_arg_latitude', 0.0, 'argument of latitude at t = 0, rad'),
 )
 """The ADCS's parameters: (name, default, description); the node declares and --help lists
-them. The defaults are those of config/scenarios/cubesat_adcs.yaml."""
+them. The defaults fit the 6U CubeSat of config/scenarios/leo_environment.yaml."""
 
 
 class Measurements(NamedTuple):

@@ -110,6 +110,9 @@ def compute(s: Series, orbit_rate: float, max_torque: Sequence[float],
             out[name] = float(np.max(np.abs(s.effort))) if s.effort.size else 0.0
         elif name == 'saturation_time':
             out[name] = saturation_time(s.t, s.h, s.effort, max_torque, max_momentum)
+        elif name == 'detumble_time':
+            rate = np.degrees(np.linalg.norm(np.asarray(s.omega, dtype=float), axis=1))
+            out[name] = settling_time(s.t, rate, crit['threshold'])
         else:
             raise KeyError(name)
     return out

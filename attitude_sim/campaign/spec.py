@@ -36,9 +36,11 @@ METRICS = {
     'peak_wheel_momentum': 'N m s: largest |h_i| over wheels and time',
     'peak_wheel_torque': 'N m: largest applied |u_i| over wheels and time',
     'saturation_time': 's: simulated time with any wheel at its torque or momentum limit',
+    'detumble_time': 's: first time after which |omega^{B/N}| stays <= threshold (deg/s)',
 }
 PACKAGE_EXECUTABLES = {
     'attitude_sim_example_controller': 'attitude_sim.node.example_controller',
+    'attitude_sim_adcs': 'attitude_sim.node.adcs_node',
     'attitude_sim_node': 'attitude_sim.node.sim_node',
 }
 """Console scripts of this package, run as ``python -m module`` (no PATH needed)."""
@@ -258,11 +260,13 @@ def _metrics(m: object) -> dict[str, dict[str, float]]:
         if name not in METRICS:
             raise CampaignError(f'metrics.{name}', f'unknown metric; known: {", ".join(METRICS)}')
         crit = dict(crit or {})
-        allowed = {'max', 'min'} | ({'threshold'} if name == 'settling_time' else set())
+        timed = name in ('settling_time', 'detumble_time')
+        allowed = {'max', 'min'} | ({'threshold'} if timed else set())
         if not set(crit) <= allowed:
             raise CampaignError(f'metrics.{name}', f'takes {", ".join(sorted(allowed))}')
-        if name == 'settling_time' and 'threshold' not in crit:
-            raise CampaignError('metrics.settling_time', 'needs threshold (deg)')
+        if timed and 'threshold' not in crit:
+            unit = 'deg' if name == 'settling_time' else 'deg/s'
+            raise CampaignError(f'metrics.{name}', f'needs threshold ({unit})')
         for k, v in crit.items():
             if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
                 raise CampaignError(f'metrics.{name}.{k}', f'must be a finite number, got {v!r}')

@@ -216,9 +216,17 @@ def test_metrics_on_constructed_samples():
     u = np.zeros((len(t), 2))
     u[3:6, 1] = -0.2  # at the torque limit over 3 intervals ending at t = 1.5, 2.0, 2.5
     s = _Series(t=t, q_AB=q, omega=omega, h=h, effort=u)
-    wanted = {m: {'threshold': 1.0} if m == 'settling_time' else {} for m in spec.METRICS}
+    timed = ('settling_time', 'detumble_time')
+    wanted = {m: {'threshold': 1.0} if m in timed else {} for m in spec.METRICS}
+    wanted['detumble_time'] = {'threshold': math.degrees(n) * 1.000001}
     v = metrics.compute(s, n, [0.2, 0.2], [3.0, 3.0], (0.0, 0.0, 0.0, 1.0), wanted)
     assert v['settling_time'] == 4.0
+    # |omega^{B/N}| = n at every sample (at rest in LVLH): below n (1 + 1e-6) from the start
+    assert v['detumble_time'] == 0.0
+    fast = _Series(t=t, q_AB=q, omega=omega * np.where(t < 6.0, 10.0, 1.0)[:, None], h=h,
+                   effort=u)
+    assert metrics.compute(fast, n, [0.2, 0.2], [3.0, 3.0], (0.0, 0.0, 0.0, 1.0),
+                           {'detumble_time': wanted['detumble_time']})['detumble_time'] == 6.0
     assert v['final_attitude_error'] == pytest.approx(0.5, abs=1e-12)
     assert v['max_attitude_error'] == pytest.approx(10.0, abs=1e-12)
     assert v['final_rate_error'] == pytest.approx(0.0, abs=1e-15)

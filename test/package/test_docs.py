@@ -252,6 +252,16 @@ def test_the_example_controller_table_is_its_parameters():
     assert table == {name: repr(default) for name, default, _ in declared}
 
 
+def test_the_adcs_table_is_its_parameters():
+    """The reference ADCS's parameter table: adcs.controller.PARAMETERS and the node's own."""
+    from attitude_sim.adcs.controller import PARAMETERS
+    rows = _table(INTERFACES.read_text(), '### ADCS parameters')
+    table = {_code(r[0]): _code(r[1]) for r in rows if _code(r[0]) in {
+        p[0] for p in PARAMETERS} | {'mode_log'}}
+    assert table == {**{name: repr(default) for name, default, _ in PARAMETERS},
+                     'mode_log': "''"}
+
+
 def _qos(profile):
     return (f'{profile.reliability.name.lower().replace("_", " ")}, '
             f'{profile.durability.name.lower().replace("_", " ")}, depth {profile.depth}')
