@@ -12,7 +12,7 @@ RNG = np.random.default_rng(7)
 
 
 def test_bdot_is_minus_k_over_b_squared_times_the_field_rate():
-    """m = -(k / |B|^2) dB/dt: numbers written out; no reading interval: no dipole."""
+    """B-dot is m = -(k / |B|^2) dB/dt: numbers written out; no reading interval: no dipole."""
     B, B0 = (2e-5, -1e-5, 3e-5), (2.1e-5, -1.2e-5, 2.9e-5)
     m = laws.bdot_dipole(B, B0, 0.5, 3e-4)
     b2 = sum(x * x for x in B)
@@ -32,7 +32,7 @@ def test_bdot_dissipates_a_rotating_field_s_energy():
 
 
 def test_cross_product_dumping_removes_the_momentum_across_the_field():
-    """m = k (h x B)/|B|^2 gives m x B = -k (h - (h.b) b): the part of h across B, decaying."""
+    """Dumping m = k (h x B)/|B|^2 gives m x B = -k (h - (h.b) b): h across B decays."""
     for _ in range(50):
         h, B = RNG.normal(size=3) * 1e-3, RNG.normal(size=3) * 3e-5
         m = laws.dump_dipole(tuple(h), tuple(B), 0.01)
@@ -78,7 +78,7 @@ def test_rod_allocation_keeps_the_direction_under_the_limits(limit):
 
 
 def test_wheel_allocation_is_minus_pinv_g_clipped():
-    """u = -pinv(G) T, clipped at the limit (the wheels' reaction on the body is -G u)."""
+    """Wheel torques are -pinv(G) T, clipped (the wheels' reaction on the body is -G u)."""
     G = np.array([[1.0, 0.0, 0.0, 1 / math.sqrt(3)], [0.0, 1.0, 0.0, 1 / math.sqrt(3)],
                   [0.0, 0.0, 1.0, 1 / math.sqrt(3)]])
     pinv = tuple(tuple(r) for r in np.linalg.pinv(G))
