@@ -37,6 +37,36 @@ NODE_PARAMETERS = PARAMETERS + (
 )
 
 
+def parameters_for(config) -> dict:
+    """
+    Return the ADCS's parameter values for a simulator configuration (as a flight computer is
+    configured: the spacecraft's inertia, wheels, rods and orbit; the gains keep their defaults).
+    """
+    o = config.orbit
+    values = {'inertia': [float(x) for x in config.inertia],
+              'wheel_axes': [float(a) for w in config.wheels for a in w.axis],
+              'wheel_spin_inertia': [float(w.spin_inertia) for w in config.wheels],
+              'rod_axes': [float(a) for r in config.magnetorquers for a in r.axis],
+              'rod_max_dipole': [float(r.max_dipole) for r in config.magnetorquers],
+              'orbit_rate': float(o.rate), 'orbit_inclination': float(o.inclination),
+              'orbit_raan': float(o.raan), 'orbit_arg_latitude': float(o.arg_latitude)}
+    limits = [w.max_torque for w in config.wheels if w.max_torque > 0.0]
+    if limits:
+        values['wheel_max_torque'] = float(min(limits))
+    return values
+
+
+def argv_for(config, mode_log: str = '') -> list:
+    """Return the ``attitude_sim_adcs`` command line for a simulator configuration."""
+    argv = [sys.executable, '-m', 'attitude_sim.node.adcs_node', '--ros-args']
+    values = parameters_for(config)
+    if mode_log:
+        values['mode_log'] = mode_log
+    for k, v in values.items():
+        argv += ['-p', f'{k}:={v!r}']
+    return argv
+
+
 class AdcsNode(Node):
     """The reference ADCS on the attitude_sim sensor topics."""
 
@@ -45,6 +75,9 @@ class AdcsNode(Node):
         values = {name: self.declare_parameter(name, default,
                                                ParameterDescriptor(description=desc)).value
                   for name, default, desc in NODE_PARAMETERS}
+        # an empty array given (-p wheel_axes:=[]) leaves the parameter unset: it means []
+        values = {name: ([] if values[name] is None and isinstance(default, list)
+                         else values[name]) for name, default, _ in NODE_PARAMETERS}
         cli.refuse_undeclared(self)
         self.mode_log = values.pop('mode_log')
         self.adcs = Adcs(AdcsConfig.of(values))
