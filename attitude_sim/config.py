@@ -803,8 +803,15 @@ def read_params_file(path: str | os.PathLike[str]) -> dict[str, object]:
     first block holding ``ros__parameters``; ValueError if there is none.
     """
     import yaml
+
+    class RclLoader(yaml.SafeLoader):
+        """YAML as rcl reads a params file: an unquoted date or time stays a string."""
+
+    RclLoader.yaml_implicit_resolvers = {
+        k: [(tag, rx) for tag, rx in v if tag != 'tag:yaml.org,2002:timestamp']
+        for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()}
     with open(path) as f:
-        doc = yaml.safe_load(f) or {}
+        doc = yaml.load(f, Loader=RclLoader) or {}
     blocks = [doc.get(k) for k in ('/**', 'attitude_sim', '/attitude_sim')] + list(doc.values())
     for block in blocks:
         if isinstance(block, dict) and 'ros__parameters' in block:

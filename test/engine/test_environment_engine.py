@@ -142,3 +142,14 @@ def test_disturbances_are_off_by_default_and_refused_without_their_inputs():
             cfg.build_config({**base, **extra})
         assert e.value.name == name and '\n' not in str(e.value)
     assert math.isfinite(c.orbit.period)
+
+
+def test_an_unquoted_epoch_in_a_params_file_is_the_string_rcl_reads(tmp_path):
+    """YAML would make 2026-03-20T12:00:00Z a datetime; rcl (and read_params_file) a string."""
+    f = tmp_path / 'p.yaml'
+    f.write_text('/**:\n  ros__parameters:\n    orbit:\n      epoch: 2026-03-20T12:00:00Z\n'
+                 '    scenario: 2026-03-20\n')
+    p = cfg.read_params_file(f)
+    assert p['orbit.epoch'] == EPOCH and p['scenario'] == '2026-03-20'
+    assert cfg.build_config({**without_environment(leo_environment()),
+                             'orbit.epoch': p['orbit.epoch']}).environment.days0 == 9575.0
