@@ -119,7 +119,7 @@ PARAMETERS = (
     _P('rate_factor', 'double', 1.0, '1.0 real time, k > 1 k-times faster, 0.0 as fast as '
        'possible', low=0.0, high=1e9, read_only=False),
     _P('lockstep', 'bool', False, 'advance one publish period per received wheel_torque_cmd '
-       '(or ~/step call)'),
+       '(magnetorquer_cmd with magnetorquers and no wheels), or ~/step call'),
     _P('lockstep_timeout', 'double', 0.0, 'lockstep: wall seconds to wait for a '
        'wheel_torque_cmd after publishing a sample; then advance anyway with the held command '
        '(interactive use: the run is then marked non-deterministic); 0 = wait forever',
@@ -200,6 +200,28 @@ PARAMETERS = (
     _P('facets.specular', 'double[]', [], 'specular reflectivity per facet, 0..1 (default 0)'),
     _P('facets.diffuse', 'double[]', [], 'diffuse reflectivity per facet, 0..1, specular + '
        'diffuse <= 1 (default 0)'),
+    # magnetorquers and magnetometer
+    _P('magnetorquers.names', 'string[]', [], 'one name per magnetorquer rod (empty: none); '
+       'needs a field model'),
+    _P('magnetorquers.axes', 'double[]', [], 'rod axes in body axes, 3 per rod, normalised '
+       'on load'),
+    _P('magnetorquers.max_dipole', 'double[]', [], 'largest dipole per rod, A m^2, each > 0: '
+       'a command beyond it is clamped'),
+    _P('sensors.magnetometer.rate', 'double', 0.0, 'magnetometer output rate, Hz; 0 = none; '
+       'its period must be a multiple of the publish period; needs a field model', low=0.0,
+       high=1e6),
+    _P('sensors.magnetometer.noise', 'double', 0.0, '1-sigma white noise per axis, T',
+       low=0.0, high=1e-3),
+    _P('sensors.magnetometer.bias', 'double[]', [0.0, 0.0, 0.0], 'constant bias, T, 3 values'),
+    _P('sensors.magnetometer.scale_factor', 'double[]', [0.0, 0.0, 0.0],
+       'scale-factor errors per axis (dimensionless)'),
+    _P('sensors.magnetometer.misalignment', 'double[]', [0.0, 0.0, 0.0],
+       'small-angle rotation vector of the sensor axes relative to the body, rad (each <= 0.1 '
+       'in magnitude)'),
+    _P('sensors.magnetometer.quantization', 'double', 0.0, 'output resolution, T; 0 = none',
+       low=0.0, high=1e-3),
+    _P('sensors.magnetometer.torquer_coupling', 'double[]', [], 'field of the rods at the '
+       'sensor, T per A m^2, row-major 3 x N rods (empty: none): B_meas += C m_applied'),
 )
 SPECS = {p.name: p for p in PARAMETERS}
 
@@ -321,6 +343,10 @@ class SimConfig:
     """lockstep_fsw 'timer': publish periods per FSW tick."""
     environment: EnvironmentConfig = EnvironmentConfig()
     """The space environment (epoch, field, disturbance torques); all off by default."""
+    magnetorquers: tuple[MagnetorquerConfig, ...] = ()
+    """The magnetorquer rods, in ``magnetorquers.names`` order (empty: none)."""
+    magnetometer: MagnetometerConfig | None = None
+    """The magnetometer (None: off)."""
 
     @functools.cached_property
     def steps_per_publish(self) -> int:
@@ -620,6 +646,7 @@ def build_config(values: Mapping[str, object]) -> SimConfig:
     if latency > 0.0 and method == 'dop853' and off_period > 1e-9 * period:
         raise ConfigError('command_latency', f'must be a multiple of the publish period '
                                              f'{period:g} s with integrator.method dop853')
+    environment = _environment(v, v['stop_after'])
     fsw = v['lockstep_fsw']
     if fsw not in ('callback', 'timer'):
         raise ConfigError('lockstep_fsw', f"must be 'callback' or 'timer' (got {fsw!r})")
@@ -640,7 +667,8 @@ def build_config(values: Mapping[str, object]) -> SimConfig:
         stop_after=v['stop_after'],
         publish_clock=v['publish_clock'], command_timeout=v['command_timeout'],
         record_path=v['record.path'], sensors=sensors, command_latency=latency,
-        lockstep_fsw=fsw, lockstep_tick=tick, environment=_environment(v, v['stop_after']))
+        lockstep_fsw=fsw, lockstep_tick=tick, environment=environment,
+        **_magnetics(v, environment, period))
 
 
 def _environment(v: Mapping[str, Any], stop_after: float) -> EnvironmentConfig:
@@ -769,6 +797,91 @@ def _sensors(v: Mapping[str, Any], nw: int, publish_period: float) -> SensorsCon
         speed = WheelSpeedConfig(period, v['sensors.wheel_speed.noise'],
                                  v['sensors.wheel_speed.quantization'])
     return SensorsConfig(seed, gyro, star, speed)
+
+
+@dataclass(frozen=True)
+class MagnetorquerConfig:
+    """One magnetorquer rod: name, unit axis (body), largest dipole (A m^2, > 0)."""
+
+    name: str
+    axis: tuple[float, float, float]
+    max_dipole: float
+
+
+@dataclass(frozen=True)
+class MagnetometerConfig:
+    """
+    Three-axis magnetometer: output period (s), errors (T; dimensionless; rad), rod coupling.
+
+    ``coupling``: the rods' field at the sensor, T per A m^2, row-major 3 x N rods (N the
+    rods in ``magnetorquers.names``; zeros when not given).
+    """
+
+    period: float
+    noise: float
+    bias: tuple[float, ...]
+    scale_factor: tuple[float, ...]
+    misalignment: tuple[float, ...]
+    quantization: float
+    coupling: tuple[float, ...]
+
+
+_NEEDS_FIELD = "needs environment.magnetic_field 'dipole' or 'igrf'"
+
+
+def _magnetics(v: Mapping[str, Any], environment: EnvironmentConfig,
+               publish_period: float) -> dict[str, Any]:
+    """
+    Validate the magnetorquers and the magnetometer: the SimConfig fields they fill.
+
+    Both need a field model (the torque is m x B; the sensor measures B).
+    """
+    names = tuple(str(s) for s in (v['magnetorquers.names'] or []))
+    if len(set(names)) != len(names):
+        raise ConfigError('magnetorquers.names', 'names must be unique')
+    nr = len(names)
+    axes = _array(v['magnetorquers.axes'], 'magnetorquers.axes')
+    if len(axes) != 3 * nr:
+        raise ConfigError('magnetorquers.axes', f'must have 3 values per rod in '
+                                                f'magnetorquers.names ({3 * nr}), got '
+                                                f'{len(axes)}')
+    limits = _array(v['magnetorquers.max_dipole'], 'magnetorquers.max_dipole')
+    if len(limits) != nr:
+        raise ConfigError('magnetorquers.max_dipole', f'must have one value per rod in '
+                                                      f'magnetorquers.names ({nr}), got '
+                                                      f'{len(limits)}')
+    field_model = environment.magnetic_field != 'none'
+    if nr and not field_model:
+        raise ConfigError('magnetorquers.names', _NEEDS_FIELD + ' (the torque is m x B)')
+    rods = []
+    for i, name in enumerate(names):
+        a = axes[3 * i: 3 * i + 3]
+        na = math.sqrt(sum(x * x for x in a))
+        if not na > 1e-12:
+            raise ConfigError('magnetorquers.axes', f'axis of rod {name!r} has zero length')
+        if not limits[i] > 0.0:
+            raise ConfigError('magnetorquers.max_dipole', f'must be > 0 (rod {name!r})')
+        rods.append(MagnetorquerConfig(name, (a[0] / na, a[1] / na, a[2] / na), limits[i]))
+    meter = None
+    period = _sensor_period(v, 'sensors.magnetometer.rate', publish_period)
+    if period is not None:
+        if not field_model:
+            raise ConfigError('sensors.magnetometer.rate', _NEEDS_FIELD)
+        key = 'sensors.magnetometer.'
+        mis = _array(v[key + 'misalignment'], key + 'misalignment', 3)
+        if any(abs(x) > 0.1 for x in mis):
+            raise ConfigError(key + 'misalignment', 'small angles only: |.| <= 0.1 rad')
+        coupling = _array(v[key + 'torquer_coupling'], key + 'torquer_coupling')
+        if coupling and len(coupling) != 3 * nr:
+            raise ConfigError(key + 'torquer_coupling', f'must have 3 x {nr} values (row-major, '
+                                                        f'one column per rod in '
+                                                        f'magnetorquers.names) or none, got '
+                                                        f'{len(coupling)}')
+        bias = _array(v[key + 'bias'], key + 'bias', 3)
+        scale = _array(v[key + 'scale_factor'], key + 'scale_factor', 3)
+        meter = MagnetometerConfig(period, v[key + 'noise'], bias, scale, mis,
+                                   v[key + 'quantization'], coupling or (0.0,) * (3 * nr))
+    return {'magnetorquers': tuple(rods), 'magnetometer': meter}
 
 
 def flatten(tree: Mapping[str, object], prefix: str = '') -> dict[str, object]:

@@ -25,10 +25,11 @@ from typing import Any, Optional, Sequence, TypeVar
 
 WHEEL = 'wheel_torque_cmd'
 BODY = 'body_torque_cmd'
-"""The names of the two commands (their topics)."""
+MTQ = 'magnetorquer_cmd'
+"""The names of the commands (their topics)."""
 
 Pending = tuple[int, str, tuple[float, ...]]
-"""A delayed command: ``(due step, name, value)`` (:meth:`Schedule.due`, WHEEL or BODY)."""
+"""A delayed command: ``(due step, name, value)`` (:meth:`Schedule.due`, WHEEL, BODY or MTQ)."""
 
 _Entry = TypeVar('_Entry', bound=tuple[Any, ...])
 

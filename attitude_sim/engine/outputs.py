@@ -27,6 +27,8 @@ class Sample:
     saturated: tuple[bool, ...]
     # omega^{B/A}, body axes: omega^{B/N} - R(q_AB)^T omega^{A/N}_A (rad/s)
     omega_BA_B: tuple[float, ...] = (0.0, 0.0, 0.0)
+    # the magnetorquers' dipoles at the last integrator step, A m^2 per rod (empty: none)
+    m_applied: tuple[float, ...] = ()
 
 
 def published(model: Any, orbit: Any, t: Any, y: Sequence[Any]) -> dict[str, tuple[Any, ...]]:

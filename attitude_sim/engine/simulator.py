@@ -18,7 +18,9 @@ from typing import Any, Optional, Sequence
 from attitude_sim.dynamics import integrators, sensors
 from attitude_sim.dynamics.integrators import IntegrationError
 from attitude_sim.engine import commands, conservation, undo
-from attitude_sim.engine.commands import BODY, MAX_ROTATION_PER_STEP, Pending, WHEEL
+from attitude_sim.engine.commands import (BODY, CommandRejected, MAX_ROTATION_PER_STEP, MTQ,
+                                          Pending, WHEEL)
+from attitude_sim.engine.magnetorquers import MagnetometerSensor, Rods
 from attitude_sim.engine.outputs import published, Sample
 from attitude_sim.engine.plant import Inputs, plant_of
 from attitude_sim.engine.sensing import Sensors
@@ -35,7 +37,10 @@ class Simulator:
     ``plant``: the :class:`~attitude_sim.engine.plant.Plant` of the configuration; ``model``,
     ``layout``, ``kind``, ``n_wheels``, ``wheel_names``: its dynamics model, state layout,
     model kind and wheels. ``u_cmd``, ``tau_cmd``: the held wheel and body torque commands,
-    acting from ``u_cmd_time``, ``tau_cmd_time`` (s; None: no command).
+    acting from ``u_cmd_time``, ``tau_cmd_time`` (s; None: no command). ``rods``: the
+    magnetorquers (:class:`~attitude_sim.engine.magnetorquers.Rods`, None without), ``m_cmd``
+    their held command from ``m_cmd_time``, ``m_applied`` the dipoles that acted at the last
+    integrator step (A m^2, through ``max_dipole``).
     """
 
     def __init__(self, config: Any) -> None:
@@ -72,11 +77,23 @@ class Simulator:
         self.sensors = Sensors(config, self.n_wheels)
         self._sensor_models = self.sensors.models
         sc = config.sensors
+        # the magnetorquers, held like the body torque command, in the field of the period's
+        # start (self._B_held, T, body axes); the magnetometer
+        self.rods = Rods(config.magnetorquers) if config.magnetorquers else None
+        self.m_cmd: tuple[float, ...] = () if self.rods is None else self.rods.zero
+        self.m_cmd_time: Optional[float] = None
+        self.m_applied = self.m_cmd
+        self._B_held: tuple[float, ...] = _ZERO3
+        self.magnetometer = (MagnetometerSensor(config, sc.seed if sc is not None else 0,
+                                                len(config.magnetorquers))
+                             if config.magnetometer is not None else None)
         self._torque_noise = tuple(w.torque_noise for w in config.wheels)
         self._torque_rng = (sensors.stream(sc.seed if sc is not None else 0,
                                            'wheels.torque_noise')
                             if any(self._torque_noise) else None)
         self.y = self.initial_state(0.0)
+        if self.rods is not None and self.effects is not None:
+            self._B_held = self.effects.state(self.t, self.y).B_B
         self._restart_invariant()
         # plausibility limits (MAX_ROTATION_PER_STEP) and the periods undone because of them
         self.omega_max = MAX_ROTATION_PER_STEP / config.dt
@@ -111,6 +128,9 @@ class Simulator:
         self.u_cmd_time = None
         self.tau_cmd = _ZERO3
         self.tau_cmd_time = None
+        if self.rods is not None:
+            self.m_cmd = self.m_applied = self.rods.zero
+            self.m_cmd_time = None
         self.resets += 1
         self._pending.clear()
         self.sensors.reset()
@@ -137,6 +157,18 @@ class Simulator:
         tau = commands.body_torque_command(values, self.command_torque_limit)
         self._receive(BODY, tau)
 
+    def set_magnetorquer_command(self, values: Sequence[float]) -> None:
+        """
+        Hold a new magnetorquer command (A m^2 per rod); CommandRejected if invalid.
+
+        Invalid: no rods, wrong length, not finite. It is held as the body torque command is
+        (latency, timeout); each rod's ``max_dipole`` clamps it where it acts.
+        """
+        if self.rods is None:
+            raise CommandRejected('magnetorquer_cmd: this spacecraft has no magnetorquers '
+                                  '(magnetorquers.names is empty)')
+        self._receive(MTQ, self.rods.command(values))
+
     def _receive(self, name: str, value: tuple[float, ...]) -> None:
         if self.schedule.latency_steps:
             self._pending.append((self.schedule.due(self.steps), name, value))
@@ -147,8 +179,10 @@ class Simulator:
         since = self.schedule.since(received, self.steps)
         if name == WHEEL:
             self.u_cmd, self.u_cmd_time = value, since
-        else:
+        elif name == BODY:
             self.tau_cmd, self.tau_cmd_time = value, since
+        else:
+            self.m_cmd, self.m_cmd_time = value, since
 
     def _activate(self) -> None:
         """Make the delayed commands that are due at the current step the held ones."""
@@ -166,25 +200,37 @@ class Simulator:
             out.append(WHEEL)
         if any(self.schedule.held(self.tau_cmd, self.tau_cmd_time, t, _ZERO3)):
             out.append(BODY)
+        if self.rods is not None and any(
+                self.schedule.held(self.m_cmd, self.m_cmd_time, t, self.rods.zero)):
+            out.append(MTQ)
         return out
 
     # --- sensors -------------------------------------------------------------------------
 
     @property
     def sensor_names(self) -> tuple[str, ...]:
-        """Names of the enabled sensors ('gyro', 'star_tracker', 'wheel_speed')."""
-        return self.sensors.names
+        """Names of the enabled sensors ('gyro', 'star_tracker', 'wheel_speed', 'magnetometer')."""
+        return self.sensors.names + (() if self.magnetometer is None else ('magnetometer',))
 
     def read_sensors(self) -> dict[str, tuple[float, ...]]:
         """
         Measurements due at the current time, once per instant: ``{name: value}``.
 
         'gyro': rad/s (gyro = body axes), 'star_tracker': q_NB (x, y, z, w), 'wheel_speed':
-        rad/s per wheel. A sensor of period T is due at t = 0, T, 2T, ...
+        rad/s per wheel, 'magnetometer': T (body axes; the field now, the rods at
+        :attr:`m_applied`). A sensor of period T is due at t = 0, T, 2T, ...
         """
-        if not self._sensor_models:
-            return {}
-        return self.sensors.read(self.steps, self.plant, self.y)
+        out = self.sensors.read(self.steps, self.plant, self.y) if self._sensor_models else {}
+        meter = self.magnetometer
+        if meter is not None and self.effects is not None:
+            b = meter.read(self.steps, self.effects.state(self.t, self.y).B_B, self.m_applied)
+            if b is not None:
+                out['magnetometer'] = b
+        return out
+
+    def magnetometer_variance(self) -> Optional[float]:
+        """Per-axis variance of one magnetometer reading's error (T^2), or None."""
+        return None if self.magnetometer is None else self.magnetometer.variance
 
     def gyro_variance(self) -> Optional[float]:
         """Per-axis variance of one gyro sample's white error (rad^2/s^2), or None."""
@@ -201,6 +247,13 @@ class Simulator:
         if self._disturbed:
             d = self.tau_env
             tau_B = (tau_B[0] + d[0], tau_B[1] + d[1], tau_B[2] + d[2])
+        rods = self.rods
+        if rods is not None:
+            m = rods.applied(schedule.held(self.m_cmd, self.m_cmd_time, t, rods.zero))
+            self.m_applied = m
+            if any(m):
+                d = rods.torque_B(m, self._B_held)
+                tau_B = (tau_B[0] + d[0], tau_B[1] + d[1], tau_B[2] + d[2])
         if tau_B != _ZERO3:
             self._externally_driven = True
         u_cmd = schedule.held(self.u_cmd, self.u_cmd_time, t, self._zero_u)
@@ -239,7 +292,7 @@ class Simulator:
         before = undo.Snapshot.take(self)
         held: list[str] = (self._commands_in_force()
                            if self.u_cmd_time is not None or self.tau_cmd_time is not None
-                           else [])
+                           or self.m_cmd_time is not None else [])
         end = self.steps + self.config.steps_per_publish
         culprits = undo.culprits(held, before.pending, end) if held or before.pending else held
         try:
@@ -261,6 +314,8 @@ class Simulator:
             self.u_cmd, self.u_cmd_time = self._zero_u, None
         if BODY in culprits:
             self.tau_cmd, self.tau_cmd_time = _ZERO3, None
+        if MTQ in culprits and self.rods is not None:
+            self.m_cmd, self.m_cmd_time = self.rods.zero, None
         self._advance_period()
         if not all(map(math.isfinite, self.y)):
             raise IntegrationError(f'state is no longer finite without commands: {self.y[:7]}')
@@ -283,6 +338,9 @@ class Simulator:
 
     def _advance_period(self) -> None:
         k = self.config.steps_per_publish
+        if self.rods is not None:
+            # the field at the period's start, held over it (the rods' torque)
+            self._B_held = self.effects.state(self.t, self.y).B_B  # type: ignore[union-attr]
         if self._disturbed:
             # the disturbance torques of the state at the period's start, held over it
             self.tau_env = self.effects.state(self.t, self.y).tau_B  # type: ignore[union-attr]
@@ -332,7 +390,8 @@ class Simulator:
             return True
         end = t + k * self.config.dt
         return not (schedule.may_time_out(self.u_cmd_time, t, end)
-                    or schedule.may_time_out(self.tau_cmd_time, t, end))
+                    or schedule.may_time_out(self.tau_cmd_time, t, end)
+                    or schedule.may_time_out(self.m_cmd_time, t, end))
 
     # --- outputs -------------------------------------------------------------------------
 
@@ -355,6 +414,7 @@ class Simulator:
     def sample(self) -> Sample:
         """Snapshot of the published quantities at the current time."""
         return Sample(t=self.t, u_applied=self.u_applied, saturated=self.saturated,
+                      m_applied=self.m_applied,
                       **published(self.model, self.orbit, self.t, self.y))
 
 

@@ -15,7 +15,7 @@ import math
 from typing import Any, Callable, NamedTuple, Optional
 
 from attitude_sim.dynamics.integrators import IntegrationError
-from attitude_sim.engine.commands import BODY, Pending
+from attitude_sim.engine.commands import BODY, MTQ, Pending
 
 STEP_FAILURES = (IntegrationError, OverflowError, ValueError, ZeroDivisionError)
 """What a step of a state driven out of range raises."""
@@ -43,6 +43,9 @@ class Snapshot(NamedTuple):
     tau_cmd_time: Optional[float]
     pending: tuple[Pending, ...]
     rng_state: Any
+    m_cmd: tuple[float, ...]
+    m_cmd_time: Optional[float]
+    m_applied: tuple[float, ...]
 
     @classmethod
     def take(cls, sim: Any) -> Snapshot:
@@ -52,7 +55,8 @@ class Snapshot(NamedTuple):
             sim.y, sim.steps, sim.u_applied, sim.saturated, sim._externally_driven,
             sim._wheels_driven, sim.u_cmd, sim.u_cmd_time, sim.tau_cmd, sim.tau_cmd_time,
             tuple(sim._pending) if sim._pending else (),
-            rng.bit_generator.state if rng is not None else None))
+            rng.bit_generator.state if rng is not None else None,
+            sim.m_cmd, sim.m_cmd_time, sim.m_applied))
 
     def restore(self, sim: Any) -> None:
         """Put the simulator back as it was when the snapshot was taken."""
@@ -61,6 +65,7 @@ class Snapshot(NamedTuple):
         sim._externally_driven, sim._wheels_driven = self.externally_driven, self.wheels_driven
         sim.u_cmd, sim.u_cmd_time = self.u_cmd, self.u_cmd_time
         sim.tau_cmd, sim.tau_cmd_time = self.tau_cmd, self.tau_cmd_time
+        sim.m_cmd, sim.m_cmd_time, sim.m_applied = self.m_cmd, self.m_cmd_time, self.m_applied
         sim._pending.clear()
         sim._pending.extend(self.pending)
         if self.rng_state is not None:
@@ -93,8 +98,8 @@ def plausible(y: list[float], y0: list[float], culprits: list[str], omega_max: f
     Tell whether a period from y0 to y is acceptable.
 
     Not if y is not finite; with commands in force (``culprits``), not if ``|omega|``
-    (``y[rate]``, rad/s) or, with a body torque among them, ``momentum_rate(y)`` exceeds
-    ``omega_max`` and is higher than at y0.
+    (``y[rate]``, rad/s) or, with a body torque or the magnetorquers among them (external
+    torques), ``momentum_rate(y)`` exceeds ``omega_max`` and is higher than at y0.
     """
     # one sum instead of a test per entry: NaN and +-Inf propagate into it (a finite sum
     # beyond 1.8e308 also counts, from a state that is garbage anyway)
@@ -106,7 +111,7 @@ def plausible(y: list[float], y0: list[float], culprits: list[str], omega_max: f
     if w > omega_max and w > math.hypot(*y0[rate]):
         return False
     # wheel torques are internal: only an external torque changes H
-    if BODY in culprits:
+    if BODY in culprits or MTQ in culprits:
         h = momentum_rate(y)
         if h > omega_max and h > momentum_rate(y0):
             return False
