@@ -44,6 +44,8 @@ FRAMES = {
     'environment/position': 'eci',
     'environment/position_ecef': 'earth',
     'environment/torques/': 'body',
+    'magnetorquer_state': 'body',
+    'sensors/magnetometer': 'body',
 }
 
 

@@ -16,6 +16,8 @@ import time
 from typing import Optional
 
 from attitude_sim.contract import LOCKSTEP_HEARTBEAT
+from attitude_sim.engine.commands import BODY, MTQ, WHEEL
+from attitude_sim.engine.magnetorquers import driving_command
 from attitude_sim.node import messages as msgs
 from attitude_sim.node import rclpy_private
 from rclpy.duration import Duration
@@ -40,8 +42,8 @@ class Pacing:
 
     A part of the node (a base class of it), not a node of its own: the node calls
     :meth:`_init_pacing` once its simulator is built, and :meth:`update` from its run loop;
-    the pacing calls back the node's ``_publish`` (a sample), ``_take_wheel`` and
-    ``_take_body`` (a command held), ``_reject`` and its graph queries, and reads its
+    the pacing calls back the node's ``_publish`` (a sample), ``_take_wheel``, ``_take_body``
+    and ``_take_mtq`` (a command held), ``_reject`` and its graph queries, and reads its
     ``sim``, ``config``, ``recorder``, ``_pubs``, ``_data_pubs``, ``_held_msgs`` and
     ``_last_publish``.
     """
@@ -56,6 +58,10 @@ class Pacing:
         """Simulated time (s) the node does not advance past (attitude_sim.testing's
         ``run_until``); commands that arrive there wait in the inbox."""
         self._inbox = collections.deque()   # lockstep: commands not yet taken (order kept)
+        # the command that answers a sample (wheel_torque_cmd; magnetorquer_cmd on a
+        # spacecraft with rods and no wheels); the others are held when taken
+        self._drive = driving_command(self.config)
+        self._takers = {WHEEL: self._take_wheel, BODY: self._take_body, MTQ: self._take_mtq}
         self._timer_fsw = self.config.lockstep and self.config.lockstep_fsw == 'timer'
         self._clock_pending = None          # timer FSW: /clock bytes waiting for the acks
         self._clock_record = True
@@ -204,10 +210,12 @@ class Pacing:
         """
         Take the commands received in lockstep, in order, up to the horizon.
 
-        A body torque is held. A wheel command is held and, if it answers the current sample,
-        drives one period with it: every valid one with ``lockstep_fsw`` 'callback'; with
-        'timer' the one that comes while the node waits at a tick whose /clock is out (one
-        that comes at another time is held from then on).
+        A body torque is held, and so is a magnetorquer command beside wheels. The driving
+        command (:data:`_drive`: the wheel command, or the magnetorquer command of a
+        spacecraft without wheels) is held and, if it answers the current sample, drives one
+        period with it: every valid one with ``lockstep_fsw`` 'callback'; with 'timer' the one
+        that comes while the node waits at a tick whose /clock is out (one that comes at
+        another time is held from then on).
         """
         inbox = self._inbox
         while inbox:
@@ -215,8 +223,8 @@ class Pacing:
             if self._at_horizon() and not self.finished:
                 return
             name, msg = inbox.popleft()
-            if name == 'body_torque_cmd':
-                self._take_body(msg)
+            if name != self._drive:
+                self._takers[name](msg)
                 continue
             # steps asked for before this command (~/step) run with the command held before it
             self._run_pending_steps()
@@ -224,7 +232,7 @@ class Pacing:
                 inbox.appendleft((name, msg))
                 return
             answers = not self.finished and (not self._timer_fsw or self._awaiting_tick())
-            if self._take_wheel(msg) and answers:
+            if self._takers[name](msg) and answers:
                 self._advance()
 
     def _awaiting_tick(self):
@@ -236,7 +244,8 @@ class Pacing:
         """
         Tell whether a flight software has joined: it can answer and hears every sample.
 
-        True when a node publishing ``wheel_torque_cmd`` is in the graph, subscribes to at
+        True when a node publishing the driving command (``wheel_torque_cmd``; without wheels
+        but with magnetorquers ``magnetorquer_cmd``) is in the graph, subscribes to at
         least one topic this node publishes (whatever it reads: truth, sensors, /clock), and
         every subscription the graph shows on those topics is matched. The node counts an FSW
         as joined once this has held for :data:`FSW_READY_SETTLE`.
@@ -246,7 +255,7 @@ class Pacing:
     def fsw_missing(self) -> Optional[str]:
         """Return what the FSW's joining still lacks (a sentence), or None (:meth:`fsw_ready`)."""
         ns = self.get_namespace().rstrip('/')
-        cmd = f'{ns}/wheel_torque_cmd'
+        cmd = f'{ns}/{self._drive}'
         fsws = [(i.node_name, i.node_namespace) for i in self.get_publishers_info_by_topic(cmd)]
         if not fsws:
             return f'no publisher of {cmd}'

@@ -46,8 +46,9 @@ class NodeRecorder:
             self._add(name, pub.topic_name, pub.msg_type,
                       latched_qos if name in msgs.LATCHED_TOPICS else state_qos)
         ns = node.get_namespace().rstrip('/')
+        rods = (('magnetorquer_cmd', Float64MultiArray),) if node.config.magnetorquers else ()
         for name, t in (('wheel_torque_cmd', Float64MultiArray),
-                        ('body_torque_cmd', Vector3Stamped)):
+                        ('body_torque_cmd', Vector3Stamped)) + rods:
             self._add(name, f'{ns}/{name}', t, cmd_qos)
             self._add(name + '/rejected', f'{ns}/{name}/rejected', t, cmd_qos)
 

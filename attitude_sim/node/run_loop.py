@@ -185,7 +185,7 @@ class RunLoop:
         pct = f' ({100.0 * self.sim.t / stop:.1f} %)' if stop > 0 else ''
         waiting = ''
         if self.config.lockstep and self.received_commands == self._progress_cmds:
-            waiting = ', lockstep: waiting for wheel_torque_cmd (one per sample)'
+            waiting = f', lockstep: waiting for {self._drive} (one per sample)'
         self._progress_cmds = self.received_commands
         self.get_logger().info(f'simulated {self.sim.t:.1f} s{pct}, real-time factor '
                                f'{rtf:.1f}{waiting}')

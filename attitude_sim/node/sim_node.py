@@ -25,6 +25,7 @@ from attitude_sim.engine import CommandRejected, Sample, Simulator
 from attitude_sim.node import cli
 from attitude_sim.node import environment_messages
 from attitude_sim.node import fastdds
+from attitude_sim.node import magnetorquer_messages as rod_msgs
 from attitude_sim.node import messages as msgs
 from attitude_sim.node import parameters
 from attitude_sim.node import rclpy_private
@@ -98,16 +99,25 @@ class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
             self._pubs[topic] = self.create_publisher(cls, topic, STATE_QOS)
         # measured sensors (when enabled): published and recorded through _emit
         self._sensor_msgs = sensor_messages.SensorMessages(
-            self.sim.sensor_names, self.sim.wheel_names, self.sim.gyro_variance())
+            self.sim.sensor_names, self.sim.wheel_names, self.sim.gyro_variance(),
+            magnetometer_variance=self.sim.magnetometer_variance())
         for topic, cls in self._sensor_msgs.topics.values():
             self._pubs[topic] = self.create_publisher(cls, topic, STATE_QOS)
-        # body torque first: a body command and a wheel command ready at once both act in the
-        # period the wheel command drives (CommandWait takes them in this order)
+        # the magnetorquers (with rods): their applied dipoles at every sample, their command
+        self._rod_topics = rod_msgs.TOPICS if self.sim.rods is not None else {}
+        for topic, cls in self._rod_topics.items():
+            self._pubs[topic] = self.create_publisher(cls, topic, STATE_QOS)
+        # body torque and magnetorquers first: a body or magnetorquer command and a wheel
+        # command ready at once all act in the period the wheel command drives (CommandWait
+        # takes them in this order)
+        rods = () if self.sim.rods is None else (
+            (self.create_subscription(rod_msgs.COMMAND_TYPE, rod_msgs.CMD, self._on_mtq_cmd,
+                                      COMMAND_QOS), self._on_mtq_cmd),)
         self._command_subs = (
             (self.create_subscription(Vector3Stamped, 'body_torque_cmd', self._on_body_cmd,
-                                      COMMAND_QOS), self._on_body_cmd),
+                                      COMMAND_QOS), self._on_body_cmd),) + rods + (
             (self.create_subscription(Float64MultiArray, 'wheel_torque_cmd', self._on_wheel_cmd,
-                                      COMMAND_QOS), self._on_wheel_cmd))
+                                      COMMAND_QOS), self._on_wheel_cmd),)
         self._init_run_loop()
         self.create_service(Trigger, '~/reset', self._on_reset)
         self.create_service(SetBool, '~/pause', self._on_pause)
@@ -134,6 +144,7 @@ class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
                                + (('/clock',) if clock and not self._timer_fsw else ()))
         self._data_pubs = tuple(self._pubs[k] for k in msgs.STATE_TOPICS) + tuple(
             self._pubs[k] for k in self._env_topics) + tuple(
+            self._pubs[k] for k in self._rod_topics) + tuple(
             self._pubs[topic] for topic, _ in self._sensor_msgs.topics.values())
         self._publish = self._publish_state
         self._anchor()
@@ -170,6 +181,27 @@ class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
             self._take_inbox()
         else:
             self._take_body(msg)
+
+    def _on_mtq_cmd(self, msg):
+        self.received_commands += 1
+        if self.config.lockstep:
+            self._inbox.append((rod_msgs.CMD, msg))
+            self._take_inbox()
+        else:
+            self._take_mtq(msg)
+
+    def _take_mtq(self, msg):
+        """Hold a magnetorquer command (recorded); return False if it is rejected."""
+        try:
+            self.sim.set_magnetorquer_command(msg.data)
+        except CommandRejected as e:
+            self._reject(rod_msgs.CMD, e, msg)
+            return False
+        self._record_command(rod_msgs.CMD, msg, False)
+        self._held_msgs[rod_msgs.CMD] = msg
+        for observer in self._command_observers:
+            observer(rod_msgs.CMD, tuple(msg.data), self.sim.t)
+        return True
 
     def _take_wheel(self, msg):
         """Hold a wheel command (recorded); return False if it is rejected."""
@@ -332,6 +364,9 @@ class AttitudeSimNode(Pacing, RunLoop, Diagnostics, Node):
             self.recorder.write_sample(self._record_topics, datas, msgs.stamp_ns(t))
         self.published += 1
         self._last_publish = time.monotonic()
+        if self._rod_topics:
+            self._emit({rod_msgs.STATE: rod_msgs.state_message(
+                self.sim.rods.names, sim.m_applied, t)}, t, record, to_topics)
         if self._sensor_msgs.topics:
             self._publish_sensors(t, record, to_topics)
         if self.config.lockstep and not self._fsw_seen and not self._kick_due:
