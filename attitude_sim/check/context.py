@@ -46,7 +46,8 @@ class Context:
 
     @property
     def externally_driven(self) -> bool | int | np.bool_:
-        """Tell whether a body torque (parameter, command, disturbance) or a wheel torque acted."""
+        """Tell whether an external torque (body, disturbance, rods) or a wheel torque acted."""
         return (any(self.config.body_torque) or bool(self.rec.topic('body_torque_cmd'))
+                or bool(self.rec.topic('magnetorquer_cmd'))
                 or self.config.environment.has_torques
                 or (self.s.effort.size and np.any(self.s.effort != 0.0)))

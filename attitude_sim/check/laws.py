@@ -38,7 +38,7 @@ import dataclasses
 import math
 
 from attitude_sim import contract
-from attitude_sim.check import environment_checks, sensor_checks
+from attitude_sim.check import environment_checks, magnetic_checks, sensor_checks
 from attitude_sim.check.verdict import at_most, Check, holds, not_judged
 from attitude_sim.dynamics import batch, equations, torques
 from attitude_sim.dynamics.state import OMEGA_BN_B as W, Q_NB as Q, StateLayout
@@ -60,7 +60,10 @@ class Inputs:
     The inputs held over each publish interval ``[t_i, t_i+1]`` (arrays of length n - 1).
 
     ``tau_B``: mean external torque over the interval's integrator steps (parameter + held
-    ``body_torque_cmd``), N m; ``u_held``: the wheel command held at the interval's last step,
+    ``body_torque_cmd``, the magnetorquers' torque), N m; ``body_steps``: the commanded part at
+    each step (held ``body_torque_cmd`` plus the rods' torque, (n - 1, k, 3)); ``rod_dipoles``:
+    the rods' dipoles at each step (:func:`.magnetic_checks.rod_steps`); ``u_held``: the wheel
+    command held at the interval's last step,
     N m; ``u_cmd_steps``: the command held at each step (n - 1, k, wheels); ``u_steps``: that
     command through the limits, replayed step by step (``wheels.max_torque``,
     ``wheels.max_momentum``, ``wheels.max_speed``; noise-free); ``u_expected``: what
@@ -89,6 +92,10 @@ class Inputs:
         self._receipt, self._due = [], []     # integrator steps of every valid command
         body = self._steps_schedule(ctx.rec.topic('body_torque_cmd'), s.t, 3,
                                     lambda m: (m.vector.x, m.vector.y, m.vector.z), c)
+        # the magnetorquers' torque, step by step in the field of each period's start: an
+        # external torque held in body axes like the body command, so it joins body_steps
+        self.rod_dipoles, rod_torque = magnetic_checks.rod_steps(ctx, self)
+        body = body + rod_torque
         self.body_steps = body
         self.cmd_body, self.frac_body, self.mixed_body = self._prefix_form(body)
         # the disturbance torques, recomputed at each period's start and held over it
@@ -786,8 +793,9 @@ def _near_limit(ctx, inputs, z):
 
 
 def commanded(rec):
-    """Tell whether the session received any valid wheel or body torque command."""
-    return bool(rec.topic('wheel_torque_cmd') or rec.topic('body_torque_cmd'))
+    """Tell whether the session received any valid wheel, body torque or magnetorquer command."""
+    return bool(rec.topic('wheel_torque_cmd') or rec.topic('body_torque_cmd')
+                or rec.topic(magnetic_checks.ROD_CMD))
 
 
 def first_reset(rec):
@@ -842,7 +850,7 @@ def law_checks(ctx):
         ctx.states = _states(ctx)
         ctx.laws = RowLaws(ctx.model.parameters if ctx.plant.state_recorded else None)
         out = momentum_balance(ctx, inputs) + work_energy(ctx, inputs) + applied_torque(
-            ctx, inputs)
+            ctx, inputs) + magnetic_checks.applied_dipole_checks(ctx, inputs)
     finally:
         ctx.law_series = ctx.s
         ctx.s = full
