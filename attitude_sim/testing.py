@@ -17,7 +17,8 @@ initialised with its own ROS domain id (reserved with an exclusive lock file, se
 :func:`reserve_domain`), so that concurrent simulations, in this process or in others on the
 machine, never hear each other (``/clock`` and ``/diagnostics`` are absolute names: a
 namespace alone would not isolate them). It runs in lockstep by default: one publish period per
-``wheel_torque_cmd`` received. Several simulations may run one after another or side by side
+``wheel_torque_cmd`` received (per ``magnetorquer_cmd`` on a spacecraft with magnetorquers and
+no wheels). Several simulations may run one after another or side by side
 in one process, also from a worker thread (no signal handlers are installed).
 
 The pytest plugin (:mod:`attitude_sim.pytest_plugin`, entry point ``pytest11``) provides the
@@ -116,7 +117,10 @@ _FIELDS: dict[str, tuple[tuple[str, str], ...]] = {
     'state': (('q_NB', 'q_NB'), ('q_AB', 'q_AB'), ('rpy', 'rpy'), ('omega', 'omega_BN_B'),
               ('h', 'h'), ('wheel_angle', 'wheel_angle'), ('wheel_speed', 'wheel_speed'),
               ('u_applied', 'u_applied'), ('H', 'H_N'), ('saturated', 'saturated')),
+    'magnetorquer_state': (('m_applied', 'm_applied'),),
 }
+MAGNETOMETER = 'sensors/magnetometer'
+"""The measured topic :meth:`Simulation.history` keeps: ``B`` (T, body axes) per reading."""
 
 
 _Getter = Callable[['EnvironmentState'], Sequence[float]]
@@ -234,11 +238,14 @@ class Simulation:
         self._samples: list[Sample] = []
         self._environments: list[EnvironmentState | None] = []   # beside each sample
         self._commands: dict[str, list[Command]] = {'wheel_torque_cmd': [],
-                                                    'body_torque_cmd': []}
+                                                    'body_torque_cmd': [],
+                                                    'magnetorquer_cmd': []}
+        self._magnetometer: list[tuple[float, tuple[float, ...]]] = []
         self._events: list[SaturationEvent] = []
         self._sat_state: dict[tuple[str, str], bool] = {}
         self._cmd_pub: Publisher | None = None
         self._body_pub: Publisher | None = None
+        self._mtq_pub: Publisher | None = None
         self._lease = reserve_domain()
         self.domain_id = self._lease.domain_id
         os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
@@ -426,6 +433,29 @@ class Simulation:
         self._drain(5)
         return self.t
 
+    def command_magnetorquers(self, m: Iterable[float], timeout: float = 10.0) -> float:
+        """
+        Send one ``magnetorquer_cmd`` (A m^2 per rod) as an FSW would, and wait until handled.
+
+        In lockstep on a spacecraft without wheels this advances one publish period with
+        ``m``; otherwise ``m`` is held from now on (send it before the wheel command of the
+        same period). A rejected command (wrong length, NaN) is counted and changes nothing.
+        """
+        from std_msgs.msg import Float64MultiArray
+        self._require_running()
+        if not self.config.magnetorquers:
+            raise SimulationError('this spacecraft has no magnetorquers (magnetorquers.names '
+                                  'is empty)')
+        self.node.horizon = math.inf
+        pub = self._command_publisher('_mtq_pub', Float64MultiArray, 'magnetorquer_cmd')
+        before = self.node.received_commands
+        pub.publish(Float64MultiArray(data=[float(x) for x in m]))
+        self._wait(lambda: self.node.received_commands > before and not self.node._inbox
+                   and self.node.pending_steps == 0,
+                   timeout, 'the simulator to receive the magnetorquer_cmd')
+        self._drain(5)
+        return self.t
+
     def command_body_torque(self, torque: Iterable[float], timeout: float = 10.0) -> float:
         """Send one ``body_torque_cmd`` (N m, body axes) and wait until it is handled."""
         from geometry_msgs.msg import Vector3Stamped
@@ -515,9 +545,10 @@ class Simulation:
 
     def _timeout_message(self, what: str, timeout: float) -> str:
         node = self.node
-        cmds = self._commands['wheel_torque_cmd']
-        last = (f'the last wheel_torque_cmd arrived at simulated time {cmds[-1][0]:g} s'
-                if cmds else 'no wheel_torque_cmd has arrived')
+        drive = node._drive
+        cmds = self._commands[drive]
+        last = (f'the last {drive} arrived at simulated time {cmds[-1][0]:g} s'
+                if cmds else f'no {drive} has arrived')
         fsw = [n.get_name() for n in self._fsw]
         fsw += [' '.join(map(str, p.args)) if isinstance(p.args, list) else str(p.args)
                 for p in self._procs]
@@ -530,7 +561,7 @@ class Simulation:
             waits = ('the simulator waits for every reader to acknowledge the sample at '
                      f't = {self.t:g} s before publishing /clock')
         else:
-            waits = (f'the simulator waits for the wheel_torque_cmd answering the sample at '
+            waits = (f'the simulator waits for the {drive} answering the sample at '
                      f't = {self.t:g} s')
         return (f'timed out after {timeout:g} s (wall) waiting for {what}: {waits}; '
                 f'{last} ({node.received_commands} received, {node.rejected_commands} '
@@ -540,6 +571,14 @@ class Simulation:
 
     def _on_sample(self, node: AttitudeSimNode) -> None:
         self._observe(node.sim.sample(), node.sim)
+        last = node._sensor_msgs.last.get(MAGNETOMETER)
+        if last is not None and last[0] == node.sim.t:
+            b = last[1].magnetic_field
+            row = (last[0], (b.x, b.y, b.z))   # the published reading, bit for bit
+            if self._magnetometer and self._magnetometer[-1][0] == row[0]:
+                self._magnetometer[-1] = row
+            else:
+                self._magnetometer.append(row)
         if self._pred is not None and self._pred(self):
             node.horizon = node.sim.t   # the first sample where the predicate holds: stop here
 
@@ -576,8 +615,13 @@ class Simulation:
         ``imu``: ``q``, ``omega``; ``state``: all of them (``q_NB``, ``q_AB``, ``rpy``,
         ``omega``, ``h``, ``wheel_angle``, ``wheel_speed``, ``u_applied``, ``H``,
         ``saturated``). Commands received (valid ones): ``wheel_torque_cmd``: ``u``;
-        ``body_torque_cmd``: ``torque``, stamped with the simulated time of receipt. One row
-        per simulated instant (a republished sample replaces the earlier one).
+        ``body_torque_cmd``: ``torque``; ``magnetorquer_cmd``: ``m`` (A m^2 per rod), stamped
+        with the simulated time of receipt. One row per simulated instant (a republished
+        sample replaces the earlier one).
+
+        With magnetorquers: ``magnetorquer_state``: ``m_applied`` (A m^2 per rod, the dipoles
+        the rods held at the last integrator step before ``t``, through ``max_dipole``). With
+        a magnetometer: ``sensors/magnetometer``: ``B`` (T, body axes), one row per reading.
 
         The environment topics (with ``orbit.epoch``; only those the node publishes):
         ``environment/magnetic_field``: ``B`` (T, body axes); ``environment/sun_direction``:
@@ -600,16 +644,24 @@ class Simulation:
         env_fields = self._environment_fields()
         if name in env_fields:
             return self._environment_table(env_fields[name], samples, environments)
+        if name == MAGNETOMETER and self.config.magnetometer is not None:
+            table = np.zeros(len(self._magnetometer), dtype=[('t', 'f8'), ('B', 'f8', (3,))])
+            for i, (t, b) in enumerate(self._magnetometer):
+                table[i] = (t, b)
+            return table
         if name in commands:
-            width = 3 if name == 'body_torque_cmd' else len(self.config.wheels)
-            field = 'torque' if name == 'body_torque_cmd' else 'u'
+            width = {'body_torque_cmd': 3, 'magnetorquer_cmd': len(self.config.magnetorquers)
+                     }.get(name, len(self.config.wheels))
+            field = {'body_torque_cmd': 'torque', 'magnetorquer_cmd': 'm'}.get(name, 'u')
             rows = commands[name]
             out = np.zeros(len(rows), dtype=[('t', 'f8'), (field, 'f8', (width,))])
             for i, (t, v) in enumerate(rows):
                 out[i] = (t, v)
             return out
-        if name not in _FIELDS:
-            available = list(_FIELDS) + list(self._commands) + list(env_fields)
+        if name not in _FIELDS or (name == 'magnetorquer_state'
+                                   and not self.config.magnetorquers):
+            available = list(_FIELDS) + list(self._commands) + list(env_fields) + (
+                [MAGNETOMETER] if self.config.magnetometer is not None else [])
             raise KeyError(f'no history of {topic!r}; available: '
                            f'{", ".join(sorted(available))}')
         fields = _FIELDS[name]
