@@ -12,8 +12,10 @@ Three modes (docs/recording.md#replaying-a-recording, docs/lockstep.md#lockstep-
 - ``--lockstep [--record DIR] [--fsw callback|timer] [--fsw-period T] [--timeout S]``: the
   recording drives the flight software (FSW) under test as the node's lockstep would: one
   recorded sample (every state message of one recorded time, then ``/clock``) per
-  ``wheel_torque_cmd`` received (``callback``); or, for an FSW whose loop is a timer on
-  ``/clock`` (``timer``), ``/clock`` published only once the sample's messages are
+  ``wheel_torque_cmd`` received (``callback``; ``magnetorquer_cmd`` for a recording of a
+  spacecraft with magnetorquers and no wheels: the node's driving command); or, for an FSW
+  whose loop is a timer on ``/clock`` (``timer``), ``/clock`` published only once the
+  sample's messages are
   acknowledged and one command awaited per tick t = k T (k >= 1). The commands are recorded in
   DIR at the time of the sample they answer.
 - ``--compare BAG_A BAG_B [--tolerance X]``: the largest difference per topic, messages paired
@@ -30,9 +32,11 @@ from dataclasses import dataclass
 import math
 import sys
 import time
+from types import SimpleNamespace
 
 from attitude_sim.check import reader
 from attitude_sim.contract import LOCKSTEP_HEARTBEAT
+from attitude_sim.engine.magnetorquers import driving_command
 from attitude_sim.node import cli
 from attitude_sim.node.fastdds import use_lockstep_profile
 from attitude_sim.node.messages import clock_message, message_class
@@ -49,7 +53,7 @@ from rosgraph_msgs.msg import Clock
 FINAL_ACK_TIMEOUT = Duration(seconds=10.0)  # waited at most for the readers at the end
 FINAL_ANSWER_WAIT = 1.0
 """Wall seconds --lockstep waits for the answer to the last sample (recorded if it comes)."""
-COMMANDS = ('wheel_torque_cmd', 'body_torque_cmd')
+COMMANDS = ('wheel_torque_cmd', 'body_torque_cmd', 'magnetorquer_cmd')
 FSW_KINDS = ('callback', 'timer')
 """--fsw: the FSW answers every sample (callback) or runs its loop on a timer on /clock."""
 LOCKSTEP_POLL = 0.05
@@ -77,7 +81,7 @@ class ReplayTimeout(RuntimeError):
 
 
 def is_command(topic):
-    """Tell whether a recorded topic holds commands (``*_torque_cmd``, ``*/rejected``)."""
+    """Tell whether a recorded topic holds commands (``*_cmd`` of the node, ``*/rejected``)."""
     parts = topic.strip('/').split('/')
     if parts[-1] == 'rejected' and len(parts) > 1:
         return parts[-2] in COMMANDS
@@ -122,6 +126,18 @@ def _sibling(rec, name):
         if topic.endswith('/attitude'):
             return topic[:-len('attitude')] + name
     return '/' + name
+
+
+def driving(rec):
+    """
+    Return the command that answers a sample of the recording (the node's lockstep rule).
+
+    ``magnetorquer_cmd`` when the recorded parameters have magnetorquers and no wheels, else
+    ``wheel_torque_cmd`` (:func:`attitude_sim.engine.magnetorquers.driving_command`).
+    """
+    p = rec.parameters
+    return driving_command(SimpleNamespace(magnetorquers=p.get('magnetorquers.names') or (),
+                                           wheels=p.get('wheels.names') or ()))
 
 
 def replayed_topics(rec, topics=None, lockstep=False):
@@ -203,27 +219,33 @@ class ReplayNode(Node):
             from geometry_msgs.msg import Vector3Stamped
             from std_msgs.msg import Float64MultiArray
             qos = QoSProfile(depth=10, reliability=qos_profile_sensor_data.reliability)
-            subs = []
+            subs = {}
+            self.drive = driving(rec)
+            rods = ((('magnetorquer_cmd', Float64MultiArray),)
+                    if rec.parameters.get('magnetorquers.names') else ())
             for name, t in (('wheel_torque_cmd', Float64MultiArray),
-                            ('body_torque_cmd', Vector3Stamped)):
+                            ('body_torque_cmd', Vector3Stamped)) + rods:
                 topic = _sibling(rec, name)
                 self.command_topics[name] = topic
                 callback = self._command_callback(topic, name)
-                subs.append((self.create_subscription(t, topic, callback, qos), callback))
+                subs[name] = (self.create_subscription(t, topic, callback, qos), callback)
                 if recorder is not None:
                     from attitude_sim.recording import bag as bagmod, msgdefs
                     recorder.channel(topic, msgdefs.type_name(t),
                                      bagmod.qos_dict('best_effort', 10))
-            self._wheel_sub = subs[0][0]
-            # between samples only the command subscriptions are waited on, body torque first
-            # as in the node (a spin_once of the executor rebuilds its whole wait set)
-            self._command_wait = CommandWait(self.context, subs[::-1])
+            self._drive_sub = subs[self.drive][0]
+            # between samples only the command subscriptions are waited on, in the node's
+            # order: body torque, rods, wheels (a spin_once of the executor rebuilds its whole
+            # wait set)
+            self._command_wait = CommandWait(self.context, [
+                subs[n] for n in ('body_torque_cmd', 'magnetorquer_cmd', 'wheel_torque_cmd')
+                if n in subs])
 
     def _command_callback(self, topic, name):
         def on_command(msg):
             if self.recorder is not None:
                 self.recorder.write(topic, msg, self._now_ns)
-            if name == 'wheel_torque_cmd':
+            if name == self.drive:
                 self.answers += 1
                 self._pending += 1
         return on_command
@@ -256,11 +278,12 @@ class ReplayNode(Node):
         """
         Drive the FSW under test through the recorded samples (the node's lockstep contract).
 
-        ``fsw='callback'``: each sample's messages and /clock, then one wheel_torque_cmd
-        awaited, t = 0 included. ``fsw='timer'`` (an FSW whose loop is a timer on /clock):
+        ``fsw='callback'``: each sample's messages and /clock, then one driving command
+        (:func:`driving`: wheel_torque_cmd, or magnetorquer_cmd without wheels) awaited, t = 0
+        included. ``fsw='timer'`` (an FSW whose loop is a timer on /clock):
         sample 0 once the FSW is ready (:meth:`wait_ready`); at a tick t = k T (k >= 1) the
         sample's messages, /clock = t once every matched reliable reader has acknowledged
-        them, then one wheel_torque_cmd awaited; at t = 0 and between ticks the messages only
+        them, then one driving command awaited; at t = 0 and between ticks the messages only
         (no /clock), the next sample at once. ``wanted``: per sample, whether it is a tick
         (:func:`answered_samples`; default: every sample). Raises :class:`ReplayTimeout` at
         ``deadline`` (``time.monotonic()``).
@@ -306,7 +329,7 @@ class ReplayNode(Node):
         self.wall = time.monotonic() - self.started
 
     def _await_answer(self, t, msgs, timer, last):
-        what = f'wheel_torque_cmd answering t = {t * 1e-9:g} s'
+        what = f'{self.drive} answering t = {t * 1e-9:g} s'
         if t == 0 and not timer:
             what += ' (an FSW whose loop is a timer on /clock never answers t = 0: --fsw timer)'
         sent = time.monotonic()
@@ -366,12 +389,13 @@ class ReplayNode(Node):
         """
         Wait until the FSW is ready (or ``until``, ``time.monotonic()``); return whether it is.
 
-        Ready: a publisher of wheel_torque_cmd is discovered and matched, and every
+        Ready: a publisher of the driving command (:func:`driving`: ``wheel_torque_cmd``, or
+        ``magnetorquer_cmd`` without wheels) is discovered and matched, and every
         subscription the graph shows on the replayed topics and /clock is matched
         (``get_subscription_count() >= count_subscribers(topic)``).
         """
-        cmd = self.command_topics['wheel_torque_cmd']
-        sub = self._wheel_sub
+        cmd = self.command_topics[self.drive]
+        sub = self._drive_sub
         pubs = dict(self.pubs, **{'/clock': self.clock_pub})
         while rclpy.ok():
             if self.count_publishers(cmd) == 0 or sub.get_publisher_count() == 0:
@@ -532,10 +556,12 @@ def _parser():
                          'published)')
     ap.add_argument('--wait-subscribers', type=float, default=0.0, metavar='S',
                     help='wait up to S wall seconds for a subscriber on every topic first '
-                         '(--lockstep: for the FSW, a publisher of wheel_torque_cmd, and for '
-                         'its subscriptions to match; --fsw timer waits for it in any case)')
+                         '(--lockstep: for the FSW, a publisher of wheel_torque_cmd, or of '
+                         'magnetorquer_cmd without wheels, and for its subscriptions to match; '
+                         '--fsw timer waits for it in any case)')
     ap.add_argument('--lockstep', action='store_true',
-                    help='publish one recorded sample per wheel_torque_cmd received')
+                    help='publish one recorded sample per wheel_torque_cmd received '
+                         '(magnetorquer_cmd for a spacecraft with rods and no wheels)')
     ap.add_argument('--record', metavar='DIR',
                     help='with --lockstep: record the commands received (a new bag)')
     ap.add_argument('--fsw', choices=FSW_KINDS,
