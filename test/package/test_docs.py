@@ -264,7 +264,7 @@ def _type_name(cls):
 
 @pytest.fixture(scope='module')
 def node():
-    """Build a simulator node with every topic it can have: wheels, sensors, environment, clock."""
+    """Build a simulator node with every topic it can have: wheels, rods, sensors, environment."""
     import rclpy
     from rclpy.parameter import Parameter
     from attitude_sim.node.sim_node import AttitudeSimNode
@@ -275,6 +275,9 @@ def node():
                    'disturbances.residual_dipole': [0.0, 0.0, 0.1], 'disturbances.drag': True,
                    'disturbances.srp': True, 'facets.names': ['plate'], 'facets.area': [1.0],
                    'facets.normals': [1.0, 0.0, 0.0], 'facets.centers': [0.1, 0.0, 0.0]})
+    # the magnetorquers (their command and state topics) and the magnetometer
+    params.update({'magnetorquers.names': ['rod'], 'magnetorquers.axes': [1.0, 0.0, 0.0],
+                   'magnetorquers.max_dipole': [0.2], 'sensors.magnetometer.rate': 10.0})
     context = rclpy.Context()
     rclpy.init(context=context)
     n = AttitudeSimNode(context=context, parameter_overrides=[
