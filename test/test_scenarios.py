@@ -27,7 +27,7 @@ BOOK_FILES = [
     'gravity_gradient_unstable', 'gyrostat_bias_momentum', 'dual_spinner_damper',
     'leo_gyrostat',
 ]
-CLOSED_LOOP = ['leo_slew']
+CLOSED_LOOP = ['leo_slew', 'cubesat_detumble']
 """Scenarios for a flight-software node in lockstep (make demo); no book checks of their own."""
 # scenarios beyond the book's (the sensor and actuator models): checked by the sensor and
 # friction checks
@@ -43,7 +43,8 @@ def test_catalogue_matches_the_files():
     assert sorted(CHECKS) == sorted(BOOK_FILES + MODEL_FILES + ENVIRONMENT_FILES)
     for name in CLOSED_LOOP:
         params = yaml.safe_load((DIR / f'{name}.yaml').read_text())['/**']['ros__parameters']
-        assert params['lockstep'] is True and params['wheels']['names']
+        assert params['lockstep'] is True
+        assert params.get('wheels', {}).get('names') or params['magnetorquers']['names']
     for name in BOOK_FILES + CLOSED_LOOP + MODEL_FILES + ENVIRONMENT_FILES:
         text = (DIR / f'{name}.yaml').read_text()
         params = yaml.safe_load(text)['/**']['ros__parameters']

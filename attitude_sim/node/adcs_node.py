@@ -56,6 +56,13 @@ def parameters_for(config) -> dict:
     return values
 
 
+def overrides_for(config) -> list:
+    """Return :func:`parameters_for` as rclpy Parameters (arrays typed, empty ones too)."""
+    from rclpy.parameter import Parameter
+    return [Parameter(k, Parameter.Type.DOUBLE_ARRAY, v) if isinstance(v, list)
+            else Parameter(k, value=v) for k, v in parameters_for(config).items()]
+
+
 def argv_for(config, mode_log: str = '') -> list:
     """Return the ``attitude_sim_adcs`` command line for a simulator configuration."""
     argv = [sys.executable, '-m', 'attitude_sim.node.adcs_node', '--ros-args']
@@ -72,12 +79,16 @@ class AdcsNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__('adcs', **kwargs)
-        values = {name: self.declare_parameter(name, default,
-                                               ParameterDescriptor(description=desc)).value
-                  for name, default, desc in NODE_PARAMETERS}
-        # an empty array given (-p wheel_axes:=[]) leaves the parameter unset: it means []
-        values = {name: ([] if values[name] is None and isinstance(default, list)
-                         else values[name]) for name, default, _ in NODE_PARAMETERS}
+        # an empty array has no element type: from -p wheel_axes:=[] rcl leaves the parameter
+        # unset, rclpy passes an empty override as a byte array; the arrays are typed
+        # dynamically and an empty or unset one means []
+        values = {name: self.declare_parameter(
+            name, default, ParameterDescriptor(description=desc,
+                                               dynamic_typing=isinstance(default, list))).value
+            for name, default, desc in NODE_PARAMETERS}
+        values = {name: ([] if isinstance(default, list) and (
+            values[name] is None or len(values[name]) == 0) else values[name])
+            for name, default, _ in NODE_PARAMETERS}
         cli.refuse_undeclared(self)
         self.mode_log = values.pop('mode_log')
         self.adcs = Adcs(AdcsConfig.of(values))
