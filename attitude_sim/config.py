@@ -11,6 +11,7 @@ stored in a recording. Every rule violated raises :class:`ConfigError` naming th
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator, Mapping, Sequence
+import dataclasses
 from dataclasses import dataclass
 import difflib
 import functools
@@ -19,7 +20,7 @@ import numbers
 import os
 from typing import Any, Protocol, TYPE_CHECKING
 
-from attitude_sim.dynamics import inertia as inertia_mod
+from attitude_sim.dynamics import inertia as inertia_mod, sun_sensor
 from attitude_sim.environment import magnetic, time_frames
 from attitude_sim.environment.model import EnvironmentConfig, FIELD_MODELS, plates_of
 from attitude_sim.orbit.circular import CircularOrbit
@@ -200,6 +201,26 @@ PARAMETERS = (
     _P('facets.specular', 'double[]', [], 'specular reflectivity per facet, 0..1 (default 0)'),
     _P('facets.diffuse', 'double[]', [], 'diffuse reflectivity per facet, 0..1, specular + '
        'diffuse <= 1 (default 0)'),
+    # sun sensors and star-tracker exclusions
+    _P('sensors.sun.rate', 'double', 0.0, 'coarse sun sensor output rate, Hz; 0 = none; its '
+       'period must be a multiple of the publish period; needs orbit.epoch', low=0.0,
+       high=1e6),
+    _P('sensors.sun.normals', 'double[]', [1.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0,
+                                           -1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, -1.0],
+       'sun sensor head normals, body axes, 3 per head (normalised on load; default six heads '
+       'along +x, -x, +y, -y, +z, -z); at least 3 heads whose normals span the body axes'),
+    _P('sensors.sun.field_of_view', 'double[]', [math.pi / 2], 'half-angle field of view of '
+       'each head, rad, in (0, pi/2]: one value for every head or one per head'),
+    _P('sensors.sun.noise', 'double', 0.0, "1-sigma noise on each head's normalised reading "
+       '(1 = the full Sun on its normal)', low=0.0, high=1.0),
+    _P('sensors.sun.quantization', 'double', 0.0, 'resolution of the normalised head '
+       'readings; 0 = none', low=0.0, high=1.0),
+    _P('sensors.star_tracker.sun_exclusion', 'double', 0.0, 'no star tracker measurement '
+       'while the boresight is within this angle of the Sun (not in umbra), deg; 0 = none; '
+       'needs orbit.epoch', low=0.0, high=180.0),
+    _P('sensors.star_tracker.earth_exclusion', 'double', 0.0, 'no star tracker measurement '
+       "while the boresight is within this angle of the Earth's limb (or inside its disc), "
+       'deg; 0 = none; needs orbit.epoch', low=0.0, high=180.0),
 )
 SPECS = {p.name: p for p in PARAMETERS}
 
@@ -266,6 +287,15 @@ class StarTrackerConfig:
     boresight: tuple[float, ...]
     noise_cross: float
     noise_about: float
+    sun_exclusion: float = 0.0
+    """Half-angle about the Sun (rad) in which no measurement is made; 0 = none."""
+    earth_exclusion: float = 0.0
+    """Angle above the Earth's limb (rad) below which no measurement is made; 0 = none."""
+
+    @property
+    def excludes(self) -> bool:
+        """Tell whether an exclusion angle is set (some samples may be dropped)."""
+        return self.sun_exclusion > 0.0 or self.earth_exclusion > 0.0
 
 
 @dataclass(frozen=True)
@@ -278,6 +308,22 @@ class WheelSpeedConfig:
 
 
 @dataclass(frozen=True)
+class SunSensorConfig:
+    """
+    Coarse sun sensor heads: output period (s), unit normals (body), fields of view (rad).
+
+    One normal and one half-angle field of view per head; ``noise`` and ``quantization`` are
+    of the normalised reading (1 = the full Sun on the head's normal).
+    """
+
+    period: float
+    normals: tuple[tuple[float, float, float], ...]
+    field_of_view: tuple[float, ...]
+    noise: float
+    quantization: float
+
+
+@dataclass(frozen=True)
 class SensorsConfig:
     """The seed and the enabled sensors (None = off)."""
 
@@ -285,6 +331,7 @@ class SensorsConfig:
     gyro: GyroConfig | None = None
     star_tracker: StarTrackerConfig | None = None
     wheel_speed: WheelSpeedConfig | None = None
+    sun: SunSensorConfig | None = None
 
 
 @dataclass(frozen=True)
@@ -611,7 +658,7 @@ def build_config(values: Mapping[str, object]) -> SimConfig:
     if (slug is not None or dual is not None) and v['gravity_gradient']:
         raise ConfigError('gravity_gradient', 'is not modelled for the fuel slug or the dual '
                                               'spinner: set it false')
-    sensors = _sensors(v, nw, period)
+    sensors = _sun_and_exclusions(v, _sensors(v, nw, period), period)
     latency = v['command_latency']
     if latency > 0.0 and abs(round(latency / dt) * dt - latency) > 1e-9 * max(latency, dt):
         raise ConfigError('command_latency', f'must be a multiple of integrator.dt = {dt:g} s '
@@ -769,6 +816,57 @@ def _sensors(v: Mapping[str, Any], nw: int, publish_period: float) -> SensorsCon
         speed = WheelSpeedConfig(period, v['sensors.wheel_speed.noise'],
                                  v['sensors.wheel_speed.quantization'])
     return SensorsConfig(seed, gyro, star, speed)
+
+
+SUN_NEEDS_EPOCH = "needs orbit.epoch (the Sun's direction and the eclipse depend on the date)"
+
+
+def _sun_and_exclusions(v: Mapping[str, Any], sensors: SensorsConfig,
+                        publish_period: float) -> SensorsConfig:
+    """Add the sun sensor and the star tracker's exclusion angles to the sensors block."""
+    epoch = bool(v['orbit.epoch'])
+    star = sensors.star_tracker
+    if star is not None:
+        for name in ('sensors.star_tracker.sun_exclusion', 'sensors.star_tracker.earth_exclusion'):
+            if v[name] > 0.0 and not epoch:
+                raise ConfigError(name, SUN_NEEDS_EPOCH)
+        star = dataclasses.replace(
+            star, sun_exclusion=math.radians(v['sensors.star_tracker.sun_exclusion']),
+            earth_exclusion=math.radians(v['sensors.star_tracker.earth_exclusion']))
+    period = _sensor_period(v, 'sensors.sun.rate', publish_period)
+    if period is None:
+        return dataclasses.replace(sensors, star_tracker=star)
+    if not epoch:
+        raise ConfigError('sensors.sun.rate', SUN_NEEDS_EPOCH)
+    flat = _array(v['sensors.sun.normals'], 'sensors.sun.normals')
+    if len(flat) % 3 or len(flat) < 9:
+        raise ConfigError('sensors.sun.normals', f'must have 3 values per head and at least 3 '
+                                                 f'heads (got {len(flat)} values)')
+    normals = []
+    for i in range(len(flat) // 3):
+        x, y, z = flat[3 * i: 3 * i + 3]
+        n = math.sqrt(x * x + y * y + z * z)
+        if not n > 1e-12:
+            raise ConfigError('sensors.sun.normals', f'normal of head {i} has zero length')
+        normals.append((x / n, y / n, z / n))
+    if sun_sensor.smallest_eigenvalue(normals) < sun_sensor.MIN_EIGENVALUE:
+        raise ConfigError('sensors.sun.normals', 'the normals must span the body axes (not all '
+                                                 f'in one plane: the smallest eigenvalue of N^T '
+                                                 f'N must be >= {sun_sensor.MIN_EIGENVALUE:g})')
+    fov = _array(v['sensors.sun.field_of_view'], 'sensors.sun.field_of_view')
+    if len(fov) == 1:
+        fov = fov * len(normals)
+    elif len(fov) != len(normals):
+        raise ConfigError('sensors.sun.field_of_view', f'must have one value for every head or '
+                                                       f'one per head in sensors.sun.normals '
+                                                       f'({len(normals)}), got {len(fov)}')
+    for i, f in enumerate(fov):
+        if not 0.0 < f <= math.pi / 2:
+            raise ConfigError('sensors.sun.field_of_view', f'must be in (0, pi/2] rad (head {i}: '
+                                                           f'{f:g})')
+    sun = SunSensorConfig(period, tuple(normals), fov, v['sensors.sun.noise'],
+                          v['sensors.sun.quantization'])
+    return dataclasses.replace(sensors, star_tracker=star, sun=sun)
 
 
 def flatten(tree: Mapping[str, object], prefix: str = '') -> dict[str, object]:

@@ -39,6 +39,8 @@ FRAMES = {
     'sensors/imu': 'body',
     'sensors/star_tracker': 'eci',
     'sensors/wheel_speed': 'body',
+    'sensors/sun': 'body',
+    'sensors/sun_heads': 'body',
     'environment/magnetic_field': 'body',
     'environment/sun_direction': 'body',
     'environment/position': 'eci',

@@ -175,16 +175,18 @@ class Simulator:
         """Names of the enabled sensors ('gyro', 'star_tracker', 'wheel_speed')."""
         return self.sensors.names
 
-    def read_sensors(self) -> dict[str, tuple[float, ...]]:
+    def read_sensors(self) -> dict[str, tuple[Any, ...]]:
         """
         Measurements due at the current time, once per instant: ``{name: value}``.
 
         'gyro': rad/s (gyro = body axes), 'star_tracker': q_NB (x, y, z, w), 'wheel_speed':
-        rad/s per wheel. A sensor of period T is due at t = 0, T, 2T, ...
+        rad/s per wheel, 'sun': a :class:`~attitude_sim.dynamics.sun_sensor.SunReading`. A
+        sensor of period T is due at t = 0, T, 2T, ...; a star tracker sample inside an
+        exclusion is missing.
         """
         if not self._sensor_models:
             return {}
-        return self.sensors.read(self.steps, self.plant, self.y)
+        return self.sensors.read(self.steps, self.plant, self.y, self.environment)
 
     def gyro_variance(self) -> Optional[float]:
         """Per-axis variance of one gyro sample's white error (rad^2/s^2), or None."""

@@ -390,7 +390,8 @@ def test_reset_restores_the_gyro_bias_and_drops_delayed_commands():
 ZERO_MODELS = {
     'sensors.seed': 123, 'sensors.gyro.rate': 0.0, 'sensors.gyro.arw': 0.0,
     'sensors.gyro.rrw': 0.0, 'sensors.star_tracker.rate': 0.0, 'sensors.wheel_speed.rate': 0.0,
-    'command_latency': 0.0,
+    'command_latency': 0.0, 'sensors.sun.rate': 0.0, 'sensors.star_tracker.sun_exclusion': 0.0,
+    'sensors.star_tracker.earth_exclusion': 0.0,
 }
 
 

@@ -275,6 +275,7 @@ def node():
                    'disturbances.residual_dipole': [0.0, 0.0, 0.1], 'disturbances.drag': True,
                    'disturbances.srp': True, 'facets.names': ['plate'], 'facets.area': [1.0],
                    'facets.normals': [1.0, 0.0, 0.0], 'facets.centers': [0.1, 0.0, 0.0]})
+    params['sensors.sun.rate'] = 1.0   # the sun sensor's two topics
     context = rclpy.Context()
     rclpy.init(context=context)
     n = AttitudeSimNode(context=context, parameter_overrides=[
