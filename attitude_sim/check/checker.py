@@ -25,7 +25,7 @@ import os
 import sys
 
 from attitude_sim import config as cfg
-from attitude_sim.check import laws, reader, sensor_checks
+from attitude_sim.check import laws, reader, sensor_checks, sun_checks
 from attitude_sim.check.book import SCENARIOS
 from attitude_sim.check.context import Context
 from attitude_sim.check.reference import reference_checks
@@ -53,6 +53,7 @@ def run_checks(rec: reader.Recording) -> tuple[Context, list[Check]]:
     else:
         out.extend(fn(ctx))
     out.extend(sensor_checks.checks(ctx))
+    out.extend(sun_checks.checks(ctx))
     return ctx, out
 
 

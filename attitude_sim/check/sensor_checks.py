@@ -320,9 +320,13 @@ def star_tracker_checks(ctx: SessionContext, st: StarTrackerConfig) -> list[Chec
         res.append(d)
     res = np.array(res).reshape(-1, 3)
     if len(res) < MIN_SAMPLES:
-        return [_samples_row(ctx, _check('star tracker samples on truth stamps', SAMPLED,
-                                         '>= 20', str(len(res)), 1.0, 0.0, False),
-                             len(res), st.period)]
+        row = _check('star tracker samples on truth stamps', SAMPLED, '>= 20', str(len(res)),
+                     1.0, 0.0, False)
+        if st.excludes:
+            # the dropouts are judged against the geometry by the exclusion row (sun_checks)
+            return [not_judged(row, f'{len(res)} samples published outside the exclusions, '
+                                    f'the statistics need {MIN_SAMPLES}')]
+        return [_samples_row(ctx, row, len(res), st.period)]
     eq = 'exp(dtheta/2) error, chi2 N dof'
     return [_sigma_check('star tracker residual across boresight (e1)', eq, res @ e1,
                          st.noise_cross),
@@ -406,8 +410,8 @@ def scenario_checks(ctx: SessionContext) -> list[Check]:
         return out
     for topic, cfg_ in ((GYRO_TOPIC, sc.gyro), (STAR_TOPIC, sc.star_tracker),
                         (SPEED_TOPIC, sc.wheel_speed)):
-        if cfg_ is None:
-            continue
+        if cfg_ is None or (cfg_ is sc.star_tracker and sc.star_tracker.excludes):
+            continue   # a star tracker with exclusions: counted by the exclusion row
         n = len(measured(ctx.rec, topic))
         want = expected_samples(ctx, cfg_.period)
         out.append(_check(f'{topic} messages at {1 / cfg_.period:g} Hz', SAMPLED, str(want),
