@@ -35,7 +35,7 @@ import subprocess
 import tempfile
 import time
 from types import TracebackType
-from typing import Any, Literal, NamedTuple, Self, TYPE_CHECKING, TypeVar
+from typing import Any, cast, Literal, NamedTuple, Self, TYPE_CHECKING, TypeVar
 
 from attitude_sim import processes
 from attitude_sim.contract import stamp_of
@@ -52,6 +52,7 @@ if TYPE_CHECKING:
     from attitude_sim.check.checker import Context as CheckContext
     from attitude_sim.check.verdict import Check
     from attitude_sim.config import SimConfig
+    from attitude_sim.dynamics.sun_sensor import SunReading
     from attitude_sim.engine import Sample, Simulator
     from attitude_sim.engine.surroundings import EnvironmentState
     from attitude_sim.node.sim_node import AttitudeSimNode
@@ -131,6 +132,13 @@ _ENVIRONMENT: dict[str, tuple[tuple[str, _Getter | None], ...]] = {
     'environment': (('B', lambda e: e.B_B), ('sun', lambda e: e.sun_B), ('shadow', None),
                     ('r_N', lambda e: e.s.r_N), ('r_E', lambda e: e.s.r_E),
                     ('torque', lambda e: e.tau_B)),
+}
+
+
+_SUN: dict[str, str] = {
+    # sun sensor topic -> its field beside 't' (a SunReading's s_B, readings)
+    'sensors/sun': 's',
+    'sensors/sun_heads': 'reading',
 }
 
 
@@ -233,6 +241,7 @@ class Simulation:
         self._pred: Callable[[Simulation], bool] | None = None
         self._samples: list[Sample] = []
         self._environments: list[EnvironmentState | None] = []   # beside each sample
+        self._sun: list[tuple[float, SunReading]] = []   # each sun sensor sample published
         self._commands: dict[str, list[Command]] = {'wheel_torque_cmd': [],
                                                     'body_torque_cmd': []}
         self._events: list[SaturationEvent] = []
@@ -551,6 +560,13 @@ class Simulation:
         else:
             self._samples.append(sample)
             self._environments.append(env)
+        sun = sim.sensors.reading_at('sun', sim.steps)
+        if sun is not None:
+            row = (sample.t, cast('SunReading', sun))
+            if self._sun and self._sun[-1][0] == sample.t:
+                self._sun[-1] = row
+            else:
+                self._sun.append(row)
         wheels = self.config.wheels if hasattr(self, 'config') else sim.config.wheels
         if not wheels:
             return
@@ -587,12 +603,18 @@ class Simulation:
         ``torque`` (N m, body axes, held over the period from ``t``); ``environment``: all of
         them (``B``, ``sun``, ``shadow``, ``r_N``, ``r_E``, ``torque`` the total). The values
         are the published ones, bit for bit.
+
+        The sun sensor (``sensors.sun.rate`` > 0), one row per sample it published:
+        ``sensors/sun``: ``s`` (the measured unit Sun vector, body axes; zeros when none was
+        solved); ``sensors/sun_heads``: ``reading`` (each head's normalised reading, in the
+        order of ``sensors.sun.normals``).
         """
-        return self._table(topic, self._samples, self._commands, self._environments)
+        return self._table(topic, self._samples, self._commands, self._environments, self._sun)
 
     def _table(self, topic: str, samples: Sequence[Sample],
                commands: Mapping[str, Sequence[Command]],
-               environments: Sequence[EnvironmentState | None]) -> NDArray[np.void]:
+               environments: Sequence[EnvironmentState | None],
+               sun: Sequence[tuple[float, SunReading]] = ()) -> NDArray[np.void]:
         name = topic
         ns = self.node.get_namespace().rstrip('/')
         if name.startswith(ns + '/'):
@@ -600,6 +622,8 @@ class Simulation:
         env_fields = self._environment_fields()
         if name in env_fields:
             return self._environment_table(env_fields[name], samples, environments)
+        if name in _SUN and self.config.sensors is not None and self.config.sensors.sun:
+            return self._sun_table(_SUN[name], sun, len(self.config.sensors.sun.normals))
         if name in commands:
             width = 3 if name == 'body_torque_cmd' else len(self.config.wheels)
             field = 'torque' if name == 'body_torque_cmd' else 'u'
@@ -610,6 +634,8 @@ class Simulation:
             return out
         if name not in _FIELDS:
             available = list(_FIELDS) + list(self._commands) + list(env_fields)
+            if self.config.sensors is not None and self.config.sensors.sun:
+                available += list(_SUN)
             raise KeyError(f'no history of {topic!r}; available: '
                            f'{", ".join(sorted(available))}')
         fields = _FIELDS[name]
@@ -653,10 +679,20 @@ class Simulation:
                 out[field][i] = e.s.shadow if get is None else tuple(get(e))
         return out
 
+    @staticmethod
+    def _sun_table(field: str, rows: Sequence[tuple[float, SunReading]],
+                   heads: int) -> NDArray[np.void]:
+        width = 3 if field == 's' else heads
+        out = np.zeros(len(rows), dtype=[('t', 'f8'), (field, 'f8', (width,))])
+        for i, (t, r) in enumerate(rows):
+            out[i] = (t, r.s_B if field == 's' else r.readings)
+        return out
+
     def latest(self, topic: str) -> np.void | None:
         """Return the last row of :meth:`history` (a numpy record), or None before any."""
         last = {k: v[-1:] for k, v in self._commands.items()}
-        h = self._table(topic, self._samples[-1:], last, self._environments[-1:])
+        h = self._table(topic, self._samples[-1:], last, self._environments[-1:],
+                        self._sun[-1:])
         return h[-1] if len(h) else None
 
     def saturation_events(self) -> list[SaturationEvent]:
