@@ -239,7 +239,7 @@ def _least_squares(d: _Samples) -> Check:
         if err / tol > ratio:
             worst, ratio = err, err / tol
     name = 'sensors/sun = normalised least squares of sensors/sun_heads (seeing heads)'
-    eq = 's = x/|x|, x = (N^T N)^-1 N^T I'
+    eq = 's = x / norm(x), x = (N^T N)^-1 N^T I'
     if not judged:
         return not_judged(_check(name, 'solvable samples', '0', 1.0, 0.0, False, eq),
                           'no sample had a solvable Sun vector')
@@ -279,8 +279,8 @@ def _vector_noise(d: _Samples, sun: SunSensorConfig) -> Check:
             n += 1
             if err / tol > ratio:
                 worst, ratio = err, err / tol
-        return _check(f'{name}, noise off: |e| <= 2 |pinv(N)| (q/2) sqrt(m) / nu ({n} samples)',
-                      '<= bound', f'{worst:.3e}', ratio, 1.0, ratio <= 1.0, eq)
+        return _check(f'{name}, noise off: norm(e) <= 2 norm(pinv N) (q/2) sqrt(m) / nu ({n} '
+                      'samples)', '<= bound', f'{worst:.3e}', ratio, 1.0, ratio <= 1.0, eq)
     if sun.quantization > 2.0 * sun.noise:
         return not_judged(_check(name, 'q <= 2 sigma', f'q = {sun.quantization:.3g}', 1.0, 0.0,
                                  False, eq), 'the quantization is coarser than twice the noise')
@@ -358,4 +358,4 @@ def exclusion_checks(ctx: SessionContext, st: StarTrackerConfig) -> list[Check]:
                    f'{math.degrees(st.earth_exclusion):g} deg)', '0 samples wrong',
                    f'{n} wrong ({off} off schedule, {int(np.count_nonzero(tied))} at an edge)', n,
                    0.0, n == 0, 'angle(b, s) < sun_exclusion (lit) or angle(b, nadir) - '
-                   'asin(R/|r|) < earth_exclusion')]
+                   'asin(R/r) < earth_exclusion')]

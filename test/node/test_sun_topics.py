@@ -13,7 +13,7 @@ recomputed from other recorded topics (``attitude_inertial``, ``environment/sun_
 import math
 import subprocess
 
-from attitude_sim.check import reader
+from attitude_sim.check import checker, reader
 from attitude_sim.contract import stamp_ns
 from attitude_sim.kinematics import quaternion as quat
 from attitude_sim.orbit.circular import R_EARTH
@@ -177,3 +177,14 @@ def test_without_an_epoch_the_node_stops_with_one_line(param, name):
     lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
     assert len(lines) == 1, p.stderr
     assert f"'{name}'" in lines[0] and 'needs orbit.epoch' in lines[0]
+
+
+def test_the_checker_judges_the_noise_free_session(session):
+    """The sun rows with the noise off: residuals 0 to rounding, dark heads 0, every row passes."""
+    out, _, _ = session
+    _, checks = checker.run_checks(reader.read(str(out)))
+    assert not [c.name for c in checks if c.failed], checker.format_table(
+        [c for c in checks if c.failed])
+    sun = [c for c in checks if c.name.startswith(('sun sensor', 'sensors/sun'))]
+    assert len(sun) == 6 and all(c.judged for c in sun)
+    assert sum('noise off' in c.name for c in sun) == 3
