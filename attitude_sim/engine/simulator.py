@@ -212,15 +212,18 @@ class Simulator:
         """Names of the enabled sensors ('gyro', 'star_tracker', 'wheel_speed', 'magnetometer')."""
         return self.sensors.names + (() if self.magnetometer is None else ('magnetometer',))
 
-    def read_sensors(self) -> dict[str, tuple[float, ...]]:
+    def read_sensors(self) -> dict[str, tuple[Any, ...]]:
         """
         Measurements due at the current time, once per instant: ``{name: value}``.
 
         'gyro': rad/s (gyro = body axes), 'star_tracker': q_NB (x, y, z, w), 'wheel_speed':
         rad/s per wheel, 'magnetometer': T (body axes; the field now, the rods at
-        :attr:`m_applied`). A sensor of period T is due at t = 0, T, 2T, ...
+        :attr:`m_applied`), 'sun': a :class:`~attitude_sim.dynamics.sun_sensor.SunReading`. A
+        sensor of period T is due at t = 0, T, 2T, ...; a star tracker sample inside an
+        exclusion is missing.
         """
-        out = self.sensors.read(self.steps, self.plant, self.y) if self._sensor_models else {}
+        out = (self.sensors.read(self.steps, self.plant, self.y, self.environment)
+               if self._sensor_models else {})
         meter = self.magnetometer
         if meter is not None and self.effects is not None:
             b = meter.read(self.steps, self.effects.state(self.t, self.y).B_B, self.m_applied)

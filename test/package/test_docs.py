@@ -288,6 +288,7 @@ def node():
     # the magnetorquers (their command and state topics) and the magnetometer
     params.update({'magnetorquers.names': ['rod'], 'magnetorquers.axes': [1.0, 0.0, 0.0],
                    'magnetorquers.max_dipole': [0.2], 'sensors.magnetometer.rate': 10.0})
+    params['sensors.sun.rate'] = 1.0   # the sun sensor's two topics
     context = rclpy.Context()
     rclpy.init(context=context)
     n = AttitudeSimNode(context=context, parameter_overrides=[
