@@ -27,7 +27,7 @@ BOOK_FILES = [
     'gravity_gradient_unstable', 'gyrostat_bias_momentum', 'dual_spinner_damper',
     'leo_gyrostat',
 ]
-CLOSED_LOOP = ['leo_slew', 'cubesat_detumble']
+CLOSED_LOOP = ['leo_slew', 'cubesat_detumble', 'cubesat_adcs']
 """Scenarios for a flight-software node in lockstep (make demo); no book checks of their own."""
 # scenarios beyond the book's (the sensor and actuator models): checked by the sensor and
 # friction checks

@@ -13,10 +13,12 @@ Modes (:data:`MODES`), entered in this order from a tumble:
   ``fine_pointing`` when the star tracker has a fresh measurement (within
   ``star_tracker_timeout`` s) and |omega| stays below ``pointing_entry_rate`` for
   ``mode_hold`` s.
-- ``fine_pointing``: quaternion feedback to LVLH from the star tracker and the gyro, the
-  orbit known from the parameters (as a flight computer is configured), wheels; rods dumping
-  momentum by the cross-product law. Back to ``sun_acquisition`` when the star tracker has
-  been silent for ``star_tracker_timeout`` s.
+- ``fine_pointing``: quaternion feedback to LVLH on the attitude estimate, wheels; rods
+  dumping momentum by the cross-product law. The estimate is the latest star-tracker
+  measurement propagated with the gyro (``q <- q exp(omega dt / 2)`` at each tick; a tracker
+  blinded by the Sun or the Earth leaves the gyro alone for a while), the orbit known from the
+  parameters (as a flight computer is configured). Back to ``sun_acquisition`` when the star
+  tracker has been silent for ``star_tracker_timeout`` s (the gyro's drift then too large).
 
 From any mode to ``detumble`` when |omega| exceeds ``tumble_rate``. The laws:
 :mod:`attitude_sim.adcs.laws`. Everything is a pure function of the measurements given to
@@ -58,8 +60,11 @@ PARAMETERS: tuple[tuple[str, Any, str], ...] = (
     ('sun_bandwidth', 0.03, 'sun acquisition natural frequency, rad/s'),
     ('pointing_entry_rate', 0.0035, 'fine pointing entry: |omega| below this, rad/s '
      '(0.2 deg/s)'),
-    ('star_tracker_timeout', 30.0, 'a star-tracker measurement older than this is stale, s'),
+    ('star_tracker_timeout', 1800.0, 'a star-tracker measurement older than this is stale '
+     '(the gyro-propagated estimate no longer trusted), s'),
     ('bandwidth', 0.05, 'fine pointing natural frequency, rad/s'),
+    ('max_slew_rate', 0.0087, 'fine pointing: a large error is slewed at about this rate, '
+     'rad/s (0.5 deg/s)'),
     ('damping_ratio', 0.9, 'damping ratio of sun acquisition and fine pointing'),
     ('dump_gain', 0.002, 'cross-product dumping gain k, 1/s (h across B decays at k)'),
     ('orbit_altitude', 500000.0, 'orbit altitude, m (LVLH and the B-dot gain)'),
@@ -122,6 +127,7 @@ class AdcsConfig:
     kd: Vector3
     dump_gain: float
     orbit: CircularOrbit
+    max_slew_rate: float = 0.0
 
     @classmethod
     def of(cls, values: Mapping[str, Any]) -> AdcsConfig:
@@ -156,6 +162,7 @@ class AdcsConfig:
         if len(lim) != rods.shape[0] or min(lim) <= 0.0:
             raise ValueError("parameter 'rod_max_dipole': one value > 0 per rod")
         for name in ('detumbled_rate', 'tumble_rate', 'mode_hold', 'sun_bandwidth',
+                     'max_slew_rate',
                      'pointing_entry_rate', 'star_tracker_timeout', 'bandwidth',
                      'damping_ratio', 'wheel_max_torque'):
             if not float(v[name]) > 0.0:
@@ -183,7 +190,7 @@ class AdcsConfig:
                    vec(axis), vec(j_diag * ws * ws), vec(2.0 * zeta * ws * j_diag),
                    float(v['pointing_entry_rate']), float(v['star_tracker_timeout']),
                    vec(j_diag * wn * wn), vec(2.0 * zeta * wn * j_diag),
-                   float(v['dump_gain']), orbit)
+                   float(v['dump_gain']), orbit, float(v['max_slew_rate']))
 
     @property
     def n_wheels(self) -> int:
@@ -207,6 +214,9 @@ class Adcs:
         self._pinv_G = (tuple(tuple(float(x) for x in row) for row in np.linalg.pinv(G))
                         if config.n_wheels else ())
         self._J = np.array(config.inertia).reshape(3, 3)
+        self._q_est: Optional[tuple[float, ...]] = None   # q_NB, gyro-propagated
+        self._q_est_t = -math.inf
+        self._w_prev: Optional[Vector3] = None
         self.transitions: list[tuple[float, str]] = [(0.0, DETUMBLE)]
         """(t, mode entered), from the first mode on."""
 
@@ -243,8 +253,27 @@ class Adcs:
 
     # --- the tick ----------------------------------------------------------------------------
 
+    def estimate(self, m: Measurements) -> Optional[tuple[float, ...]]:
+        """
+        Return the attitude estimate q_NB at m.t: the star tracker's, gyro-propagated.
+
+        A measurement newer than the estimate replaces it; otherwise the estimate is carried
+        from its time to m.t with the previous tick's rate (``q exp(omega dt / 2)``).
+        """
+        if m.q_NB is not None and m.q_time > self._q_est_t:
+            self._q_est, self._q_est_t = tuple(m.q_NB), m.q_time
+        if self._q_est is not None and m.t > self._q_est_t and self._w_prev is not None:
+            dt = m.t - self._q_est_t
+            w = self._w_prev
+            self._q_est = quat.normalize(quat.multiply(
+                self._q_est, quat.from_rotation_vector((w[0] * dt, w[1] * dt, w[2] * dt))))
+            self._q_est_t = m.t
+        self._w_prev = m.omega_B
+        return self._q_est
+
     def update(self, m: Measurements) -> Commands:
         """Return the commands of one control tick from the measurements so far."""
+        q_est = self.estimate(m)
         self._next_mode(m)
         c = self.c
         w = m.omega_B
@@ -268,11 +297,12 @@ class Adcs:
                 g = laws.cross(w, H_B)
                 T = (T[0] + g[0], T[1] + g[1], T[2] + g[2])
             else:
-                assert m.q_NB is not None
-                q_AB = quat.multiply(quat.conjugate(c.orbit.q_NA(m.t)), m.q_NB)
+                assert q_est is not None
+                q_AB = quat.multiply(quat.conjugate(c.orbit.q_NA(m.t)), q_est)
                 w_AN_B = quat.rotate_inverse(q_AB, c.orbit.omega_AN_A())
                 w_BA = (w[0] - w_AN_B[0], w[1] - w_AN_B[1], w[2] - w_AN_B[2])
-                T = laws.quaternion_feedback_torque(q_AB, w_BA, w, H_B, c.kp, c.kd)
+                T = laws.quaternion_feedback_torque(q_AB, w_BA, w, H_B, c.kp, c.kd,
+                                                    c.max_slew_rate)
             u = laws.allocate_wheels(T, self._pinv_G, c.wheel_max_torque)
         if m.B_B is not None:
             self._B_prev = (m.t, m.B_B)

@@ -14,8 +14,10 @@ The reference ADCS's control laws, each a pure function of plain floats (SI unit
   of h across B decaying at rate k.
 - Sun pointing: ``T = kp (a x s) - kd omega`` turns the body axis a toward the measured Sun
   direction s (the eigen-axis of the shortest rotation), rate damped.
-- Quaternion feedback (Wie, Weiss and Arapostathis, JGCD 12 (3), 1989; the example
-  controller's law): ``T = -2 kp sign(w) q_v - kd omega_BA + omega x H``.
+- Quaternion feedback (Wie, Weiss and Arapostathis, "Quaternion feedback regulator for
+  spacecraft eigenaxis rotations", JGCD 12 (3), 1989; the example controller's law):
+  ``T = -2 kp sign(w) q_v - kd omega_BA + omega x H``, the proportional term limited so that a
+  large error is slewed at a bounded rate.
 - Allocation: rods by least squares on their axes (``m_rods = pinv(A) m_B``) scaled together so
   that none exceeds its limit (the direction kept); wheels ``u = -pinv(G) T`` clipped.
 """
@@ -77,11 +79,23 @@ def sun_pointing_torque(s_B: Sequence[float], axis_B: Sequence[float],
 
 def quaternion_feedback_torque(q_AB: Sequence[float], omega_BA_B: Sequence[float],
                                omega_BN_B: Sequence[float], H_B: Sequence[float],
-                               kp: Sequence[float], kd: Sequence[float]) -> Vector3:
-    """Return ``-2 kp sign(w) q_v - kd omega_BA + omega x H`` (N m): hold q_AB = identity."""
+                               kp: Sequence[float], kd: Sequence[float],
+                               max_rate: float = 0.0) -> Vector3:
+    """
+    Return ``-2 kp sign(w) q_v - kd omega_BA + omega x H`` (N m): hold q_AB = identity.
+
+    ``max_rate`` > 0 (rad/s): the proportional term is scaled down (all axes together) so that
+    none exceeds ``kd_k max_rate``: a large error is slewed at about ``max_rate`` (the rate at
+    which the damping balances it), a small one as the plain law (Wie, Weiss and Arapostathis's
+    saturated form).
+    """
     sign = 1.0 if q_AB[3] >= 0.0 else -1.0
     g = cross(omega_BN_B, H_B)
-    return tuple(-2.0 * kp[k] * sign * q_AB[k] - kd[k] * omega_BA_B[k] + g[k]
+    p = [-2.0 * kp[k] * sign * q_AB[k] for k in range(3)]
+    if max_rate > 0.0:
+        scale = min([1.0] + [kd[k] * max_rate / abs(p[k]) for k in range(3) if p[k] != 0.0])
+        p = [x * scale for x in p]
+    return tuple(p[k] - kd[k] * omega_BA_B[k] + g[k]
                  for k in range(3))  # type: ignore[return-value]
 
 

@@ -86,3 +86,17 @@ def test_wheel_allocation_is_minus_pinv_g_clipped():
     u = np.array(laws.allocate_wheels(T, pinv, 1.0))
     assert np.allclose(-G @ u, T, rtol=1e-12, atol=1e-20)
     assert max(abs(x) for x in laws.allocate_wheels((1.0, 0.0, 0.0), pinv, 0.01)) == 0.01
+
+
+def test_a_large_error_is_slewed_at_the_rate_limit():
+    """The proportional term scaled so that none exceeds kd max_rate; small errors untouched."""
+    kp, kd, lim = (2.0, 3.0, 1.0), (4.0, 4.0, 4.0), 0.01
+    q = (0.5, -0.5, 0.1, math.sqrt(1 - 0.51))      # a large error
+    T = laws.quaternion_feedback_torque(q, (0.0,) * 3, (0.0,) * 3, (0.0,) * 3, kp, kd, lim)
+    assert max(abs(x) / k for x, k in zip(T, kd)) == pytest.approx(lim, rel=1e-12)
+    plain = laws.quaternion_feedback_torque(q, (0.0,) * 3, (0.0,) * 3, (0.0,) * 3, kp, kd)
+    assert np.allclose(np.cross(T, plain), 0.0, atol=1e-15)      # the same direction
+    small = (1e-4, 0.0, 0.0, math.sqrt(1 - 1e-8))
+    assert laws.quaternion_feedback_torque(small, (0.0,) * 3, (0.0,) * 3, (0.0,) * 3, kp, kd,
+                                           lim) == laws.quaternion_feedback_torque(
+        small, (0.0,) * 3, (0.0,) * 3, (0.0,) * 3, kp, kd)

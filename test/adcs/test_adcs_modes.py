@@ -6,6 +6,7 @@ import math
 
 from attitude_sim.adcs.controller import (Adcs, AdcsConfig, DETUMBLE, FINE_POINTING,
                                           Measurements, PARAMETERS, SUN_ACQUISITION)
+from attitude_sim.kinematics import quaternion as quat
 import pytest
 
 B = (2e-5, -1e-5, 3e-5)
@@ -72,3 +73,17 @@ def test_every_parameter_has_a_description():
     """The --help table: every parameter with a default and a description."""
     assert all(len(p) == 3 and p[2] for p in PARAMETERS)
     assert len({p[0] for p in PARAMETERS}) == len(PARAMETERS)
+
+
+def test_the_estimate_is_the_star_tracker_propagated_by_the_gyro():
+    """A constant rate about z, the tracker silent after t = 0: q(t) = q0 exp(w t) (1e-12)."""
+    a = Adcs(AdcsConfig.of({}))
+    q0 = (0.1, -0.2, 0.3, 0.9273618495495703)
+    w = (0.0, 0.0, 0.01)
+    for k in range(101):
+        q = a.estimate(Measurements(float(k), w, None, None, q0, 0.0, None))
+    want = quat.multiply(q0, quat.from_rotation_vector((0.0, 0.0, 1.0)))
+    assert quat.angle_between(q, want) < 1e-12
+    # a newer measurement replaces the estimate
+    q1 = (0.0, 0.0, 0.0, 1.0)
+    assert a.estimate(Measurements(101.0, w, None, None, q1, 101.0, None)) == q1
