@@ -140,7 +140,8 @@ PARAMETERS = (
     _P('record.path', 'string', '', 'directory of the rosbag2/MCAP recording; empty = none'),
     # sensors, actuator errors and command latency (all off by default)
     _P('sensors.seed', 'int', 0, 'seed of every random stream (gyro, star tracker, wheel '
-       'speed, wheel torque noise), each derived from it independently; >= 0'),
+       'speed, wheel torque noise, magnetometer, sun sensor), each derived from it '
+       'independently; >= 0'),
     _P('sensors.gyro.rate', 'double', 0.0, 'gyro output rate, Hz; 0 = no gyro; its period '
        'must be a multiple of the publish period', low=0.0, high=1e6),
     _P('sensors.gyro.arw', 'double', 0.0, 'angle random walk sigma_v, rad/s^(1/2)', low=0.0,
