@@ -930,6 +930,8 @@ def _magnetics(v: Mapping[str, Any], environment: EnvironmentConfig,
         meter = MagnetometerConfig(period, v[key + 'noise'], bias, scale, mis,
                                    v[key + 'quantization'], coupling or (0.0,) * (3 * nr))
     return {'magnetorquers': tuple(rods), 'magnetometer': meter}
+
+
 SUN_NEEDS_EPOCH = "needs orbit.epoch (the Sun's direction and the eclipse depend on the date)"
 
 

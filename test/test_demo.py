@@ -12,7 +12,7 @@ pytestmark = pytest.mark.ros
 
 
 def test_adcs_demo_end_to_end(tmp_path):
-    """make demo's default: the reference ADCS in another process, modes reported, all PASS."""
+    """The default of make demo: the reference ADCS in another process, modes reported, PASS."""
     out = tmp_path / 'demo'
     p = subprocess.run([sys.executable, '-m', 'attitude_sim.demo', '--out', str(out),
                         '--stop-after', '120.0', '--timeout', '240'],

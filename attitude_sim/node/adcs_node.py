@@ -16,17 +16,13 @@ lines ``{"t": s, "mode": name}``, for a report.
 
 import json
 import sys
-import textwrap
 import time
 
 from attitude_sim.adcs.controller import Adcs, AdcsConfig, Measurements, PARAMETERS
 from attitude_sim.contract import stamp_s
-from attitude_sim.node import cli, fastdds
+from attitude_sim.node import cli
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 from rcl_interfaces.msg import ParameterDescriptor
-import rclpy
-from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from sensor_msgs.msg import Imu, JointState, MagneticField
@@ -39,8 +35,10 @@ NODE_PARAMETERS = PARAMETERS + (
 
 def parameters_for(config) -> dict:
     """
-    Return the ADCS's parameter values for a simulator configuration (as a flight computer is
-    configured: the spacecraft's inertia, wheels, rods and orbit; the gains keep their defaults).
+    Return the ADCS's parameter values for a simulator configuration.
+
+    As a flight computer is configured: the spacecraft's inertia, wheels, rods and orbit; the
+    gains keep their defaults.
     """
     o = config.orbit
     values = {'inertia': [float(x) for x in config.inertia],
@@ -82,13 +80,14 @@ class AdcsNode(Node):
         # an empty array has no element type: from -p wheel_axes:=[] rcl leaves the parameter
         # unset, rclpy passes an empty override as a byte array; the arrays are typed
         # dynamically and an empty or unset one means []
-        values = {name: self.declare_parameter(
-            name, default, ParameterDescriptor(description=desc,
-                                               dynamic_typing=isinstance(default, list))).value
-            for name, default, desc in NODE_PARAMETERS}
-        values = {name: ([] if isinstance(default, list) and (
-            values[name] is None or len(values[name]) == 0) else values[name])
-            for name, default, _ in NODE_PARAMETERS}
+        values = {}
+        for name, default, desc in NODE_PARAMETERS:
+            d = ParameterDescriptor(description=desc, dynamic_typing=isinstance(default, list))
+            values[name] = self.declare_parameter(name, default, d).value
+        values = {name: ([] if isinstance(default, list)
+                         and (values[name] is None or len(values[name]) == 0)
+                         else values[name])
+                  for name, default, _ in NODE_PARAMETERS}
         cli.refuse_undeclared(self)
         self.mode_log = values.pop('mode_log')
         self.adcs = Adcs(AdcsConfig.of(values))
@@ -166,32 +165,8 @@ class AdcsNode(Node):
 
 def main(args=None):
     """Console script ``attitude_sim_adcs``; ``--help`` starts nothing."""
-    argv = sys.argv if args is None else args
-    prog = 'attitude_sim_adcs'
-    if any(a in ('-h', '--help') for a in cli.non_ros_args(argv, prog)[1:]):
-        print(f'usage: {prog} [-h] [--ros-args [-p NAME:=VALUE ...] [-r __ns:=/NAMESPACE]]\n\n'
-              + __doc__.strip() + '\n\nparameters (set them with -p NAME:=VALUE; the types are '
-              'those of the defaults):')
-        for name, default, desc in NODE_PARAMETERS:
-            print(f'  {name} (default {default!r})')
-            print(textwrap.fill(desc, 95, initial_indent=' ' * 6, subsequent_indent=' ' * 6))
-        return 0
-    fastdds.use_lockstep_profile()
-    rclpy.init(args=args)
-    try:
-        node = AdcsNode()
-    except (ValueError, InvalidParameterTypeException, InvalidParameterValueException) as e:
-        print(f'{prog}: invalid parameters: {" ".join(str(e).split())}', file=sys.stderr)
-        rclpy.try_shutdown()
-        return 2
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return cli.fsw_main(sys.argv if args is None else args, 'attitude_sim_adcs', __doc__,
+                        NODE_PARAMETERS, AdcsNode)
 
 
 if __name__ == '__main__':

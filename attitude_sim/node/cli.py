@@ -232,3 +232,43 @@ def integers_as_doubles(argv, doubles, check, program):
     finally:
         if tmp:
             shutil.rmtree(tmp, ignore_errors=True)
+
+
+def fsw_main(argv, prog, doc, parameters, make_node):
+    """
+    Run a flight-software node's console script: ``--help`` (no ROS), spin, exit code.
+
+    ``parameters``: its (name, default, description) table, listed by ``--help``;
+    ``make_node()``: the node, built after ``rclpy.init``; a ValueError (ConfigError among
+    them) or a parameter type or value error while building it exits 2 with one line.
+    """
+    import textwrap
+
+    from attitude_sim.node import fastdds
+    from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+    from rclpy.executors import ExternalShutdownException
+    if any(a in ('-h', '--help') for a in non_ros_args(argv, prog)[1:]):
+        print(f'usage: {prog} [-h] [--ros-args [-p NAME:=VALUE ...] [-r __ns:=/NAMESPACE]]\n\n'
+              + doc.strip() + '\n\nparameters (set them with -p NAME:=VALUE; the types are '
+              'those of the defaults):')
+        for name, default, desc in parameters:
+            print(f'  {name} (default {default!r})')
+            print(textwrap.fill(desc, 95, initial_indent=' ' * 6, subsequent_indent=' ' * 6))
+        return 0
+    fastdds.use_lockstep_profile()
+    rclpy.init(args=argv)
+    try:
+        node = make_node()
+    except (ValueError, InvalidParameterTypeException, InvalidParameterValueException) as e:
+        # one line naming the parameter, as the simulator node: no traceback
+        print(f'{prog}: invalid parameters: {" ".join(str(e).split())}', file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0

@@ -26,21 +26,16 @@ else from ``wheel_momentum``.
 
 import math
 import sys
-import textwrap
 import time
 
 from attitude_sim import config as cfg
 from attitude_sim.contract import stamp_s
 from attitude_sim.kinematics import quaternion as quat
 from attitude_sim.node import cli
-from attitude_sim.node import fastdds
 from attitude_sim.orbit.circular import CircularOrbit
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
 from rcl_interfaces.msg import ParameterDescriptor
-import rclpy
-from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
@@ -241,33 +236,8 @@ class ExampleController(Node):
 
 def main(args=None):
     """Console script ``attitude_sim_example_controller``; ``--help`` starts nothing."""
-    argv = sys.argv if args is None else args
-    prog = 'attitude_sim_example_controller'
-    if any(a in ('-h', '--help') for a in cli.non_ros_args(argv, prog)[1:]):
-        print('usage: attitude_sim_example_controller [-h] [--ros-args [-p NAME:=VALUE ...] '
-              '[-r __ns:=/NAMESPACE]]\n\n' + __doc__.strip() + '\n\nparameters (set them '
-              'with -p NAME:=VALUE; the types are those of the defaults):')
-        for name, default, desc in PARAMETERS:
-            print(f'  {name} (default {default!r})')
-            print(textwrap.fill(desc, 95, initial_indent=' ' * 6, subsequent_indent=' ' * 6))
-        return 0
-    fastdds.use_lockstep_profile()
-    rclpy.init(args=args)
-    try:
-        node = ExampleController()
-    except (cfg.ConfigError, InvalidParameterTypeException, InvalidParameterValueException) as e:
-        # one line naming the parameter, as the simulator node: no traceback
-        print(f'{prog}: invalid parameters: {" ".join(str(e).split())}', file=sys.stderr)
-        rclpy.try_shutdown()
-        return 2
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return cli.fsw_main(sys.argv if args is None else args, 'attitude_sim_example_controller',
+                        __doc__, PARAMETERS, ExampleController)
 
 
 if __name__ == '__main__':
