@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from typing import Any, Sequence
 
+from attitude_sim.dynamics import sensors
 from attitude_sim.dynamics.sensors import quantize
 
 Vector3 = tuple[float, float, float]
@@ -43,10 +44,7 @@ class Magnetometer:
         self.bias = tuple(float(b) for b in bias)
         self.quantization = float(quantization)
         self.rng = rng
-        s = [1.0 + float(x) for x in scale_factor]
-        tx, ty, tz = (float(x) for x in misalignment)
-        m = ((1.0, tz, -ty), (-tz, 1.0, tx), (ty, -tx, 1.0))  # I - [theta x]
-        self.matrix = tuple(tuple(s[i] * m[i][k] for k in range(3)) for i in range(3))
+        self.matrix = sensors.error_matrix(scale_factor, misalignment)
         c = [float(x) for x in coupling]
         self.n_rods = len(c) // 3
         n = self.n_rods

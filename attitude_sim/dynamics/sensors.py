@@ -124,6 +124,13 @@ def allan_edf(c0, c1, m):
     return tr * tr / tr2
 
 
+def error_matrix(scale_factor, misalignment):
+    """Return ``(I + diag s)(I - [theta x])`` (rows): a sensor's scale-factor and misalignment."""
+    s = [1.0 + float(x) for x in scale_factor]
+    tx, ty, tz = (float(x) for x in misalignment)
+    m = ((1.0, tz, -ty), (-tz, 1.0, tx), (ty, -tx, 1.0))  # I - [theta x]
+    return tuple(tuple(s[i] * m[i][k] for k in range(3)) for i in range(3))
+
 class Gyro:
     """
     Three-axis rate gyro (module doc): ``measure(omega_BN_B)`` once per sample period.
@@ -140,10 +147,7 @@ class Gyro:
         self.bias0 = tuple(float(b) for b in bias)
         self.quantization = float(quantization)
         self.rng = rng
-        s = [1.0 + float(x) for x in scale_factor]
-        tx, ty, tz = (float(x) for x in misalignment)
-        m = ((1.0, tz, -ty), (-tz, 1.0, tx), (ty, -tx, 1.0))  # I - [theta x]
-        self.matrix = tuple(tuple(s[i] * m[i][k] for k in range(3)) for i in range(3))
+        self.matrix = error_matrix(scale_factor, misalignment)
         self.sigma_white = math.sqrt(self.arw ** 2 / self.period
                                      + self.rrw ** 2 * self.period / 12.0)
         self.sigma_walk = self.rrw * math.sqrt(self.period)
