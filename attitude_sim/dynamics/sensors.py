@@ -131,6 +131,7 @@ def error_matrix(scale_factor, misalignment):
     m = ((1.0, tz, -ty), (-tz, 1.0, tx), (ty, -tx, 1.0))  # I - [theta x]
     return tuple(tuple(s[i] * m[i][k] for k in range(3)) for i in range(3))
 
+
 class Gyro:
     """
     Three-axis rate gyro (module doc): ``measure(omega_BN_B)`` once per sample period.
